@@ -1,0 +1,69 @@
+"""The ``hopperflow`` command line.
+
+    hopperflow simulate CONFIG.yaml -o run.nc [--packing packing.nc] [--set key=value ...] [--quiet]
+    hopperflow pack CONFIG.yaml -o packing.nc [--set key=value ...]
+    hopperflow validate CONFIG.yaml [--set key=value ...]    # print the full, validated config
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .params import ConfigError, load_params, parse_override
+
+
+def _params(args):
+    overrides = dict(parse_override(s) for s in args.set or [])
+    return load_params(args.config, overrides)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="hopperflow", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    def common(sp):
+        sp.add_argument("config", help="YAML configuration (sections droplets, hopper, driving, ...)")
+        sp.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one key, e.g. driving.rate=1e-2")
+
+    s = sub.add_parser("simulate", help="run one simulation and write its NetCDF")
+    common(s)
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--packing", help="settled packing from 'hopperflow pack' (default: settle one now)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s = sub.add_parser("pack", help="settle N droplets with the exit blocked and write the packing")
+    common(s)
+    s.add_argument("-o", "--output", required=True)
+    s = sub.add_parser("validate", help="validate a config and print it in full")
+    common(s)
+
+    args = ap.parse_args(argv)
+    try:
+        p = _params(args)
+        if args.cmd == "validate":
+            sys.stdout.write(p.to_yaml())
+            return 0
+        if args.cmd == "pack":
+            from .output import write_atomic
+            from .packing import make_packing, packing_dataset
+
+            write_atomic(packing_dataset(p, make_packing(p)), args.output)
+            return 0
+        from .run import SimulationError, simulate
+
+        try:
+            ds = simulate(p, args.output, packing=args.packing, quiet=args.quiet)
+        except SimulationError as exc:
+            print(f"hopperflow: simulation failed: {exc}", file=sys.stderr)
+            return 1
+        if not args.quiet:
+            print(f"{args.output}: {ds.sizes['exit']} exits, stopped by {ds.attrs['stop_reason']} "
+                  f"at t = {float(ds.final_time):.6g}", file=sys.stderr)
+        return 0
+    except ConfigError as exc:
+        print(f"hopperflow: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

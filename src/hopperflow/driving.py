@@ -1,0 +1,88 @@
+"""The driving force g(t): the compliant chamber, or a fixed g.
+
+Compliance (the paper's Eqs. excess and gravity):
+    A_excess(t) = r a0 t - A_out(t),     g(t) = ln(1 + s A_excess(t)),
+with a0 = pi <R^2>.  A_out(t) is the area of every removed droplet plus, for
+droplets straddling the exit line x = 0, the circular segment beyond it, so
+A_out and g are continuous in time.  While the exit is blocked nothing has
+left: A_out is the removed area only.
+
+Fixed g (the paper's no-compliance runs, s -> infinity): g is a constant.
+
+``drive`` is the small float array the kernels read:
+    [mode, r, s, a0, g_fixed, A_removed, blocked]
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+MODE_COMPLIANCE, MODE_FIXED = 0, 1
+D_MODE, D_RATE, D_STIFF, D_A0, D_GFIX, D_AREMOVED, D_BLOCKED = range(7)
+
+
+def drive_array(p, a_removed: float = 0.0, blocked: bool | None = None) -> np.ndarray:
+    d = np.zeros(7)
+    d[D_MODE] = MODE_COMPLIANCE if p.driving.mode == "compliance" else MODE_FIXED
+    d[D_RATE] = p.driving.rate
+    d[D_STIFF] = p.driving.stiffness
+    d[D_A0] = p.a0
+    d[D_GFIX] = p.driving.g
+    d[D_AREMOVED] = a_removed
+    d[D_BLOCKED] = 1.0 if (p.hopper.exit_blocked if blocked is None else blocked) else 0.0
+    return d
+
+
+@njit(cache=True)
+def cap_area(x, R):
+    """Area of the part of a disk (centre x, radius R) beyond the line X = 0.
+
+    With h = -x the distance from the centre to the line (positive while the
+    centre is behind it), the circular segment has area
+    R^2 acos(h/R) - h sqrt(R^2 - h^2).
+    """
+    if x <= -R:
+        return 0.0
+    if x >= R:
+        return math.pi * R * R
+    h = -x
+    return R * R * math.acos(h / R) - h * math.sqrt(R * R - h * h)
+
+
+@njit(cache=True)
+def straddling_area(pos, rad, n):
+    """Sum of the circular segments beyond x = 0 of all droplets present."""
+    a = 0.0
+    for i in range(n):
+        x = pos[i, 0]
+        if x > -rad[i]:
+            a += cap_area(x, rad[i])
+    return a
+
+
+@njit(cache=True)
+def outflow_area(pos, rad, n, drive):
+    """A_out: removed area plus straddling segments (removed area only if blocked)."""
+    if drive[D_BLOCKED] != 0.0:
+        return drive[D_AREMOVED]
+    return drive[D_AREMOVED] + straddling_area(pos, rad, n)
+
+
+@njit(cache=True)
+def driving_state(pos, rad, n, t, drive):
+    """(g, A_excess, A_out) at time t for these positions.
+
+    For compliance, 1 + s A_excess <= 0 has no logarithm: g is returned as
+    NaN and the caller reports it.
+    """
+    a_out = outflow_area(pos, rad, n, drive)
+    if drive[D_MODE] == MODE_FIXED:
+        return drive[D_GFIX], 0.0, a_out
+    a_exc = drive[D_RATE] * drive[D_A0] * t - a_out
+    arg = drive[D_STIFF] * a_exc
+    if arg <= -1.0:
+        return math.nan, a_exc, a_out
+    return math.log1p(arg), a_exc, a_out

@@ -1,0 +1,224 @@
+"""The hopper: funnel walls, exit-corner obstacles, a straight channel.
+
+Geometry (MODEL.md).  The exit is the segment x = 0, |y| <= w/2.  Two funnel
+walls rise from the exit corners (0, +-w/2) into x < 0 at angle theta to the
+flow axis (+x) until they meet the channel walls |y| = W/2 at x = x_meet; the
+channel is open at the back (x -> -inf).  There are no walls beyond the exit.
+The exit corners are point obstacles for droplets not already touching the
+funnel wall on their side.  With ``exit_blocked`` a plate closes the exit.
+
+Walls push a droplet of radius R whose centre is at distance h < R, along the
+wall's inward normal, with magnitude
+    linear:  F0 (1 - h/R)           (the paper's R_wall = 0 reading)
+    inverse: F0 (1/h - 1/R), h >= H_FLOOR
+h is signed (negative once a centre is past a wall), so a droplet pushed
+through a wall is pushed back harder, never pulled further out.
+
+The geometry is packed into a small float array ``geom`` for the numba
+kernels; ``Hopper`` is its readable twin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+F0 = 1.0  # contact force scale (fixes the force unit)
+H_FLOOR = 0.01  # inverse wall law: distance floor keeping the force finite
+
+# indices into the geom array
+G_HW, G_HCH, G_COS, G_SIN, G_LEN, G_XMEET, G_LAW, G_BLOCKED = range(8)
+LAW_LINEAR, LAW_INVERSE = 0, 1
+
+
+@dataclass(frozen=True)
+class Hopper:
+    """Hopper geometry in simulation length units."""
+
+    half_exit: float  # w/2
+    half_channel: float  # W/2
+    theta: float  # funnel wall angle to the flow axis, radians
+    wall_law: str  # "linear" or "inverse"
+    blocked: bool = False
+
+    @classmethod
+    def from_params(cls, p, blocked: bool | None = None) -> "Hopper":
+        d = p.diameter
+        return cls(
+            half_exit=0.5 * p.hopper.exit_width * d,
+            half_channel=0.5 * p.hopper.channel_width * d,
+            theta=math.radians(p.hopper.angle_deg),
+            wall_law=p.hopper.wall_force,
+            blocked=p.hopper.exit_blocked if blocked is None else blocked,
+        )
+
+    @property
+    def funnel_length(self) -> float:
+        return (self.half_channel - self.half_exit) / math.sin(self.theta)
+
+    @property
+    def x_meet(self) -> float:
+        """x where the funnel walls meet the channel walls (< 0)."""
+        return -self.funnel_length * math.cos(self.theta)
+
+    def as_array(self) -> np.ndarray:
+        g = np.zeros(8)
+        g[G_HW] = self.half_exit
+        g[G_HCH] = self.half_channel
+        g[G_COS] = math.cos(self.theta)
+        g[G_SIN] = math.sin(self.theta)
+        g[G_LEN] = self.funnel_length
+        g[G_XMEET] = self.x_meet
+        g[G_LAW] = LAW_LINEAR if self.wall_law == "linear" else LAW_INVERSE
+        g[G_BLOCKED] = 1.0 if self.blocked else 0.0
+        return g
+
+    def outline(self, back: float) -> tuple[np.ndarray, np.ndarray]:
+        """Wall polylines (upper, lower) from x = ``back`` to the exit corners."""
+        xm = self.x_meet
+        up = np.array([[back, self.half_channel], [xm, self.half_channel], [0.0, self.half_exit]])
+        lo = up * np.array([1.0, -1.0])
+        return up, lo
+
+
+@njit(cache=True, inline="always")
+def _push(h, R, law):
+    """Magnitude of a wall's push on a droplet of radius R at signed distance h < R."""
+    if law == LAW_LINEAR:
+        return F0 * (1.0 - h / R)
+    hh = h if h > H_FLOOR else H_FLOOR
+    return F0 * (1.0 / hh - 1.0 / R)
+
+
+@njit(cache=True)
+def wall_force(x, y, R, geom):
+    """Total wall force on a droplet, and whether it touches the upper/lower side.
+
+    Returns (fx, fy, side) with side bit 1 = touches an upper wall or corner,
+    bit 2 = touches a lower one (used to find arches).
+    """
+    hw = geom[G_HW]
+    hch = geom[G_HCH]
+    c = geom[G_COS]
+    s = geom[G_SIN]
+    L = geom[G_LEN]
+    xm = geom[G_XMEET]
+    law = int(geom[G_LAW])
+    fx = 0.0
+    fy = 0.0
+    side = 0
+    for sgn in (1.0, -1.0):
+        ys = sgn * y  # mirror the lower half onto the upper one
+        touching_funnel = False
+        if x < 0.0:
+            # upper funnel wall: corner (0, hw), direction (-c, s), inward normal (-s, -c)
+            t = -x * c + (ys - hw) * s
+            if t >= 0.0 and t <= L:
+                h = -x * s - (ys - hw) * c
+                if h < R:
+                    f = _push(h, R, law)
+                    fx += -s * f
+                    fy += -c * f * sgn
+                    touching_funnel = True
+                    side |= 1 if sgn > 0 else 2
+        if x <= xm:
+            h = hch - ys
+            if h < R:
+                f = _push(h, R, law)
+                fy += -f * sgn
+                side |= 1 if sgn > 0 else 2
+        if not touching_funnel:
+            dx = x
+            dy = ys - hw
+            dist = math.sqrt(dx * dx + dy * dy)
+            if dist < R:
+                f = _push(dist, R, law)
+                if dist > 0.0:
+                    fx += f * dx / dist
+                    fy += f * dy / dist * sgn
+                else:
+                    fx -= f
+                side |= 1 if sgn > 0 else 2
+    if geom[G_BLOCKED] != 0.0 and x > -R and abs(y) <= hw:
+        fx -= _push(-x, R, law)
+    return fx, fy, side
+
+
+@njit(cache=True)
+def _seg_dist(px, py, ax, ay, bx, by):
+    ux = bx - ax
+    uy = by - ay
+    l2 = ux * ux + uy * uy
+    t = ((px - ax) * ux + (py - ay) * uy) / l2
+    if t < 0.0:
+        t = 0.0
+    elif t > 1.0:
+        t = 1.0
+    dx = px - ax - t * ux
+    dy = py - ay - t * uy
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True)
+def wall_distance(x, y, geom):
+    """Unsigned distance from a point to the nearest wall point (1-Lipschitz).
+
+    Used to pick the droplets that need wall forces between neighbour-list
+    rebuilds: a droplet farther than R + skin from every wall cannot touch one
+    before it has moved skin/2.
+    """
+    hw = geom[G_HW]
+    hch = geom[G_HCH]
+    xm = geom[G_XMEET]
+    best = 1e300
+    for sgn in (1.0, -1.0):
+        ys = sgn * y
+        d = _seg_dist(x, ys, 0.0, hw, xm, hch)
+        if d < best:
+            best = d
+        # channel wall: half-line x <= xm at y = hch
+        if x <= xm:
+            d = abs(hch - ys)
+        else:
+            d = math.sqrt((x - xm) ** 2 + (ys - hch) ** 2)
+        if d < best:
+            best = d
+    if geom[G_BLOCKED] != 0.0:
+        d = _seg_dist(x, y, 0.0, -hw, 0.0, hw)
+        if d < best:
+            best = d
+    return best
+
+
+@njit(cache=True)
+def inside_clearance(x, y, geom):
+    """Signed clearance of a point from the hopper's walls, positive inside.
+
+    The largest R a droplet centred at (x, y) (with x < 0) can have without
+    touching any wall.  Used when placing droplets.
+    """
+    hw = geom[G_HW]
+    hch = geom[G_HCH]
+    c = geom[G_COS]
+    s = geom[G_SIN]
+    xm = geom[G_XMEET]
+    best = 1e300
+    for sgn in (1.0, -1.0):
+        ys = sgn * y
+        # funnel wall as a line where its projection lands on it, else the end points
+        h = -x * s - (ys - hw) * c
+        t = -x * c + (ys - hw) * s
+        if t >= 0.0 and t <= (hch - hw) / s:
+            if h < best:
+                best = h
+        d = math.sqrt(x * x + (ys - hw) ** 2)
+        if x >= 0.0 or t < 0.0:
+            if d < best:
+                best = d
+        ch = hch - ys
+        if ch < best:
+            best = ch
+    return best

@@ -1,0 +1,305 @@
+"""The run's parameters: one typed, validated, immutable object.
+
+Every key, its type, default and allowed range is declared once in ``SPEC``.
+``load_params`` refuses unknown keys, wrong types and out-of-range values
+before any work starts, and reports *all* problems in one message, each line
+naming the key, the value and what is allowed.
+
+Units: lengths of the geometry (``exit_width``, ``channel_width``) are in
+units of the mean droplet diameter d = 2 ``radius_mean``; every other length
+and time is in simulation units (F0 = b_droplet = b_plate = 1, length unit
+set by ``radius_mean``).
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, Callable
+
+import yaml
+
+INF = math.inf
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot be run; the message lists every problem."""
+
+
+@dataclass(frozen=True)
+class Key:
+    kind: str  # "int", "float", "count" (int or .inf), "bool", "str", "floats"
+    default: Any
+    check: Callable[[Any], bool] | None = None
+    allowed: str = ""
+    choices: tuple[str, ...] = ()
+
+
+def _gt(v: float) -> Callable[[Any], bool]:
+    return lambda x: x > v
+
+
+def _ge(v: float) -> Callable[[Any], bool]:
+    return lambda x: x >= v
+
+
+def _between(lo: float, hi: float, lo_open=False, hi_open=False):
+    def check(x):
+        ok_lo = x > lo if lo_open else x >= lo
+        ok_hi = x < hi if hi_open else x <= hi
+        return ok_lo and ok_hi
+
+    return check
+
+
+# section -> key -> Key.  The defaults are MODEL.md's.
+SPEC: dict[str, dict[str, Key]] = {
+    "droplets": {
+        "n": Key("int", 500, _ge(1), ">= 1"),
+        "radius_mean": Key("float", 1.0, _gt(0), "> 0 (simulation length units)"),
+        "polydispersity": Key("float", 0.1, _between(0, 0.3), "in [0, 0.3] (std/mean of radii)"),
+    },
+    "hopper": {
+        "exit_width": Key("float", 1.4, _gt(0), "> 0 (units of mean diameter d)"),
+        "angle_deg": Key("float", 56.0, _between(0, 90, True, True), "in (0, 90) degrees from the flow axis"),
+        "channel_width": Key("float", 20.0, _gt(0), "> 0 (units of d) and > exit_width"),
+        "wall_force": Key("str", "linear", choices=("linear", "inverse")),
+        "exit_blocked": Key("bool", False),
+    },
+    "driving": {
+        "mode": Key("str", "compliance", choices=("compliance", "fixed")),
+        "rate": Key("float", 1.0e-3, _gt(0), "> 0 (droplets per unit time)"),
+        "stiffness": Key("float", 1.0e-4, _gt(0), "> 0 (per unit area)"),
+        "g": Key("float", 0.01, _ge(0), ">= 0 (driving force per R^2)"),
+    },
+    "integrator": {
+        "method": Key("str", "rk4", choices=("rk4", "rk2", "euler")),
+        "dt": Key("float", 0.1, _gt(0), "> 0 (simulation time units)"),
+        "viscous": Key("str", "exact", choices=("exact", "lagged")),
+        "tol": Key("float", 1.0e-8, _between(0, 1e-2, True), "in (0, 1e-2] (relative residual)"),
+        "max_iter": Key("int", 1000, _ge(1), ">= 1"),
+        "skin": Key("float", 0.3, _between(0, 5, True), "in (0, 5] (units of radius_mean)"),
+    },
+    "clog": {
+        "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
+        "v_max": Key("float", 1.0e-5, _gt(0), "> 0 (simulation speed units)"),
+    },
+    "packing": {
+        "g": Key("float", 1.0e-2, _gt(0), "> 0 (driving force per R^2 while settling)"),
+        "v_settle": Key("float", 1.0e-4, _gt(0), "> 0 (largest speed of a settled packing)"),
+        "max_time": Key("float", 2.0e5, _gt(0), "> 0 (simulation time units)"),
+    },
+    "run": {
+        "seed": Key("int", 1, _ge(0), ">= 0"),
+        "exits": Key("count", 1000, _ge(1), ">= 1 or .inf"),
+        "transient_exits": Key("int", 100, _ge(0), ">= 0"),
+        "transient_window": Key("int", 50, _ge(2), ">= 2 (exits in the rate window)"),
+        "transient_tol": Key("float", 0.1, _between(0, 1, True), "in (0, 1] (relative rate mismatch)"),
+        "clogs": Key("count", INF, _ge(1), ">= 1 or .inf"),
+        "max_time": Key("float", INF, _gt(0), "> 0 or .inf"),
+        "replace": Key("bool", True),
+        "sample_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time units)"),
+        "snapshot_times": Key("floats", (), _ge(0), "a list of times >= 0"),
+        "checkpoint_every_s": Key("float", 60.0, _ge(0), ">= 0 (wall-clock seconds)"),
+    },
+}
+
+
+class Section(SimpleNamespace):
+    """Attribute access to one section's validated values (``params.driving.rate``)."""
+
+
+@dataclass(frozen=True)
+class Params:
+    """The validated parameter set: ``params.driving.rate``, ``params.a0``, ...
+
+    ``data`` is the canonical JSON of the full nested dict (infinities as the
+    string "inf"); it defines equality, hashing and the digest.
+    """
+
+    data: str
+
+    def __post_init__(self):
+        for sec, vals in self.as_dict().items():
+            object.__setattr__(self, sec, Section(**vals))
+
+    def as_dict(self) -> dict:
+        """The full nested parameter dict, with real infinities."""
+        return _with_inf(json.loads(self.data))
+
+    # ---- derived quantities -------------------------------------------------
+    @property
+    def diameter(self) -> float:
+        return 2.0 * self.droplets.radius_mean
+
+    @property
+    def a0(self) -> float:
+        """Mean droplet area pi <R^2> of the radius distribution (see radii.py)."""
+        from .radii import mean_square_radius
+
+        return math.pi * mean_square_radius(self.droplets.radius_mean, self.droplets.polydispersity)
+
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.as_dict(), sort_keys=True)
+
+    def digest(self, exclude: tuple[str, ...] = ()) -> str:
+        d = json.loads(self.data)
+        for dotted in exclude:
+            sec, key = dotted.split(".")
+            d[sec].pop(key, None)
+        return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+    def replace(self, overrides: dict[str, Any]) -> "Params":
+        """A copy with dotted-key overrides (``{"driving.g": 0.02}``), validated."""
+        return load_params(self.as_dict(), overrides)
+
+
+def _with_inf(d: dict) -> dict:
+    return {sec: {k: (INF if v == "inf" else v) for k, v in vals.items()} for sec, vals in d.items()}
+
+
+def _coerce(dotted: str, key: Key, value: Any, errors: list[str]):
+    """Type-check one value; return the normalised value or None on error."""
+
+    def bad(msg):
+        errors.append(f"{dotted} = {value!r}: {msg}")
+        return None
+
+    k = key.kind
+    if k == "bool":
+        if not isinstance(value, bool):
+            return bad("must be true or false")
+        return value
+    if k == "str":
+        if not isinstance(value, str) or value not in key.choices:
+            return bad(f"must be one of {', '.join(key.choices)}")
+        return value
+    if k == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer():
+                value = int(value)
+            else:
+                return bad(f"must be an integer {key.allowed}")
+    elif k == "count":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return bad(f"must be an integer {key.allowed}")
+        if isinstance(value, float) and not (value == INF or value.is_integer()):
+            return bad(f"must be an integer {key.allowed}")
+        value = INF if value == INF else int(value)
+    elif k == "float":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return bad(f"must be a number {key.allowed}")
+        value = float(value)
+        if math.isnan(value):
+            return bad(f"must be a number {key.allowed}")
+    elif k == "floats":
+        if not isinstance(value, (list, tuple)) or any(
+            isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v) or math.isinf(v)
+            for v in value
+        ):
+            return bad(f"must be {key.allowed}")
+        value = sorted(float(v) for v in value)
+        if key.check and not all(key.check(v) for v in value):
+            return bad(f"must be {key.allowed}")
+        return value
+    if key.check and not key.check(value):
+        return bad(f"out of range: allowed {key.allowed}")
+    return value
+
+
+def load_params(source: dict | str | Path | None = None, overrides: dict | None = None) -> Params:
+    """Validate a nested dict (or a YAML file) against ``SPEC`` and fill defaults.
+
+    ``overrides`` maps dotted keys (``"driving.rate"``) to values and is
+    applied before validation.  Raises ``ConfigError`` listing every problem.
+    """
+    if source is None:
+        raw: dict = {}
+    elif isinstance(source, (str, Path)):
+        path = Path(source)
+        try:
+            raw = yaml.safe_load(path.read_text()) or {}
+        except FileNotFoundError:
+            raise ConfigError(f"config file {path} does not exist") from None
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+    else:
+        raw = copy.deepcopy(source)
+    if not isinstance(raw, dict):
+        raise ConfigError("config must be a mapping of sections (droplets, hopper, driving, ...)")
+    raw = copy.deepcopy(raw)
+    for dotted, value in (overrides or {}).items():
+        if "." not in dotted:
+            raise ConfigError(f"override {dotted!r} must be section.key=value")
+        sec, key = dotted.split(".", 1)
+        raw.setdefault(sec, {})
+        if isinstance(raw[sec], dict):
+            raw[sec][key] = value
+
+    errors: list[str] = []
+    out: dict[str, dict] = {}
+    for sec, value in raw.items():
+        if sec not in SPEC:
+            errors.append(f"{sec}: unknown section (allowed: {', '.join(SPEC)})")
+        elif not isinstance(value, dict):
+            errors.append(f"{sec} = {value!r}: must be a mapping of keys")
+    for sec, keys in SPEC.items():
+        given = raw.get(sec) or {}
+        if not isinstance(given, dict):
+            continue
+        for k in given:
+            if k not in keys:
+                errors.append(f"{sec}.{k}: unknown key (allowed in {sec}: {', '.join(keys)})")
+        vals = {}
+        for k, key in keys.items():
+            v = given.get(k, key.default)
+            if k not in given:
+                v = copy.deepcopy(key.default)
+                if key.kind == "floats":
+                    v = list(v)
+                vals[k] = v
+                continue
+            c = _coerce(f"{sec}.{k}", key, v, errors)
+            vals[k] = c
+        out[sec] = vals
+
+    if not errors:
+        errors.extend(_cross_checks(out))
+    if errors:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
+    # store inf as string for JSON canonical form
+    canon = {s: {k: ("inf" if v == INF else v) for k, v in d.items()} for s, d in out.items()}
+    p = Params(json.dumps(canon, sort_keys=True))
+    return p
+
+
+def _cross_checks(p: dict) -> list[str]:
+    errs = []
+    h, r, d, integ = p["hopper"], p["run"], p["droplets"], p["integrator"]
+    if h["channel_width"] <= h["exit_width"]:
+        errs.append(
+            f"hopper.channel_width = {h['channel_width']!r}: must be > hopper.exit_width ({h['exit_width']})"
+        )
+    # the channel must be wide enough to hold a droplet of the largest radius
+    if h["channel_width"] < 1.0 + 3 * d["polydispersity"]:
+        errs.append(f"hopper.channel_width = {h['channel_width']!r}: too narrow for the largest droplet")
+    if r["exits"] == INF and r["clogs"] == INF and r["max_time"] == INF and r["replace"]:
+        errs.append("run: exits, clogs and max_time are all .inf: the run would never stop (set one finite)")
+    if p["driving"]["mode"] == "compliance" and r["clogs"] != INF:
+        errs.append(f"run.clogs = {r['clogs']!r}: clog counting applies to driving.mode fixed only (use .inf)")
+    if r["sample_dt"] < integ["dt"]:
+        errs.append(f"run.sample_dt = {r['sample_dt']!r}: must be >= integrator.dt ({integ['dt']})")
+    return errs
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``"driving.rate=1e-2"`` -> ``("driving.rate", 0.01)`` (value parsed as YAML)."""
+    if "=" not in text:
+        raise ConfigError(f"override {text!r} must look like section.key=value")
+    k, v = text.split("=", 1)
+    return k.strip(), yaml.safe_load(v)
