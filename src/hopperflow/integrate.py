@@ -206,15 +206,22 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
                 nb_meta[2] = 1
             code = take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand, nb_meta[1],
                              ref_pos, vel, k, xs, xnew, F, nc, ci, cj, rows, cg, dinv, stats, info)
-            if code == -1 and redo == 0:
-                redo = 1
+            if code == -1:
+                # a stage left the safe region: rebuild and redo; if even a fresh
+                # list is not enough, droplets move more than skin/2 per step, so
+                # widen the skin (the results do not depend on it, only the cost)
+                if redo > 0:
+                    ctrl[C_SKIN] *= 2.0
+                    half_skin = 0.5 * ctrl[C_SKIN]
+                    skin = ctrl[C_SKIN]
+                    if redo > 30:
+                        return RET_RUNAWAY, s
+                redo += 1
                 need = True
                 stats[S_REDOS] += 1
                 continue
             break
         if code != 0:
-            if code == -1:  # cannot happen after a fresh rebuild unless speeds are absurd
-                code = RET_RUNAWAY
             return code, s
         # sanity: finite, and no droplet moving by more than its radius per step
         vmax = 0.0

@@ -247,6 +247,7 @@ class Engine:
             "stats": self.stats.copy(), "info": self.info.copy(), "ref_pos": b.ref_pos[: self.n].copy(),
             "nb_valid": int(b.nb_meta[2]), "rng": self.rng.bit_generator.state,
             "stages": b.k[:, : self.n].copy(),  # the exact solver's guesses read them
+            "skin": float(self.ctrl[C_SKIN]),  # widened by the kernel if droplets outrun it
         }
 
     def restore(self, st: dict):
@@ -262,6 +263,7 @@ class Engine:
         self.rng.bit_generator.state = st["rng"]
         b = self.buf
         b.k[:, :n] = st["stages"]
+        self.ctrl[C_SKIN] = st["skin"]
         if int(st["nb_valid"]):
             # rebuild exactly the list the interrupted run had: same reference positions
             while True:
