@@ -8,20 +8,37 @@ from conftest import free_engine, params, random_dense
 from scipy import integrate
 
 from hopperflow.driving import cap_area
-from hopperflow.forces import contact_and_driving_forces
+from hopperflow.forces import contact_and_driving_forces, contact_pairs
 from hopperflow.hopper import Hopper, wall_force
 from hopperflow.neighbours import all_pairs_overlaps, build_neighbours, listed_pairs
-from hopperflow.viscous import contact_rows, exact_velocities, lagged_velocities, residual_norm
+from hopperflow.viscous import exact_velocities, lagged_velocities, residual_norm
+
+
+def _build(e):
+    b = e.buf
+    m, nw = build_neighbours(e.pos, e.rad, e.n, e.ctrl[5], e.geom, b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos,
+                             b.wall_cand)
+    assert m >= 0
+    return m, nw
+
+
+def _contacts(e, g=0.0, nw=None, lag=False, v_prev=None):
+    """Forces and contacts with the engine's current neighbour list: (m, width)."""
+    b = e.buf
+    nw = b.nb_meta[1] if nw is None else nw
+    v_prev = e.vel if v_prev is None else v_prev
+    return contact_and_driving_forces(e.pos, e.rad, e.n, g, b.nb_start, b.nb_idx, b.nb_inv, b.wall_cand, nw,
+                                      e.geom, b.F, b.nc, b.ell, lag, v_prev, b.S)
 
 
 def _forces(e, g=0.0):
-    """Forces and contacts of an engine's droplets with a fresh neighbour list."""
-    b, n = e.buf, e.n
-    m, nw = build_neighbours(e.pos, e.rad, n, e.ctrl[5], e.geom, b.nb_start, b.nb_idx, b.ref_pos, b.wall_cand)
-    assert m >= 0
-    mc = contact_and_driving_forces(e.pos, e.rad, n, g, b.nb_start, b.nb_idx, b.wall_cand, nw, e.geom,
-                                    b.F, b.nc, b.ci, b.cj)
-    return mc
+    """Forces and contacts of an engine's droplets with a fresh neighbour list: (m, width)."""
+    _, nw = _build(e)
+    return _contacts(e, g, nw)
+
+
+def _pairs(e):
+    return set(contact_pairs(e.n, e.buf.nc, e.buf.ell))
 
 
 @pytest.mark.parametrize("x", [-1.3, -1.0, -0.6, -0.2, 0.0, 0.35, 0.9, 1.0, 1.4])
@@ -38,7 +55,7 @@ def test_contact_forces_sum_to_zero_without_walls():
     rng = np.random.default_rng(3)
     pos, rad = random_dense(rng, 300, phi=1.0)
     e = free_engine(pos, rad)
-    m = _forces(e)
+    m, _ = _forces(e)
     assert m > 300  # dense: many contacts
     F = e.buf.F[: e.n]
     scale = np.abs(F).max()
@@ -62,7 +79,7 @@ def test_neighbour_list_matches_all_pairs_on_dense_configurations(n, phi):
     e = free_engine(pos, rad)
     b = e.buf
     skin = e.ctrl[5]
-    m, _ = build_neighbours(e.pos, e.rad, n, skin, e.geom, b.nb_start, b.nb_idx, b.ref_pos, b.wall_cand)
+    _build(e)
     listed = listed_pairs(b.nb_start, b.nb_idx, n)
     # exactly the pairs within R_i + R_j + skin, each once, sorted
     d = np.hypot(*(e.pos[:n, None, :] - e.pos[None, :n, :]).transpose(2, 0, 1))
@@ -72,6 +89,8 @@ def test_neighbour_list_matches_all_pairs_on_dense_configurations(n, phi):
         row = b.nb_idx[b.nb_start[i] : b.nb_start[i + 1]]
         assert (np.diff(row) > 0).all()
     assert all_pairs_overlaps(e.pos[:n], rad) <= listed
+    q = b.nb_start[n]
+    assert np.allclose(b.nb_inv[:q], 1 / (rad[np.repeat(np.arange(n), np.diff(b.nb_start[: n + 1]))] + rad[b.nb_idx[:q]]))
 
 
 def test_neighbour_list_never_misses_an_overlap_during_a_run():
@@ -84,12 +103,9 @@ def test_neighbour_list_never_misses_an_overlap_during_a_run():
     e = run.e
     for _ in range(12):
         e.advance(250)
-        b = e.buf
         # contacts found by the kernel with the list as it stands (no rebuild)
-        m = contact_and_driving_forces(e.pos, e.rad, e.n, 0.05, b.nb_start, b.nb_idx, b.wall_cand, b.nb_meta[1],
-                                       e.geom, b.F, b.nc, b.ci, b.cj)
-        found = set(zip(b.ci[:m].tolist(), b.cj[:m].tolist()))
-        assert found == all_pairs_overlaps(e.pos[: e.n], e.rad[: e.n])
+        _contacts(e, 0.05)
+        assert _pairs(e) == all_pairs_overlaps(e.pos[: e.n], e.rad[: e.n])
     assert e.stats[1] > 1  # the list was rebuilt along the way
 
 
@@ -179,13 +195,12 @@ def test_exact_solver_meets_its_tolerance(jammed):
     p, pk = jammed
     for tol in (1e-6, 1e-8, 1e-11):
         e = Engine(p.replace({"integrator.tol": tol}), pk["pos"], pk["rad"], pk["ids"], np.random.default_rng(0))
-        m = _forces(e, g=0.01)
+        m, w = _forces(e, g=0.01)
         b, n = e.buf, e.n
-        w = contact_rows(n, b.nc, b.ci, b.cj, m, b.rows)
         v = np.zeros((n + 1, 2))
-        it = exact_velocities(b.F, e.rad, n, b.nc, b.rows, w, v, tol, 1000, *b.cg, b.dinv)
+        it = exact_velocities(b.F, e.rad, n, b.nc, b.ell, w, v, tol, 1000, *b.cg, b.dinv)
         assert it > 0
-        assert residual_norm(b.F, e.rad, n, b.nc, b.ci, b.cj, m, v, b.cg[3]) <= tol
+        assert residual_norm(b.F, e.rad, n, b.nc, b.ell, v, b.cg[3]) <= tol
 
 
 def test_exact_velocities_match_a_direct_sparse_solve(jammed):
@@ -194,11 +209,10 @@ def test_exact_velocities_match_a_direct_sparse_solve(jammed):
 
     p, pk = jammed
     e = Engine(p.replace({"integrator.tol": 1e-12}), pk["pos"], pk["rad"], pk["ids"], np.random.default_rng(0))
-    m = _forces(e, g=0.01)
+    m, w = _forces(e, g=0.01)
     b, n = e.buf, e.n
-    w = contact_rows(n, b.nc, b.ci, b.cj, m, b.rows)
     v = np.zeros((n + 1, 2))
-    exact_velocities(b.F, e.rad, n, b.nc, b.rows, w, v, 1e-12, 1000, *b.cg, b.dinv)
+    exact_velocities(b.F, e.rad, n, b.nc, b.ell, w, v, 1e-12, 1000, *b.cg, b.dinv)
     ref = reference.velocities(e.pos[:n], e.rad[:n], 0.01, e.hopper)
     assert np.abs(v[:n] - ref).max() < 1e-10 * np.abs(ref).max()
 
@@ -234,13 +248,16 @@ def test_lagged_agrees_with_exact_on_a_jammed_packing(jammed):
 
 def test_lagged_is_one_jacobi_sweep():
     e = free_engine([[0.0, 0.0], [1.5, 0.0], [0.0, 1.7]], [1.0, 0.9, 1.1])
-    m = _forces(e, g=0.02)
-    b = e.buf
     prev = np.array([[0.1, 0.2], [0.3, -0.1], [0.0, 0.05]])
+    _, nw = _build(e)
+    _contacts(e, 0.02, nw, lag=True, v_prev=prev)
+    b = e.buf
     v = np.zeros((3, 2))
-    lagged_velocities(b.F, e.rad, 3, b.nc, b.ci, b.cj, m, prev, v)
+    lagged_velocities(b.F, b.S, e.rad, 3, b.nc, v)
+    pairs = _pairs(e)
+    assert pairs == {(0, 1), (0, 2)}
     for i in range(3):
-        nb = [j for a, j in zip(b.ci[:m], b.cj[:m]) if a == i] + [a for a, j in zip(b.ci[:m], b.cj[:m]) if j == i]
+        nb = [j for a, j in pairs if a == i] + [a for a, j in pairs if j == i]
         expect = (b.F[i] + prev[nb].sum(0)) / (e.rad[i] ** 2 + len(nb))
         assert np.allclose(v[i], expect, rtol=1e-14, atol=0)
 

@@ -23,14 +23,14 @@ from numba import njit
 from .driving import driving_state
 from .forces import contact_and_driving_forces
 from .neighbours import build_neighbours, max_displacement2
-from .viscous import contact_rows, exact_velocities, lagged_velocities
+from .viscous import exact_velocities, lagged_velocities
 
 METHODS = {"euler": 0, "rk2": 1, "rk4": 2}
 VISCOUS = {"exact": 0, "lagged": 1}
 MAX_CONTACTS = 24  # contacts one droplet may have (2D disks: about 6 at most)
 
 # return codes of advance()
-RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP = range(8)
+RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP, RET_CONTACTS = range(9)
 # ctrl array layout
 C_DT, C_METHOD, C_VISCOUS, C_TOL, C_MAXIT, C_SKIN = range(6)
 # stats (int64) layout
@@ -46,44 +46,43 @@ class Buffers:
         self.k = np.zeros((4, cap + 1, 2))
         self.xs = np.zeros((cap, 2))
         self.xnew = np.zeros((cap, 2))
-        self.F = np.zeros((cap, 2))
+        self.F = np.zeros((cap + 1, 2))
         self.nc = np.zeros(cap, np.int64)
-        self.ci = np.zeros(8 * cap + 16, np.int64)
-        self.cj = np.zeros(8 * cap + 16, np.int64)
-        # symmetric contact adjacency for the exact solver: (row_start, row_idx)
-        # (row n is the zero target of the padding, hence cap + 1 rows)
-        self.rows = np.zeros((cap + 1, MAX_CONTACTS), np.int64)
+        # each droplet's contacts, padded (forces.py); row cap is the zero target
+        self.ell = np.zeros((cap + 1, MAX_CONTACTS), np.int64)
+        self.S = np.zeros((cap + 1, 2))
         self.cg = tuple(np.zeros((cap + 1, 2)) for _ in range(4))
         self.dinv = np.zeros(cap)
         self.nb_start = np.zeros(cap + 1, np.int64)
         self.nb_idx = np.zeros(16 * cap + 64, np.int64)
+        self.nb_inv = np.zeros(16 * cap + 64)
         self.ref_pos = np.zeros((cap, 2))
         self.wall_cand = np.zeros(cap, np.int64)
         self.nb_meta = np.zeros(3, np.int64)  # [n_pairs, n_wall, valid]
 
 
 @njit(cache=True)
-def velocity(pos, rad, n, t, geom, drive, ctrl, nb_start, nb_idx, wall_cand, n_wall,
-             F, nc, ci, cj, rows, v_prev, v, cg, dinv, stats, info):
+def velocity(pos, rad, n, t, geom, drive, ctrl, nb, wall_cand, n_wall, F, nc, ell, S,
+             v_prev, v, cg, dinv, stats, info):
     """Stage velocity v(pos, t) into ``v``; returns an error code (0 = fine).
 
-    Lagged: one Jacobi sweep over ``v_prev``.  Exact: ``v`` must hold the
-    initial guess of the solve.
+    ``nb`` = (start, idx, inv_s) is the neighbour list.  Lagged: one Jacobi
+    sweep over ``v_prev``.  Exact: ``v`` must hold the solve's initial guess.
     """
     g, a_exc, a_out = driving_state(pos, rad, n, t, drive)
     if math.isnan(g):
         info[I_ERR_VALUE] = a_exc
         return RET_LOGDOMAIN
     info[I_G] = g
-    m = contact_and_driving_forces(pos, rad, n, g, nb_start, nb_idx, wall_cand, n_wall, geom, F, nc, ci, cj)
-    if int(ctrl[C_VISCOUS]) == 1:
-        lagged_velocities(F, rad, n, nc, ci, cj, m, v_prev, v)
-        return 0
-    # v holds the caller's initial guess
-    w = contact_rows(n, nc, ci, cj, m, rows)
+    lag = int(ctrl[C_VISCOUS]) == 1
+    m, w = contact_and_driving_forces(pos, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
+                                      F, nc, ell, lag, v_prev, S)
     if w < 0:
-        return RET_NBCAP  # a droplet with more contacts than rows has room for
-    it = exact_velocities(F, rad, n, nc, rows, w, v, ctrl[C_TOL], int(ctrl[C_MAXIT]),
+        return RET_CONTACTS
+    if lag:
+        lagged_velocities(F, S, rad, n, nc, v)
+        return 0
+    it = exact_velocities(F, rad, n, nc, ell, w, v, ctrl[C_TOL], int(ctrl[C_MAXIT]),
                           cg[0], cg[1], cg[2], cg[3], dinv)
     stats[S_SOLVES] += 1
     if it < 0:
@@ -104,8 +103,8 @@ def _guess(n, out, a, ca, b, cb):
 
 
 @njit(cache=True)
-def take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand, n_wall, ref_pos,
-              vel, k, xs, xnew, F, nc, ci, cj, rows, cg, dinv, stats, info):
+def take_step(pos, rad, n, step, geom, drive, ctrl, nb, wall_cand, n_wall, ref_pos,
+              vel, k, xs, xnew, F, nc, ell, S, cg, dinv, stats, info):
     """One step from ``pos`` at time step*dt into ``xnew``.
 
     Returns 0, an error code, or -1 if a stage left the neighbour list's
@@ -125,8 +124,8 @@ def take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand,
     # stage 1 at (t, pos)
     if exact:
         _guess(n, k[0], vel, 1.0, vel, 0.0)
-    code = velocity(pos, rad, n, t, geom, drive, ctrl, nb_start, nb_idx, wall_cand, n_wall,
-                    F, nc, ci, cj, rows, vel, k[0], cg, dinv, stats, info)
+    code = velocity(pos, rad, n, t, geom, drive, ctrl, nb, wall_cand, n_wall,
+                    F, nc, ell, S, vel, k[0], cg, dinv, stats, info)
     if code != 0:
         return code
     if method == 0:
@@ -149,8 +148,8 @@ def take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand,
                 _guess(n, k[2], k[1], 1.0, k[1], 0.0)
             else:
                 _guess(n, k[3], k[2], 2.0, k[0], -1.0)
-        code = velocity(xs, rad, n, (step + c) * dt, geom, drive, ctrl, nb_start, nb_idx, wall_cand,
-                        n_wall, F, nc, ci, cj, rows, k[s], k[s + 1], cg, dinv, stats, info)
+        code = velocity(xs, rad, n, (step + c) * dt, geom, drive, ctrl, nb, wall_cand,
+                        n_wall, F, nc, ell, S, k[s], k[s + 1], cg, dinv, stats, info)
         if code != 0:
             return code
     if method == 1:
@@ -167,8 +166,8 @@ def take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand,
 
 @njit(cache=True)
 def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
-            vel, k, xs, xnew, F, nc, ci, cj, rows, cg, dinv,
-            nb_start, nb_idx, ref_pos, wall_cand, nb_meta,
+            vel, k, xs, xnew, F, nc, ell, S, cg, dinv,
+            nb_start, nb_idx, nb_inv, ref_pos, wall_cand, nb_meta,
             exit_t, exit_slot, exit_count, stats, info):
     """Run up to ``max_steps`` steps from step ``step0``; return (code, steps taken).
 
@@ -195,7 +194,7 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
         redo = 0
         while True:
             if need:
-                m, nw = build_neighbours(pos, rad, n, skin, geom, nb_start, nb_idx, ref_pos, wall_cand)
+                m, nw = build_neighbours(pos, rad, n, skin, geom, nb_start, nb_idx, nb_inv, ref_pos, wall_cand)
                 stats[S_REBUILDS] += 1
                 if m < 0:
                     nb_meta[2] = 0
@@ -204,8 +203,8 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
                 nb_meta[0] = m
                 nb_meta[1] = nw
                 nb_meta[2] = 1
-            code = take_step(pos, rad, n, step, geom, drive, ctrl, nb_start, nb_idx, wall_cand, nb_meta[1],
-                             ref_pos, vel, k, xs, xnew, F, nc, ci, cj, rows, cg, dinv, stats, info)
+            code = take_step(pos, rad, n, step, geom, drive, ctrl, (nb_start, nb_idx, nb_inv), wall_cand,
+                             nb_meta[1], ref_pos, vel, k, xs, xnew, F, nc, ell, S, cg, dinv, stats, info)
             if code == -1:
                 # a stage left the safe region: rebuild and redo; if even a fresh
                 # list is not enough, droplets move more than skin/2 per step, so

@@ -26,8 +26,11 @@ MAX_CELLS_PER_DROPLET = 4  # cap on the grid size for scattered droplets
 
 
 @njit(cache=True)
-def build_neighbours(pos, rad, n, skin, geom, start, idx, ref_pos, wall_cand):
+def build_neighbours(pos, rad, n, skin, geom, start, idx, inv_s, ref_pos, wall_cand):
     """Fill the list; return (number of pairs, number of wall candidates).
+
+    ``inv_s[q]`` is set to 1/(R_i + R_j) for listed pair q (the contact law's
+    constant, so the force kernel saves a division per contact).
 
     If ``idx`` is too small the list is not usable and the number of pairs
     needed is returned negated.
@@ -106,7 +109,9 @@ def build_neighbours(pos, rad, n, skin, geom, start, idx, ref_pos, wall_cand):
             tmp[b + 1] = v
         for a in range(nt):
             if m < cap:
-                idx[m] = tmp[a]
+                j = tmp[a]
+                idx[m] = j
+                inv_s[m] = 1.0 / (ri + rad[j])
             m += 1
     start[n] = m
     nw = 0

@@ -29,7 +29,7 @@ from .driving import D_AREMOVED, D_BLOCKED, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
     C_DT, C_MAXIT, C_METHOD, C_SKIN, C_TOL, C_VISCOUS, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
-    METHODS, RET_DONE, RET_EXITBUF, RET_LOGDOMAIN, RET_NBCAP, RET_NOCONV, RET_NONFINITE, RET_REMOVE,
+    METHODS, RET_CONTACTS, RET_DONE, RET_EXITBUF, RET_LOGDOMAIN, RET_NBCAP, RET_NOCONV, RET_NONFINITE, RET_REMOVE,
     RET_RUNAWAY, S_ITERS, S_REBUILDS, S_SOLVES, S_STEPS, VISCOUS, Buffers, advance,
 )
 from .neighbours import build_neighbours
@@ -89,7 +89,7 @@ class Engine:
         self.rad = np.ones(self.cap)
         self.ids = np.zeros(self.cap, np.int64)
         self.exited = np.zeros(self.cap, np.uint8)
-        self.vel = np.zeros((self.cap, 2))
+        self.vel = np.zeros((self.cap + 1, 2))  # row cap: zero target of contact padding
         self.pos[:n] = pos
         self.rad[:n] = rad
         self.ids[:n] = ids
@@ -136,8 +136,8 @@ class Engine:
             self.drive[D_AREMOVED] = self.a_removed[0] + self.a_removed[1]
             code, taken = advance(
                 self.pos, self.rad, self.exited, self.ids, self.n, self.step, left, self.geom, self.drive,
-                self.ctrl, self.vel, b.k, b.xs, b.xnew, b.F, b.nc, b.ci, b.cj, b.rows, b.cg, b.dinv,
-                b.nb_start, b.nb_idx, b.ref_pos, b.wall_cand, b.nb_meta,
+                self.ctrl, self.vel, b.k, b.xs, b.xnew, b.F, b.nc, b.ell, b.S, b.cg, b.dinv,
+                b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos, b.wall_cand, b.nb_meta,
                 self.exit_t, self.exit_slot, self.exit_count, self.stats, self.info,
             )
             self.step += taken
@@ -153,9 +153,12 @@ class Engine:
                 continue
             if code == RET_REMOVE:
                 self._remove_exited()
+            elif code == RET_CONTACTS:  # a droplet with more contacts than the rows hold
+                b.ell = np.zeros((b.ell.shape[0], 2 * b.ell.shape[1]), np.int64)
             elif code == RET_NBCAP:
                 need = int(self.info[I_NEED])
                 b.nb_idx = np.zeros(2 * need + 64, np.int64)
+                b.nb_inv = np.zeros(2 * need + 64)
             else:
                 self._fail(code)
         return exits
@@ -268,10 +271,11 @@ class Engine:
             # rebuild exactly the list the interrupted run had: same reference positions
             while True:
                 m, nw = build_neighbours(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom,
-                                         b.nb_start, b.nb_idx, b.ref_pos, b.wall_cand)
+                                         b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos, b.wall_cand)
                 if m >= 0:
                     break
                 b.nb_idx = np.zeros(2 * (-m) + 64, np.int64)
+                b.nb_inv = np.zeros(2 * (-m) + 64)
             b.nb_meta[:] = (m, nw, 1)
         else:
             b.nb_meta[2] = 0

@@ -12,13 +12,16 @@ overlap, not on their distances.
   ||residual||_2 <= tol ||F||_2.
 - ``lagged_velocities``: one Jacobi sweep using the neighbours' previous
   velocities (the classic codes' scheme): cheap, approximate.
+
+The contacts arrive as padded rows (``ell``, see forces.py): row i lists
+the n_i droplets touching i, then the dummy index n up to the row width;
+the work arrays keep a zero row n for the padding to point at.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 B_DROPLET = 1.0  # droplet-droplet drag coefficient (fixes the time unit with F0)
@@ -26,71 +29,28 @@ B_PLATE = 1.0  # plate drag coefficient per R^2
 
 
 @njit(cache=True)
-def lagged_velocities(F, rad, n, nc, ci, cj, m, v_prev, v):
-    """v_i = (F_i + b sum_j v_prev_j) / (b_plate R_i^2 + b n_i)."""
-    for i in range(n):
-        v[i, 0] = F[i, 0]
-        v[i, 1] = F[i, 1]
-    for q in range(m):
-        i = ci[q]
-        j = cj[q]
-        v[i, 0] += B_DROPLET * v_prev[j, 0]
-        v[i, 1] += B_DROPLET * v_prev[j, 1]
-        v[j, 0] += B_DROPLET * v_prev[i, 0]
-        v[j, 1] += B_DROPLET * v_prev[i, 1]
+def lagged_velocities(F, S, rad, n, nc, v):
+    """v_i = (F_i + b S_i) / (b_plate R_i^2 + b n_i), S_i = sum of the neighbours'
+    previous velocities (accumulated by the force kernel)."""
     for i in range(n):
         inv = 1.0 / (B_PLATE * rad[i] * rad[i] + B_DROPLET * nc[i])
-        v[i, 0] *= inv
-        v[i, 1] *= inv
+        v[i, 0] = (F[i, 0] + B_DROPLET * S[i, 0]) * inv
+        v[i, 1] = (F[i, 1] + B_DROPLET * S[i, 1]) * inv
 
 
 @njit(cache=True)
-def apply_matrix(rad, n, nc, ci, cj, m, x, y):
-    """y = A x for the viscous matrix A."""
+def apply_matrix(rad, n, nc, ell, x, y):
+    """y = A x for the viscous matrix A (rows of ``ell``, n_i entries each)."""
     for i in range(n):
         dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * nc[i]
-        y[i, 0] = dg * x[i, 0]
-        y[i, 1] = dg * x[i, 1]
-    for q in range(m):
-        i = ci[q]
-        j = cj[q]
-        y[i, 0] -= B_DROPLET * x[j, 0]
-        y[i, 1] -= B_DROPLET * x[j, 1]
-        y[j, 0] -= B_DROPLET * x[i, 0]
-        y[j, 1] -= B_DROPLET * x[i, 1]
-
-
-@njit(cache=True)
-def contact_rows(n, nc, ci, cj, m, ell):
-    """Padded symmetric adjacency of the contacts: row i of ``ell`` lists every j
-    in contact with i, in increasing j, padded with the dummy index n.
-
-    A fixed row width (the largest contact number) makes the matrix-vector
-    product a branch-free gather: with variable-length rows the loop exits
-    mispredict and cost more than the arithmetic.  Returns the width used,
-    or -1 if ``ell`` is too narrow.
-    """
-    w = 0
-    for i in range(n):
-        if nc[i] > w:
-            w = nc[i]
-    if w > ell.shape[1]:
-        return -1
-    fill = np.zeros(n, np.int64)
-    # pairs come sorted by (i, j) with i < j: appending i to row j, then j to
-    # row i, in that order leaves every row sorted
-    for k in range(m):
-        j = cj[k]
-        ell[j, fill[j]] = ci[k]
-        fill[j] += 1
-    for k in range(m):
-        i = ci[k]
-        ell[i, fill[i]] = cj[k]
-        fill[i] += 1
-    for i in range(n):
-        for c in range(fill[i], w):
-            ell[i, c] = n
-    return w
+        s0 = 0.0
+        s1 = 0.0
+        for c in range(nc[i]):
+            j = ell[i, c]
+            s0 += x[j, 0]
+            s1 += x[j, 1]
+        y[i, 0] = dg * x[i, 0] - B_DROPLET * s0
+        y[i, 1] = dg * x[i, 1] - B_DROPLET * s1
 
 
 @njit(cache=True)
@@ -193,9 +153,9 @@ def exact_velocities(F, rad, n, nc, ell, w, v, tol, max_iter, r, z, p, q, dinv):
 
 
 @njit(cache=True)
-def residual_norm(F, rad, n, nc, ci, cj, m, v, q):
+def residual_norm(F, rad, n, nc, ell, v, q):
     """||F - A v||_2 / ||F||_2 (for tests and diagnostics)."""
-    apply_matrix(rad, n, nc, ci, cj, m, v, q)
+    apply_matrix(rad, n, nc, ell, v, q)
     num = 0.0
     den = 0.0
     for i in range(n):
