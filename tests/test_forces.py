@@ -250,11 +250,11 @@ def test_lagged_is_one_jacobi_sweep():
     e = free_engine([[0.0, 0.0], [1.5, 0.0], [0.0, 1.7]], [1.0, 0.9, 1.1])
     prev = np.array([[0.1, 0.2], [0.3, -0.1], [0.0, 0.05]])
     _, nw = _build(e)
+    pairs = (_contacts(e, 0.02, nw), _pairs(e))[1]
     _contacts(e, 0.02, nw, lag=True, v_prev=prev)
     b = e.buf
     v = np.zeros((3, 2))
     lagged_velocities(b.F, b.S, e.rad, 3, b.nc, v)
-    pairs = _pairs(e)
     assert pairs == {(0, 1), (0, 2)}
     for i in range(3):
         nb = [j for a, j in pairs if a == i] + [a for a, j in pairs if j == i]

@@ -26,7 +26,8 @@ def save(run, path: Path, key: str) -> None:
     blob = {
         "format": FORMAT, "key": key, "engine": run.e.state(), "records": run.rec.__dict__,
         "rules": {k: getattr(run, k) for k in ("transient_end", "transient_end_exit", "last_event",
-                                               "exits_since_clog", "steady_exits", "stop_reason", "wall_seconds")},
+                                               "exits_since_clog", "steady_exits", "stop_reason", "wall_seconds",
+                                               "snap_steps")},
     }
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:

@@ -3,6 +3,8 @@
     hopperflow simulate CONFIG.yaml -o run.nc [--packing packing.nc] [--set key=value ...] [--quiet]
     hopperflow pack CONFIG.yaml -o packing.nc [--set key=value ...]
     hopperflow validate CONFIG.yaml [--set key=value ...]    # print the full, validated config
+    hopperflow summarize FIGURE INPUT.nc ... -o summary.nc [--rate R --stiffness S]
+    hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
 """
 
 from __future__ import annotations
@@ -37,7 +39,28 @@ def main(argv=None) -> int:
     s = sub.add_parser("validate", help="validate a config and print it in full")
     common(s)
 
+    s = sub.add_parser("summarize", help="reduce runs (or a packing) to one figure's summary NetCDF")
+    s.add_argument("figure")
+    s.add_argument("inputs", nargs="+")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--rate", type=float, help="alpha: the fixed r of panel (b)")
+    s.add_argument("--stiffness", type=float, help="alpha: the fixed s of panel (a)")
+    s = sub.add_parser("figure", help="draw one figure (PDF and PNG) from its summary")
+    s.add_argument("figure")
+    s.add_argument("summary")
+    s.add_argument("-o", "--output", required=True)
+
     args = ap.parse_args(argv)
+    if args.cmd == "summarize":
+        return _summarize(args)
+    if args.cmd == "figure":
+        import xarray as xr
+
+        from .figures import draw
+        from .figures.common import save
+
+        save(draw(args.figure, xr.load_dataset(args.summary, engine="netcdf4")), args.output)
+        return 0
     try:
         p = _params(args)
         if args.cmd == "validate":
@@ -63,6 +86,31 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"hopperflow: {exc}", file=sys.stderr)
         return 2
+
+
+def _summarize(args) -> int:
+    from . import summaries
+    from .output import write_atomic
+
+    f = args.figure
+    fn = getattr(summaries, f"summarize_{f}", None)
+    if fn is None:
+        print(f"hopperflow: no summary for figure {f!r}", file=sys.stderr)
+        return 2
+    if f in ("chamber", "simpic", "intervala"):
+        if len(args.inputs) != 1:
+            print(f"hopperflow: {f} takes exactly one input file", file=sys.stderr)
+            return 2
+        ds = fn(args.inputs[0])
+    elif f == "alpha":
+        if args.rate is None or args.stiffness is None:
+            print("hopperflow: alpha needs --rate and --stiffness", file=sys.stderr)
+            return 2
+        ds = fn(args.inputs, rate=args.rate, stiffness=args.stiffness)
+    else:
+        ds = fn(args.inputs)
+    write_atomic(ds, args.output)
+    return 0
 
 
 if __name__ == "__main__":

@@ -9,11 +9,11 @@ The viscous forces are not here: they set the velocities (viscous.py).
 
 While it finds the contacts the kernel also records what the viscous step
 needs, so that no second pass over the pairs is made:
-- each droplet's number of contacts n_i and its contacts, row i of ``ell``
-  (in increasing j: row i collects the j < i while earlier rows are
-  processed, then its own j > i), padded with the dummy index n up to the
-  largest n_i;
-- for the lagged scheme, S_i = sum over contacts of v_prev_j.
+- each droplet's number of contacts n_i;
+- for the exact solve, its contacts as row i of ``ell`` (in increasing j:
+  row i collects the j < i while earlier rows are processed, then its own
+  j > i), padded with the dummy index n up to the largest n_i;
+- for the lagged scheme instead, S_i = sum over contacts of v_prev_j.
 """
 
 from __future__ import annotations
@@ -67,19 +67,22 @@ def contact_and_driving_forces(pos, rad, n, g, start, idx, inv_s, wall_cand, n_w
                 fyi += fy
                 F[j, 0] -= fx
                 F[j, 1] -= fy
-                a = nc[i]
-                c = nc[j]
-                if a >= width or c >= width:
-                    return m, -1
-                ell[i, a] = j
-                ell[j, c] = i
-                nc[i] = a + 1
-                nc[j] = c + 1
-                if lag:
+                if lag:  # the lagged sweep needs only the sums, not the rows
+                    nc[i] += 1
+                    nc[j] += 1
                     S[i, 0] += v_prev[j, 0]
                     S[i, 1] += v_prev[j, 1]
                     S[j, 0] += v_prev[i, 0]
                     S[j, 1] += v_prev[i, 1]
+                else:
+                    a = nc[i]
+                    c = nc[j]
+                    if a >= width or c >= width:
+                        return m, -1
+                    ell[i, a] = j
+                    ell[j, c] = i
+                    nc[i] = a + 1
+                    nc[j] = c + 1
                 m += 1
         F[i, 0] += fxi
         F[i, 1] += fyi

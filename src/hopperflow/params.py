@@ -105,6 +105,8 @@ SPEC: dict[str, dict[str, Key]] = {
         "replace": Key("bool", True),
         "sample_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time units)"),
         "snapshot_times": Key("floats", (), _ge(0), "a list of times >= 0"),
+        "transient_snapshots": Key("int", 0, _ge(0), ">= 0 (snapshots taken from the end of the transient on)"),
+        "transient_snapshot_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time between those snapshots)"),
         "checkpoint_every_s": Key("float", 60.0, _ge(0), ">= 0 (wall-clock seconds)"),
     },
 }

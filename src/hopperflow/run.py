@@ -300,6 +300,8 @@ class Run:
         self.fixed = p.driving.mode == "fixed"
         self.transient_end = None if (p.run.transient_exits > 0 or not self.fixed) else 0.0
         self.transient_end_exit = 0 if self.transient_end == 0.0 else None
+        if self.transient_end == 0.0:
+            self._schedule_transient_snapshots()
         self.last_event = 0.0  # time of the last exit or unclog
         self.exits_since_clog = 0
         self.steady_exits = 0
@@ -339,6 +341,15 @@ class Run:
         if ok:
             self.transient_end = self.rec.exit_time[-1]
             self.transient_end_exit = k
+            self._schedule_transient_snapshots()
+
+    def _schedule_transient_snapshots(self):
+        """Snapshots from the end of the transient on, every transient_snapshot_dt."""
+        run = self.p.run
+        if run.transient_snapshots:
+            every = max(1, int(round(run.transient_snapshot_dt / self.p.integrator.dt)))
+            first = self.e.step + 1
+            self.snap_steps = sorted(set(self.snap_steps) | {first + k * every for k in range(run.transient_snapshots)})
 
     def _sample(self):
         g, a_exc, a_out = self.e.driving()

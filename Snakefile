@@ -1,0 +1,22 @@
+# hopperflow: every simulation figure of the study from one command.
+#   snakemake --cores all                 # all figures, default (quick) config
+#   snakemake --cores all fig_alpha       # one figure
+#   snakemake --cores all --configfile config/paper.yaml
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyze.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        figure_files(FIGURES),

@@ -1,0 +1,23 @@
+# Smoke configuration: tiny hoppers and few exits, for the tests (about a minute on 2 cores).
+# Trends are not expected to be right at this size; files and figures are.
+results_dir: results
+figures_dir: figures
+engine:
+  droplets: {n: 40}
+  hopper: {channel_width: 5.0}
+  integrator: {method: rk4, dt: 0.1, viscous: lagged}
+  packing: {max_time: 1000.0}
+  run: {sample_dt: 10.0, transient_window: 10, transient_tol: 0.3, checkpoint_every_s: 60}
+seeds: [1]
+compliance: {exits: 25, transient_exits: 10, max_time: 2.0e+4}
+fixed: {exits: 40, transient_exits: 5, clogs: 3, max_time: 4000.0}
+resources: {simulate_runtime_min: 10, pack_runtime_min: 5, mem_mb: 500}
+scenes:
+  chamber: {exit_width: 1.4}
+  simpic: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-3}
+  intervala: {exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3, snapshots: 40, snapshot_dt: 5.0}
+  gravtime: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
+  simpdf: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
+  gravity: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], g: [0.01, 0.05]}
+  alpha: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], rate: 1.0e-2,
+          stiffnesses: [1.0e-3, 3.0e-3]}

@@ -1,0 +1,62 @@
+"""Shared drawing helpers: the hopper outline, markers, saving with provenance."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from ..provenance import provenance  # noqa: E402
+
+MARKERS = {1.4: "o", 2.0: "^"}  # the paper's symbols: circles w/d 1.4, triangles w/d 2.0
+COLOURS = {1.4: "tab:red", 2.0: "tab:blue"}
+
+
+def marker(w):
+    return MARKERS.get(round(float(w), 6), "s")
+
+
+def colour(w):
+    return COLOURS.get(round(float(w), 6), "tab:green")
+
+
+def draw_hopper(ax, attrs, back: float, lw=1.5):
+    """Walls from x = back to the exit corners, from a summary's geometry attributes."""
+    hw, hch, xm = attrs["half_exit"], attrs["half_channel"], attrs["x_meet"]
+    for s in (1, -1):
+        ax.plot([back, xm, 0.0], [s * hch, s * hch, s * hw], color="k", lw=lw, solid_capstyle="round")
+
+
+def draw_disks(ax, x, y, r, colours, **kw):
+    patches = [Circle((a, b), c) for a, b, c in zip(x, y, r)]
+    pc = PatchCollection(patches, facecolors=colours, edgecolors="k", linewidths=0.3, **kw)
+    ax.add_collection(pc)
+    return pc
+
+
+def save(fig, path) -> list[Path]:
+    """Write ``path`` (PDF) and the PNG beside it, atomically, with provenance metadata."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    prov = provenance()
+    note = f"hopperflow {prov['hopperflow_version']} ({prov['git_commit']})"
+    fig.text(0.995, 0.003, note, ha="right", va="bottom", fontsize=4, color="0.6")
+    out = []
+    for p, fmt, meta in ((path.with_suffix(".pdf"), "pdf", {"Creator": note}),
+                         (path.with_suffix(".png"), "png", {"Software": note})):
+        tmp = p.with_name(f".{p.name}.tmp")
+        fig.savefig(tmp, format=fmt, metadata=meta, dpi=200)
+        os.replace(tmp, p)
+        out.append(p)
+    plt.close(fig)
+    return out
+
+
+__all__ = ["plt", "np", "marker", "colour", "draw_hopper", "draw_disks", "save"]

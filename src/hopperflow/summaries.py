@@ -1,0 +1,317 @@
+"""Reduce simulation runs to the numbers one figure shows (one NetCDF per figure).
+
+Each ``summarize_<figure>`` takes run (or packing) files, reads their
+parameters from the files themselves, and returns an xarray Dataset.  The
+figure scripts read only these summaries, so restyling a figure never
+touches a simulation, and every fitted value lives here, not in plotting
+code.  Intervals are taken from steady-state exits only (after the run's
+transient), pooled over seeds unless stated.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from . import analysis
+from .hopper import Hopper
+from .params import load_params
+from .provenance import provenance
+
+T = "b_droplet <R> / F0 (simulation time)"
+L = "simulation length"
+
+
+def load_run(path):
+    ds = xr.load_dataset(path, engine="netcdf4")
+    return ds, load_params(yaml.safe_load(ds.attrs["config"]))
+
+
+def steady_exit_times(ds) -> np.ndarray:
+    return ds.exit_time.values[ds.steady.values == 1]
+
+
+def steady_intervals(ds) -> np.ndarray:
+    return analysis.intervals(steady_exit_times(ds))
+
+
+def _geometry_attrs(p) -> dict:
+    h = Hopper.from_params(p)
+    return {"half_exit": h.half_exit, "half_channel": h.half_channel, "theta_rad": h.theta, "x_meet": h.x_meet,
+            "exit_width_d": p.hopper.exit_width, "channel_width_d": p.hopper.channel_width,
+            "angle_deg": p.hopper.angle_deg, "radius_mean": p.droplets.radius_mean}
+
+
+def _attrs(figure: str, sources) -> dict:
+    return {"figure": figure, "sources": "\n".join(str(s) for s in sources), **provenance()}
+
+
+def _v(dims, data, units, long_name):
+    return (dims, data, {"units": units, "long_name": long_name})
+
+
+def _pad(rows, fill=np.nan):
+    width = max((len(r) for r in rows), default=0)
+    out = np.full((len(rows), width), fill, float)
+    for k, r in enumerate(rows):
+        out[k, : len(r)] = r
+    return out
+
+
+# ---- schematics ------------------------------------------------------------
+def summarize_chamber(packing_path) -> xr.Dataset:
+    ds = xr.load_dataset(packing_path, engine="netcdf4")
+    p = load_params(yaml.safe_load(ds.attrs["config"]))
+    out = xr.Dataset(
+        {"x": _v("droplet", ds.x.values, L, "droplet centre, flow direction"),
+         "y": _v("droplet", ds.y.values, L, "droplet centre, transverse"),
+         "radius": _v("droplet", ds.radius.values, L, "droplet radius")},
+        attrs={**_attrs("chamber", [packing_path]), **_geometry_attrs(p), "n_droplets": int(ds.sizes["droplet"])},
+    )
+    return out
+
+
+def summarize_simpic(run_path) -> xr.Dataset:
+    """The snapshot at the end of the transient, each droplet with the time it later exits."""
+    ds, p = load_run(run_path)
+    if ds.sizes["snapshot"] == 0:
+        raise ValueError(f"{run_path}: no snapshot (the run never left its transient)")
+    ids = ds.snapshot_droplet_id.values[0]
+    keep = ids >= 0
+    exit_of = dict(zip(ds.droplet_id.values.tolist(), ds.exit_time.values.tolist()))
+    t_exit = np.array([exit_of.get(int(i), np.nan) for i in ids[keep]])
+    fit = analysis.fit_power_law(steady_intervals(ds) * p.driving.rate)
+    return xr.Dataset(
+        {"x": _v("droplet", ds.snapshot_x.values[0][keep], L, "droplet centre, flow direction"),
+         "y": _v("droplet", ds.snapshot_y.values[0][keep], L, "droplet centre, transverse"),
+         "radius": _v("droplet", ds.snapshot_radius.values[0][keep], L, "droplet radius"),
+         "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), T,
+                         "time after the snapshot at which the droplet exits (NaN: not within the run)")},
+        attrs={**_attrs("simpic", [run_path]), **_geometry_attrs(p), "rate": p.driving.rate,
+               "stiffness": p.driving.stiffness, "snapshot_time": float(ds.snapshot_time.values[0]),
+               "alpha": fit["alpha"], "alpha_err": fit["alpha_err"], "n_tail": fit["n_tail"]},
+    )
+
+
+def summarize_intervala(run_path) -> xr.Dataset:
+    """Two snapshots, each the last before one of two successive exits."""
+    ds, p = load_run(run_path)
+    st = ds.snapshot_time.values
+    et = steady_exit_times(ds)
+    eid = ds.droplet_id.values[ds.steady.values == 1]
+    if st.size < 2:
+        raise ValueError(f"{run_path}: needs at least two snapshots")
+    choice = None
+    for k in range(et.size - 1):
+        a = np.nonzero(st < et[k])[0]
+        b = np.nonzero((st < et[k + 1]) & (st >= et[k]))[0]
+        if a.size and b.size and et[k] < st[-1]:
+            choice = (k, a[-1], b[-1])
+            break
+    if choice is None:
+        raise ValueError(f"{run_path}: no two successive exits inside the snapshot window")
+    k, sa, sb = choice
+    rows = {}
+    for name, s in (("first", sa), ("second", sb)):
+        ids = ds.snapshot_droplet_id.values[s]
+        keep = ids >= 0
+        rows[name] = (ds.snapshot_x.values[s][keep], ds.snapshot_y.values[s][keep],
+                      ds.snapshot_radius.values[s][keep], ids[keep])
+    data = {}
+    for name, (x, y, r, ids) in rows.items():
+        data[f"{name}_x"] = _v(f"{name}_droplet", x, L, f"droplet centre x, {name} snapshot")
+        data[f"{name}_y"] = _v(f"{name}_droplet", y, L, f"droplet centre y, {name} snapshot")
+        data[f"{name}_radius"] = _v(f"{name}_droplet", r, L, f"droplet radius, {name} snapshot")
+        data[f"{name}_id"] = _v(f"{name}_droplet", ids, "1", f"droplet identifier, {name} snapshot")
+    return xr.Dataset(data, attrs={
+        **_attrs("intervala", [run_path]), **_geometry_attrs(p),
+        "first_snapshot_time": float(st[sa]), "second_snapshot_time": float(st[sb]),
+        "first_exit_time": float(et[k]), "second_exit_time": float(et[k + 1]),
+        "first_exit_id": int(eid[k]), "second_exit_id": int(eid[k + 1]), "delta_t": float(et[k + 1] - et[k]),
+        "rate": p.driving.rate, "stiffness": p.driving.stiffness})
+
+
+# ---- compliance sweeps -----------------------------------------------------
+def _group(paths, key):
+    """Load runs and group them by key(params) -> list of (dataset, params, path)."""
+    groups = defaultdict(list)
+    for path in paths:
+        ds, p = load_run(path)
+        groups[key(p)].append((ds, p, path))
+    return dict(sorted(groups.items()))
+
+
+def summarize_gravtime(run_paths) -> xr.Dataset:
+    """g(t) against r t for each rate (first seed of each)."""
+    groups = _group(run_paths, lambda p: p.driving.rate)
+    rates = list(groups)
+    rt, g = [], []
+    for r in rates:
+        ds = groups[r][0][0]
+        rt.append(ds.time.values * r)
+        g.append(ds.g.values)
+    s = groups[rates[0]][0][1].driving.stiffness
+    return xr.Dataset(
+        {"rt": _v(("rate", "sample"), _pad(rt), "1", "normalised time r t (droplets pumped in)"),
+         "g": _v(("rate", "sample"), _pad(g), "F0 / <R>^2", "driving force per R^2")},
+        coords={"rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"})},
+        attrs={**_attrs("gravtime", run_paths), "stiffness": s,
+               "exit_width_d": groups[rates[0]][0][1].hopper.exit_width},
+    )
+
+
+def _interval_fits(groups):
+    """Per group: pooled normalised intervals, their PDF and fits, per-seed alpha spread."""
+    out = []
+    for key, runs in groups.items():
+        r = runs[0][1].driving.rate
+        pooled = np.concatenate([steady_intervals(ds) * r for ds, _, _ in runs])
+        fit = analysis.fit_power_law(pooled)
+        per_seed = [analysis.fit_power_law(steady_intervals(ds) * r)["alpha"] for ds, _, _ in runs]
+        per_seed = np.array([a for a in per_seed if np.isfinite(a)])
+        expo = analysis.fit_exponential(pooled)
+        out.append((key, pooled, fit, per_seed, expo))
+    return out
+
+
+def summarize_simpdf(run_paths) -> xr.Dataset:
+    """P(Delta t r) for each rate with power-law and exponential fits."""
+    groups = _group(run_paths, lambda p: p.driving.rate)
+    centres, dens, fits = [], [], []
+    for rate, pooled, fit, per_seed, expo in _interval_fits(groups):
+        c, d, _ = analysis.log_binned_pdf(pooled)
+        centres.append(c)
+        dens.append(d)
+        fits.append((rate, fit, expo, pooled.size))
+    rates = np.array([f[0] for f in fits])
+    p0 = next(iter(groups.values()))[0][1]
+    return xr.Dataset(
+        {"bin_centre": _v(("rate", "bin"), _pad(centres), "1", "normalised interval r Delta t (log-bin centre)"),
+         "pdf": _v(("rate", "bin"), _pad(dens), "1", "probability density of r Delta t"),
+         "alpha": _v("rate", np.array([f[1]["alpha"] for f in fits]), "1", "power-law tail exponent"),
+         "alpha_err": _v("rate", np.array([f[1]["alpha_err"] for f in fits]), "1", "standard error of alpha"),
+         "xmin": _v("rate", np.array([f[1]["xmin"] for f in fits]), "1", "start of the power-law tail (r Delta t)"),
+         "n_tail": _v("rate", np.array([f[1]["n_tail"] for f in fits]), "1", "intervals in the tail"),
+         "exp_rate": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
+                        "exponential fit: decay rate of p(r Delta t)"),
+         "n_intervals": _v("rate", np.array([f[3] for f in fits]), "1", "intervals pooled over seeds")},
+        coords={"rate": ("rate", rates, {"units": "1 / time", "long_name": "flux rate r"})},
+        attrs={**_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness, "exit_width_d": p0.hopper.exit_width},
+    )
+
+
+def _steady_g(ds):
+    t0 = ds.attrs.get("transient_end_time", np.nan)
+    if not np.isfinite(t0):
+        return np.zeros(0)
+    return ds.g.values[ds.time.values > t0]
+
+
+def summarize_gravity(run_paths) -> xr.Dataset:
+    """(a) <g> and its 10th-90th percentiles versus r; fixed-g mean flux. (b) P_clog versus g."""
+    every = _group(run_paths, lambda p: (p.driving.mode, p.hopper.exit_width,
+                                         p.driving.rate if p.driving.mode == "compliance" else p.driving.g))
+    cg = {(w, v): runs for (m, w, v), runs in every.items() if m == "compliance"}
+    fg = {(w, v): runs for (m, w, v), runs in every.items() if m == "fixed"}
+    widths = sorted({k[0] for k in cg} | {k[0] for k in fg})
+    rates = sorted({k[1] for k in cg})
+    gs = sorted({k[1] for k in fg})
+    shape_c = (len(widths), len(rates))
+    mean_g, p10, p90, seed_sd, flux_c = (np.full(shape_c, np.nan) for _ in range(5))
+    for (w, r), runs in cg.items():
+        i, j = widths.index(w), rates.index(r)
+        samples = [_steady_g(ds) for ds, _, _ in runs]
+        allg = np.concatenate(samples) if samples else np.zeros(0)
+        if allg.size:
+            mean_g[i, j] = allg.mean()
+            p10[i, j], p90[i, j] = np.percentile(allg, [10, 90])
+            means = [s.mean() for s in samples if s.size]
+            seed_sd[i, j] = np.std(means, ddof=1) if len(means) > 1 else np.nan
+        fl = []
+        for ds, _, _ in runs:
+            t = steady_exit_times(ds)
+            if t.size > 1:
+                fl.append((t.size - 1) / (t[-1] - t[0]))
+        flux_c[i, j] = np.mean(fl) if fl else np.nan
+    shape_f = (len(widths), len(gs))
+    flux, pc, plo, phi, nclog, nexit = (np.full(shape_f, np.nan) for _ in range(6))
+    for (w, g), runs in fg.items():
+        i, j = widths.index(w), gs.index(g)
+        fl, ncl = [], []
+        total_exits = 0
+        for ds, p, _ in runs:
+            t = ds.exit_time.values
+            t0 = ds.attrs.get("transient_end_time", 0.0)
+            t0 = 0.0 if not np.isfinite(t0) else t0
+            fl.append(analysis.flowing_flux(t, ds.clog_time.values, ds.unclog_time.values, t0,
+                                            float(ds.final_time)))
+            ncl += ds.clog_exits.values.tolist()
+            total_exits += t.size
+        flux[i, j] = np.nanmean(fl)
+        cp = analysis.clog_probability(ncl)
+        if cp["n_clogs"]:
+            pc[i, j], plo[i, j], phi[i, j] = cp["p_clog"], cp["p_lo"], cp["p_hi"]
+        else:  # no clog seen: 95% upper bound by the rule of three
+            pc[i, j], plo[i, j], phi[i, j] = np.nan, 0.0, 3.0 / max(total_exits, 1)
+        nclog[i, j] = cp["n_clogs"]
+        nexit[i, j] = total_exits
+    a0 = next(iter(cg.values()))[0][1] if cg else next(iter(fg.values()))[0][1]
+    return xr.Dataset(
+        {"mean_g": _v(("exit_width", "rate"), mean_g, "F0 / <R>^2", "time-averaged g in steady state"),
+         "g_p10": _v(("exit_width", "rate"), p10, "F0 / <R>^2", "10th percentile of g"),
+         "g_p90": _v(("exit_width", "rate"), p90, "F0 / <R>^2", "90th percentile of g"),
+         "mean_g_seed_sd": _v(("exit_width", "rate"), seed_sd, "F0 / <R>^2", "spread of <g> over seeds"),
+         "compliance_flux": _v(("exit_width", "rate"), flux_c, "1 / time", "measured steady outflow rate"),
+         "fixed_flux": _v(("exit_width", "g"), flux, "1 / time", "fixed-g mean flux <r> over flowing time"),
+         "p_clog": _v(("exit_width", "g"), pc, "1", "clogging probability per droplet, 1/<N>"),
+         "p_clog_lo": _v(("exit_width", "g"), plo, "1", "lower end of the 68% interval"),
+         "p_clog_hi": _v(("exit_width", "g"), phi, "1", "upper end of the interval (rule of three if no clog)"),
+         "n_clogs": _v(("exit_width", "g"), nclog, "1", "clogs observed"),
+         "n_exits": _v(("exit_width", "g"), nexit, "1", "droplets exited in the fixed-g runs")},
+        coords={"exit_width": ("exit_width", np.array(widths), {"units": "d", "long_name": "exit width w/d"}),
+                "rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"}),
+                "g": ("g", np.array(gs), {"units": "F0 / <R>^2", "long_name": "fixed driving g"})},
+        attrs={**_attrs("gravity", run_paths), "stiffness": a0.driving.stiffness},
+    )
+
+
+def summarize_alpha(run_paths, rate: float, stiffness: float) -> xr.Dataset:
+    """alpha versus r (at stiffness) and versus s (at rate), for each exit width."""
+    groups = _group(run_paths, lambda p: (p.hopper.exit_width, p.driving.rate, p.driving.stiffness))
+    fits = {k: (fit, per_seed) for k, _, fit, per_seed, _ in _interval_fits(groups)}
+    widths = sorted({k[0] for k in fits})
+    rates = sorted({k[1] for k in fits if math.isclose(k[2], stiffness)})
+    stiffs = sorted({k[2] for k in fits if math.isclose(k[1], rate)})
+
+    def table(axis_vals, key_of):
+        a, e, sd, n = (np.full((len(widths), len(axis_vals)), np.nan) for _ in range(4))
+        for i, w in enumerate(widths):
+            for j, v in enumerate(axis_vals):
+                got = fits.get(key_of(w, v))
+                if got:
+                    fit, per_seed = got
+                    a[i, j], e[i, j], n[i, j] = fit["alpha"], fit["alpha_err"], fit["n_tail"]
+                    sd[i, j] = per_seed.std(ddof=1) if per_seed.size > 1 else np.nan
+        return a, e, sd, n
+
+    ar = table(rates, lambda w, r: (w, r, stiffness))
+    as_ = table(stiffs, lambda w, s: (w, rate, s))
+    dims_r, dims_s = ("exit_width", "rate"), ("exit_width", "stiffness")
+    return xr.Dataset(
+        {"alpha_vs_rate": _v(dims_r, ar[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
+         "alpha_vs_rate_err": _v(dims_r, ar[1], "1", "standard error of the pooled fit"),
+         "alpha_vs_rate_seed_sd": _v(dims_r, ar[2], "1", "spread of alpha over seeds"),
+         "alpha_vs_rate_n_tail": _v(dims_r, ar[3], "1", "intervals in the fitted tail"),
+         "alpha_vs_stiffness": _v(dims_s, as_[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
+         "alpha_vs_stiffness_err": _v(dims_s, as_[1], "1", "standard error of the pooled fit"),
+         "alpha_vs_stiffness_seed_sd": _v(dims_s, as_[2], "1", "spread of alpha over seeds"),
+         "alpha_vs_stiffness_n_tail": _v(dims_s, as_[3], "1", "intervals in the fitted tail")},
+        coords={"exit_width": ("exit_width", np.array(widths), {"units": "d", "long_name": "exit width w/d"}),
+                "rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"}),
+                "stiffness": ("stiffness", np.array(stiffs), {"units": "1 / area", "long_name": "stiffness s"})},
+        attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate},
+    )

@@ -1,0 +1,16 @@
+channels:
+  - conda-forge
+  - nodefaults
+dependencies:
+  - python>=3.11
+  - numpy>=1.26
+  - scipy>=1.11
+  - numba>=0.59
+  - xarray>=2024.1
+  - netcdf4>=1.6
+  - pyyaml>=6
+  - tqdm>=4.66
+  - matplotlib>=3.8
+  - pip
+  - pip:
+      - -e ../..

@@ -1,0 +1,36 @@
+# Analysis: each figure's runs reduced to one summary NetCDF (fits live here).
+
+
+rule summary_chamber:
+    input:
+        chamber_packing,
+    output:
+        f"{RESULTS}/summaries/chamber.nc",
+    log:
+        "logs/summaries/chamber.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow summarize chamber {input} -o {output} > {log} 2>&1"
+
+
+rule summary:
+    input:
+        lambda wc: run_files(wc.figure),
+    output:
+        f"{RESULTS}/summaries/{{figure}}.nc",
+    params:
+        extra=lambda wc: (
+            f"--rate {config['scenes']['alpha']['rate']} --stiffness {config['scenes']['alpha']['stiffness']}"
+            if wc.figure == "alpha"
+            else ""
+        ),
+    log:
+        "logs/summaries/{figure}.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow summarize {wildcards.figure} {input} {params.extra} -o {output} > {log} 2>&1"
+
+
+ruleorder: summary_chamber > summary

@@ -1,0 +1,66 @@
+# Simulation jobs: one settled packing per (exit width, seed), one run per sweep point.
+
+
+rule point_config:
+    output:
+        f"{RESULTS}/configs/{{point}}.yaml",
+    params:
+        cfg=point_config,
+    log:
+        "logs/configs/{point}.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    script:
+        "../scripts/write_config.py"
+
+
+rule packing_config:
+    output:
+        f"{RESULTS}/configs/packings/{{packing}}.yaml",
+    params:
+        cfg=packing_config,
+    log:
+        "logs/configs/packings/{packing}.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    script:
+        "../scripts/write_config.py"
+
+
+rule pack:
+    input:
+        cfg=f"{RESULTS}/configs/packings/{{packing}}.yaml",
+    output:
+        f"{RESULTS}/packings/{{packing}}.nc",
+    log:
+        "logs/pack/{packing}.log",
+    benchmark:
+        "benchmarks/pack/{packing}.tsv"
+    threads: 1
+    resources:
+        runtime=config["resources"]["pack_runtime_min"],
+        mem_mb=config["resources"]["mem_mb"],
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow pack {input.cfg} -o {output} > {log} 2>&1"
+
+
+rule simulate:
+    input:
+        cfg=f"{RESULTS}/configs/{{point}}.yaml",
+        packing=point_packing,
+    output:
+        f"{RESULTS}/runs/{{point}}.nc",
+    log:
+        "logs/simulate/{point}.log",
+    benchmark:
+        "benchmarks/simulate/{point}.tsv"
+    threads: 1
+    resources:
+        runtime=config["resources"]["simulate_runtime_min"],
+        mem_mb=config["resources"]["mem_mb"],
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow simulate {input.cfg} --packing {input.packing} -o {output} --quiet > {log} 2>&1"

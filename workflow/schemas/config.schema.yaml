@@ -1,0 +1,100 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: hopperflow workflow configuration (see config/README.md)
+type: object
+additionalProperties: false
+definitions:
+  posnum: {type: number, exclusiveMinimum: 0}
+  width: {type: number, exclusiveMinimum: 0}
+  rates: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+  stop:
+    type: object
+    additionalProperties: false
+    properties:
+      exits: {type: integer, minimum: 1}
+      transient_exits: {type: integer, minimum: 0}
+      max_time: {type: number, exclusiveMinimum: 0}
+      clogs: {type: integer, minimum: 1}
+    required: [exits, transient_exits, max_time]
+properties:
+  results_dir: {type: string, default: results}
+  figures_dir: {type: string, default: figures}
+  engine:
+    description: hopperflow engine parameters shared by every run (validated by hopperflow itself)
+    type: object
+    default: {}
+  seeds:
+    type: array
+    items: {type: integer, minimum: 0}
+    minItems: 1
+    uniqueItems: true
+    default: [1]
+  compliance: {$ref: "#/definitions/stop"}
+  fixed:
+    allOf:
+      - {$ref: "#/definitions/stop"}
+      - {required: [clogs]}
+  resources:
+    type: object
+    additionalProperties: false
+    default: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}
+    properties:
+      simulate_runtime_min: {type: integer, minimum: 1, default: 120}
+      pack_runtime_min: {type: integer, minimum: 1, default: 30}
+      mem_mb: {type: integer, minimum: 100, default: 2000}
+  scenes:
+    type: object
+    additionalProperties: false
+    required: [chamber, simpic, intervala, gravtime, simpdf, gravity, alpha]
+    properties:
+      chamber:
+        type: object
+        additionalProperties: false
+        required: [exit_width]
+        properties: {exit_width: {$ref: "#/definitions/width"}}
+      simpic:
+        type: object
+        additionalProperties: false
+        required: [exit_width, rate, stiffness]
+        properties:
+          exit_width: {$ref: "#/definitions/width"}
+          rate: {$ref: "#/definitions/posnum"}
+          stiffness: {$ref: "#/definitions/posnum"}
+      intervala:
+        type: object
+        additionalProperties: false
+        required: [exit_width, rate, stiffness, snapshots, snapshot_dt]
+        properties:
+          exit_width: {$ref: "#/definitions/width"}
+          rate: {$ref: "#/definitions/posnum"}
+          stiffness: {$ref: "#/definitions/posnum"}
+          snapshots: {type: integer, minimum: 2}
+          snapshot_dt: {$ref: "#/definitions/posnum"}
+      gravtime: &rate_sweep
+        type: object
+        additionalProperties: false
+        required: [exit_width, stiffness, rates]
+        properties:
+          exit_width: {$ref: "#/definitions/width"}
+          stiffness: {$ref: "#/definitions/posnum"}
+          rates: {$ref: "#/definitions/rates"}
+      simpdf: *rate_sweep
+      gravity:
+        type: object
+        additionalProperties: false
+        required: [exit_widths, stiffness, rates, g]
+        properties:
+          exit_widths: {type: array, items: {$ref: "#/definitions/width"}, minItems: 1}
+          stiffness: {$ref: "#/definitions/posnum"}
+          rates: {$ref: "#/definitions/rates"}
+          g: {$ref: "#/definitions/rates"}
+      alpha:
+        type: object
+        additionalProperties: false
+        required: [exit_widths, stiffness, rates, rate, stiffnesses]
+        properties:
+          exit_widths: {type: array, items: {$ref: "#/definitions/width"}, minItems: 1}
+          stiffness: {$ref: "#/definitions/posnum"}
+          rates: {$ref: "#/definitions/rates"}
+          rate: {$ref: "#/definitions/posnum"}
+          stiffnesses: {$ref: "#/definitions/rates"}
+required: [compliance, fixed, scenes]
