@@ -1,23 +1,34 @@
-# Smoke configuration: tiny hoppers and few exits, for the tests (about a minute on 2 cores).
-# Trends are not expected to be right at this size; files and figures are.
+# Default (quick) configuration: every figure with the paper's trends in minutes.
+# Smaller than the paper (150 droplets in a 10 d channel, 150 steady exits per
+# compliance run, 2 seeds); config/paper.yaml has the paper's fidelity.
+# Numbers in exponent form need a sign in YAML (1.0e+4, not 1.0e4).
 results_dir: results
 figures_dir: figures
 engine:
-  droplets: {n: 40}
-  hopper: {channel_width: 5.0}
+  droplets: {n: 150, radius_mean: 1.0, polydispersity: 0.1}
+  hopper: {channel_width: 10.0, angle_deg: 56.0, wall_force: linear}
   integrator: {method: rk4, dt: 0.1, viscous: lagged}
-  packing: {max_time: 1000.0}
-  run: {sample_dt: 10.0, transient_window: 10, transient_tol: 0.3, checkpoint_every_s: 60}
-seeds: [1]
-compliance: {exits: 25, transient_exits: 10, max_time: 2.0e+4}
-fixed: {exits: 40, transient_exits: 5, clogs: 3, max_time: 4000.0}
-resources: {simulate_runtime_min: 10, pack_runtime_min: 5, mem_mb: 500}
+  clog: {quiet_time: 100.0, v_max: 1.0e-5}
+  packing: {max_time: 1.0e+4}
+  run: {sample_dt: 10.0, transient_window: 30, transient_tol: 0.25, checkpoint_every_s: 60}
+seeds: [1, 2]
+compliance: {exits: 150, transient_exits: 50, max_time: 1.0e+6}
+fixed: {exits: 300, transient_exits: 20, clogs: 25, max_time: 5.0e+4}
+resources: {simulate_runtime_min: 30, pack_runtime_min: 10, mem_mb: 1000}
 scenes:
   chamber: {exit_width: 1.4}
-  simpic: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-3}
-  intervala: {exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3, snapshots: 40, snapshot_dt: 5.0}
-  gravtime: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
-  simpdf: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
-  gravity: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], g: [0.01, 0.05]}
-  alpha: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], rate: 1.0e-2,
-          stiffnesses: [1.0e-3, 3.0e-3]}
+  simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
+  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 60, snapshot_dt: 5.0}
+  gravtime: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  simpdf: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  gravity:
+    exit_widths: [1.4, 2.0]
+    stiffness: 1.0e-4
+    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    g: [0.003, 0.005, 0.01, 0.02, 0.04]
+  alpha:
+    exit_widths: [1.4, 2.0]
+    stiffness: 1.0e-4
+    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    rate: 1.0e-3
+    stiffnesses: [3.0e-5, 1.0e-4, 1.0e-3]

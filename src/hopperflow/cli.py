@@ -5,6 +5,7 @@
     hopperflow validate CONFIG.yaml [--set key=value ...]    # print the full, validated config
     hopperflow summarize FIGURE INPUT.nc ... -o summary.nc [--rate R --stiffness S]
     hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
+    hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
 """
 
 from __future__ import annotations
@@ -50,7 +51,17 @@ def main(argv=None) -> int:
     s.add_argument("summary")
     s.add_argument("-o", "--output", required=True)
 
+    s = sub.add_parser("estimate-cost", help="core-hours of a workflow config, from measured benchmark files")
+    s.add_argument("workflow_config")
+    s.add_argument("--benchmarks", default="benchmarks/simulate")
+    s.add_argument("--runs", default="results/runs")
+    s.add_argument("--viscous-factor", type=float, default=None,
+                   help="cost ratio of the config's viscous scheme to the measured one (default: 1, or the "
+                        "benchmark's exact/lagged ratio 3.2 when they differ)")
+
     args = ap.parse_args(argv)
+    if args.cmd == "estimate-cost":
+        return _estimate_cost(args)
     if args.cmd == "summarize":
         return _summarize(args)
     if args.cmd == "figure":
@@ -86,6 +97,29 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"hopperflow: {exc}", file=sys.stderr)
         return 2
+
+
+EXACT_OVER_LAGGED = 3.2  # python -m hopperflow.bench, N = 500 (README)
+
+
+def _estimate_cost(args) -> int:
+    import yaml
+
+    from .cost import estimate, measured_cost_per_droplet_step
+
+    cfg = yaml.safe_load(open(args.workflow_config))
+    c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs)
+    want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")
+    factor = args.viscous_factor
+    if factor is None:
+        factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
+    est = estimate(cfg, c, factor)
+    print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
+    print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.0f} core-hours "
+          f"(viscous {want}, factor {factor:g}); largest runs:")
+    for name, s in est["largest"]:
+        print(f"  {name}: {s / 3600:.1f} core-hours")
+    return 0
 
 
 def _summarize(args) -> int:

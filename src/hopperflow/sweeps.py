@@ -48,10 +48,16 @@ def packing_name(exit_width: float, seed: int) -> str:
 
 
 def _merge(base: dict, extra: dict) -> dict:
+    """base updated section by section with extra, with every key sorted.
+
+    Sorting makes the result independent of the order keys were written in
+    the config file, so a reordered (but equal) config reruns nothing:
+    Snakemake compares job parameters by their printed form.
+    """
     out = copy.deepcopy(base)
     for sec, vals in extra.items():
         out.setdefault(sec, {}).update(vals)
-    return out
+    return {sec: dict(sorted(vals.items())) for sec, vals in sorted(out.items())}
 
 
 def _compliance(w, r, s, seeds, tag=""):

@@ -1,0 +1,33 @@
+# Paper fidelity: 500 droplets, RK4 with dt = 0.1, 1000 exits after the
+# transient, the paper's sweeps (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4 and 2.0).
+# Expensive: see README ("Fidelity and cost") for the estimate in core-hours.
+results_dir: results
+figures_dir: figures
+engine:
+  droplets: {n: 500, radius_mean: 1.0, polydispersity: 0.1}
+  hopper: {channel_width: 20.0, angle_deg: 56.0, wall_force: linear}
+  integrator: {method: rk4, dt: 0.1, viscous: exact, tol: 1.0e-8}
+  clog: {quiet_time: 100.0, v_max: 1.0e-5}
+  packing: {max_time: 2.0e+5}
+  run: {sample_dt: 10.0, transient_window: 50, transient_tol: 0.1, checkpoint_every_s: 300}
+seeds: [1, 2, 3]
+compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
+fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
+resources: {simulate_runtime_min: 10080, pack_runtime_min: 120, mem_mb: 2000}
+scenes:
+  chamber: {exit_width: 1.4}
+  simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
+  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 100, snapshot_dt: 2.0}
+  gravtime: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]}
+  simpdf: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  gravity:
+    exit_widths: [1.4, 2.0]
+    stiffness: 1.0e-4
+    rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
+    g: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+  alpha:
+    exit_widths: [1.4, 2.0]
+    stiffness: 1.0e-4
+    rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    rate: 1.0e-3
+    stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]

@@ -1,0 +1,130 @@
+"""The Snakemake workflow: lint, DAGs for every target and config, a smoke run, partial reruns."""
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = ["chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha"]
+CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
+
+
+def snakemake(cwd, *args, check=True):
+    cmd = [sys.executable, "-m", "snakemake", *args]
+    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900)
+    if check and out.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{out.stdout[-4000:]}\n{out.stderr[-4000:]}")
+    return out
+
+
+def copy_workflow(dest: Path) -> Path:
+    for name in ("Snakefile", "workflow", "config"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
+    return dest
+
+
+@pytest.fixture(scope="module")
+def smoke_dir(tmp_path_factory):
+    """A copy of the workflow after a complete smoke run."""
+    d = copy_workflow(tmp_path_factory.mktemp("wf"))
+    snakemake(d, "--cores", "2", "--configfile", "config/smoke.yaml")
+    return d
+
+
+def test_lint_is_clean(tmp_path):
+    d = copy_workflow(tmp_path)
+    out = snakemake(d, "--lint")
+    assert "Lints for" not in out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("configfile", CONFIGS)
+def test_dry_run_builds_every_target(tmp_path, configfile):
+    d = copy_workflow(tmp_path)
+    targets = ["all"] + [f"fig_{f}" for f in FIGURES]
+    for t in targets:
+        out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
+        assert "simulate" in out.stdout or t == "fig_chamber", (t, out.stdout[-2000:])
+
+
+def test_bad_config_stops_before_any_job(tmp_path):
+    d = copy_workflow(tmp_path)
+    cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
+    cfg["scenes"]["gravity"]["rates"] = [-1.0]
+    (d / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
+    out = snakemake(d, "-n", "--configfile", "config/bad.yaml", check=False)
+    assert out.returncode != 0 and "rates" in out.stdout + out.stderr
+    cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
+    cfg["engine"]["integrator"]["dt"] = 0.0
+    (d / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
+    out = snakemake(d, "-n", "--configfile", "config/bad.yaml", check=False)
+    assert out.returncode != 0 and "integrator.dt = 0.0" in out.stdout + out.stderr
+    assert not (d / "results").exists()
+
+
+def test_smoke_run_makes_every_figure_and_summary(smoke_dir):
+    for f in FIGURES:
+        pdf, png = smoke_dir / f"figures/{f}.pdf", smoke_dir / f"figures/{f}.png"
+        assert pdf.read_bytes()[:5] == b"%PDF-"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        s = xr.load_dataset(smoke_dir / f"results/summaries/{f}.nc")
+        assert s.attrs["figure"] == f and "git_commit" in s.attrs
+        for v in s.data_vars:
+            assert s[v].attrs.get("units") is not None, (f, v)
+    alpha = xr.load_dataset(smoke_dir / "results/summaries/alpha.nc")
+    assert np.isfinite(alpha.alpha_vs_rate.values).any()
+    gravity = xr.load_dataset(smoke_dir / "results/summaries/gravity.nc")
+    assert np.isfinite(gravity.mean_g.values).all() and (gravity.mean_g.values > 0).all()
+    # every simulation job left a benchmark file and a log
+    runs = sorted((smoke_dir / "results/runs").rglob("*.nc"))
+    assert runs
+    for r in runs:
+        rel = r.relative_to(smoke_dir / "results/runs").with_suffix("")
+        assert (smoke_dir / "benchmarks/simulate" / f"{rel}.tsv").exists()
+        assert (smoke_dir / "logs/simulate" / f"{rel}.log").exists()
+
+
+def test_report_has_every_figure(smoke_dir):
+    snakemake(smoke_dir, "--configfile", "config/smoke.yaml", "--report", "report.zip")
+    assert (smoke_dir / "report.zip").stat().st_size > 10000
+
+
+def _planned(out: str) -> list[tuple[str, str]]:
+    """(rule, first output) of every job a dry run lists."""
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if m:
+            o = re.search(r"output: (\S+)", block)
+            jobs.append((m.group(1), o.group(1).rstrip(",") if o else ""))
+    return jobs
+
+
+def test_nothing_to_do_after_a_complete_run(smoke_dir):
+    out = snakemake(smoke_dir, "-n", "--configfile", "config/smoke.yaml")
+    assert _planned(out.stdout) == []
+
+
+def test_changing_one_sweep_point_reruns_only_it_and_its_dependents(smoke_dir):
+    cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
+    cfg["scenes"]["gravtime"]["rates"] = [1.0e-2, 5.0e-2]  # was [1e-2, 3e-2]
+    (smoke_dir / "config/touched.yaml").write_text(yaml.safe_dump(cfg))
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/touched.yaml").stdout)
+    rules = sorted(r for r, _ in jobs)
+    assert rules == sorted(["point_config", "simulate", "summary", "fig_gravtime", "all"]), jobs
+    sim = [o for r, o in jobs if r == "simulate"]
+    assert sim == ["results/runs/compliance/w1.4_r0.05_s0.001_seed1.nc"]
+    assert [o for r, o in jobs if r == "summary"] == ["results/summaries/gravtime.nc"]
+
+
+def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
+    """A figure rule depends on its summary only: forcing it reruns just the figure."""
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/smoke.yaml", "--forcerun", "fig_simpdf").stdout)
+    assert sorted(r for r, _ in jobs) == ["all", "fig_simpdf"]
