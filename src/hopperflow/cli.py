@@ -115,10 +115,10 @@ def _estimate_cost(args) -> int:
         factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
     est = estimate(cfg, c, factor)
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
-    print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.0f} core-hours "
+    print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours "
           f"(viscous {want}, factor {factor:g}); largest runs:")
     for name, s in est["largest"]:
-        print(f"  {name}: {s / 3600:.1f} core-hours")
+        print(f"  {name}: {s / 3600:.3g} core-hours")
     return 0
 
 
