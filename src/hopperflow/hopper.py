@@ -191,34 +191,3 @@ def wall_distance(x, y, geom):
         if d < best:
             best = d
     return best
-
-
-@njit(cache=True)
-def inside_clearance(x, y, geom):
-    """Signed clearance of a point from the hopper's walls, positive inside.
-
-    The largest R a droplet centred at (x, y) (with x < 0) can have without
-    touching any wall.  Used when placing droplets.
-    """
-    hw = geom[G_HW]
-    hch = geom[G_HCH]
-    c = geom[G_COS]
-    s = geom[G_SIN]
-    xm = geom[G_XMEET]
-    best = 1e300
-    for sgn in (1.0, -1.0):
-        ys = sgn * y
-        # funnel wall as a line where its projection lands on it, else the end points
-        h = -x * s - (ys - hw) * c
-        t = -x * c + (ys - hw) * s
-        if t >= 0.0 and t <= (hch - hw) / s:
-            if h < best:
-                best = h
-        d = math.sqrt(x * x + (ys - hw) ** 2)
-        if x >= 0.0 or t < 0.0:
-            if d < best:
-                best = d
-        ch = hch - ys
-        if ch < best:
-            best = ch
-    return best

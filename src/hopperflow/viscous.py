@@ -38,17 +38,24 @@ def lagged_velocities(F, S, rad, n, nc, v):
         v[i, 1] = (F[i, 1] + B_DROPLET * S[i, 1]) * inv
 
 
+@njit(cache=True, inline="always")
+def row_sum(x, ell, i, w):
+    """Sum of x over the first w entries of row i of ``ell`` (both components)."""
+    s0 = 0.0
+    s1 = 0.0
+    for c in range(w):
+        j = ell[i, c]
+        s0 += x[j, 0]
+        s1 += x[j, 1]
+    return s0, s1
+
+
 @njit(cache=True)
 def apply_matrix(rad, n, nc, ell, x, y):
     """y = A x for the viscous matrix A (rows of ``ell``, n_i entries each)."""
     for i in range(n):
         dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * nc[i]
-        s0 = 0.0
-        s1 = 0.0
-        for c in range(nc[i]):
-            j = ell[i, c]
-            s0 += x[j, 0]
-            s1 += x[j, 1]
+        s0, s1 = row_sum(x, ell, i, nc[i])
         y[i, 0] = dg * x[i, 0] - B_DROPLET * s0
         y[i, 1] = dg * x[i, 1] - B_DROPLET * s1
 
@@ -77,12 +84,7 @@ def exact_velocities(F, rad, n, nc, ell, w, v, tol, max_iter, r, z, p, q, dinv):
     rz0 = 0.0
     rz1 = 0.0
     for i in range(n):
-        s0 = 0.0
-        s1 = 0.0
-        for c in range(w):
-            j = ell[i, c]
-            s0 += v[j, 0]
-            s1 += v[j, 1]
+        s0, s1 = row_sum(v, ell, i, w)
         dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * nc[i]
         r0 = F[i, 0] - (dg * v[i, 0] - B_DROPLET * s0)
         r1 = F[i, 1] - (dg * v[i, 1] - B_DROPLET * s1)
@@ -107,12 +109,7 @@ def exact_velocities(F, rad, n, nc, ell, w, v, tol, max_iter, r, z, p, q, dinv):
         pq0 = 0.0
         pq1 = 0.0
         for i in range(n):
-            s0 = 0.0
-            s1 = 0.0
-            for c in range(w):
-                j = ell[i, c]
-                s0 += z[j, 0]
-                s1 += z[j, 1]
+            s0, s1 = row_sum(z, ell, i, w)
             dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * nc[i]
             p0 = z[i, 0] + b0 * p[i, 0]
             p1 = z[i, 1] + b1 * p[i, 1]
