@@ -286,3 +286,11 @@ def test_wall_laws_push_inward_and_vanish_at_contact():
     assert (fx, fy) == pytest.approx((0.3 / dist * (1 - dist), 0.4 / dist * (1 - dist)), rel=1e-12) and side == 1
     # nothing beyond the exit away from the corners
     assert wall_force(2.0, 0.0, 1.0, g) == (0.0, 0.0, 0)
+
+
+def test_exit_region_area_matches_a_polygon():
+    hop = Hopper(half_exit=1.4, half_channel=10.0, theta=math.radians(56), wall_law="linear")
+    for depth in (1.0, 4.0, -hop.x_meet, 12.0):
+        xs = np.linspace(-depth, 0.0, 20001)
+        half = np.minimum(hop.half_exit + (-xs) * math.tan(hop.theta), hop.half_channel)
+        assert hop.region_area(depth) == pytest.approx(np.trapezoid(2 * half, xs), rel=1e-6)

@@ -6,6 +6,7 @@
     hopperflow summarize FIGURE INPUT.nc ... -o summary.nc [--rate R --stiffness S]
     hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
     hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
+    hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ def main(argv=None) -> int:
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--rate", type=float, help="alpha: the fixed r of panel (b)")
     s.add_argument("--stiffness", type=float, help="alpha: the fixed s of panel (a)")
+    s.add_argument("--bootstrap", type=int, default=50, help="experiments: resamples for alpha's spread")
     s = sub.add_parser("figure", help="draw one figure (PDF and PNG) from its summary")
     s.add_argument("figure")
     s.add_argument("summary")
@@ -59,7 +61,16 @@ def main(argv=None) -> int:
                    help="cost ratio of the config's viscous scheme to the measured one (default: 1, or the "
                         "benchmark's exact/lagged ratio 3.2 when they differ)")
 
+    s = sub.add_parser("fit", help="fit the exit intervals of one experiment; print JSON")
+    s.add_argument("file", help="hopperflow run (.nc), CSV with column exit_time (s), or trackpy trajectories")
+    s.add_argument("--bootstrap", type=int, default=100, help="resamples for the uncertainty of alpha (0: none)")
+    s.add_argument("--gof", type=int, default=100, help="synthetic sets for the goodness-of-fit p-value (0: none)")
+    s.add_argument("--max-candidates", type=int, default=1000, help="x_min candidates scanned")
+    s.add_argument("--seed", type=int, default=0)
+
     args = ap.parse_args(argv)
+    if args.cmd == "fit":
+        return _fit(args)
     if args.cmd == "estimate-cost":
         return _estimate_cost(args)
     if args.cmd == "summarize":
@@ -99,6 +110,39 @@ def main(argv=None) -> int:
         return 2
 
 
+def _jsonable(v):
+    import math
+
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if hasattr(v, "item"):
+        return _jsonable(v.item())
+    return v
+
+
+def _fit(args) -> int:
+    import json
+
+    import numpy as np
+
+    from .analysis import fit_intervals, intervals
+    from .experiments import DataError, load_experiment
+
+    try:
+        ex = load_experiment(args.file)
+    except DataError as exc:
+        print(f"hopperflow: {exc}", file=sys.stderr)
+        return 2
+    res = fit_intervals(intervals(ex.exit_times), rng=np.random.default_rng(args.seed), bootstrap=args.bootstrap,
+                        gof=args.gof, max_candidates=args.max_candidates)
+    out = {"file": str(args.file), "id": ex.id, "source": ex.source, "n_exits": int(ex.exit_times.size),
+           "flux": ex.flux, "phi": ex.phi, **res}
+    print(json.dumps(_jsonable(out), indent=2))
+    return 0
+
+
 EXACT_OVER_LAGGED = 3.2  # python -m hopperflow.bench, N = 500 (README)
 
 
@@ -131,7 +175,9 @@ def _summarize(args) -> int:
     if fn is None:
         print(f"hopperflow: no summary for figure {f!r}", file=sys.stderr)
         return 2
-    if f in ("chamber", "simpic", "intervala"):
+    if f == "experiments":
+        ds = fn(args.inputs, bootstrap=args.bootstrap)
+    elif f in ("chamber", "simpic", "intervala"):
         if len(args.inputs) != 1:
             print(f"hopperflow: {f} takes exactly one input file", file=sys.stderr)
             return 2

@@ -76,6 +76,13 @@ class Hopper:
         g[G_BLOCKED] = 1.0 if self.blocked else 0.0
         return g
 
+    def region_area(self, depth: float) -> float:
+        """Area of the hopper between the exit line and x = -depth."""
+        t = math.tan(self.theta)
+        u_meet = min(depth, -self.x_meet)
+        funnel = 2.0 * (self.half_exit * u_meet + 0.5 * t * u_meet * u_meet)
+        return funnel + 2.0 * self.half_channel * max(depth - u_meet, 0.0)
+
     def outline(self, back: float) -> tuple[np.ndarray, np.ndarray]:
         """Wall polylines (upper, lower) from x = ``back`` to the exit corners."""
         xm = self.x_meet

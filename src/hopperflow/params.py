@@ -104,6 +104,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "max_time": Key("float", INF, _gt(0), "> 0 or .inf"),
         "replace": Key("bool", True),
         "sample_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time units)"),
+        "phi_depth": Key("float", 2.0, _gt(0), "> 0 (units of d: depth of the region behind the exit for phi_exit)"),
         "snapshot_times": Key("floats", (), _ge(0), "a list of times >= 0"),
         "transient_snapshots": Key("int", 0, _ge(0), ">= 0 (snapshots taken from the end of the transient on)"),
         "transient_snapshot_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time between those snapshots)"),

@@ -64,6 +64,7 @@ class Records:
     sample_g: list = field(default_factory=list)
     sample_excess: list = field(default_factory=list)
     sample_out: list = field(default_factory=list)
+    sample_phi: list = field(default_factory=list)
     clog_time: list = field(default_factory=list)
     unclog_time: list = field(default_factory=list)
     clog_exits: list = field(default_factory=list)
@@ -233,6 +234,12 @@ class Engine:
         raise SimulationError(msg)
 
     # ---- inspection -------------------------------------------------------
+    def exit_area_fraction(self, depth: float) -> float:
+        """Area fraction of droplets (by centre) in the hopper within ``depth`` behind the exit."""
+        x = self.pos[: self.n, 0]
+        inside = (x <= 0.0) & (x >= -depth)
+        return float(np.pi * (self.rad[: self.n][inside] ** 2).sum() / self.hopper.region_area(depth))
+
     def max_speed(self) -> float:
         return float(self.info[I_VMAX])
 
@@ -358,6 +365,7 @@ class Run:
         r.sample_g.append(g)
         r.sample_excess.append(a_exc)
         r.sample_out.append(a_out)
+        r.sample_phi.append(self.e.exit_area_fraction(self.p.run.phi_depth * self.p.diameter))
 
     def _snapshot(self):
         e, r = self.e, self.rec

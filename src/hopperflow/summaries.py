@@ -315,3 +315,101 @@ def summarize_alpha(run_paths, rate: float, stiffness: float) -> xr.Dataset:
                 "stiffness": ("stiffness", np.array(stiffs), {"units": "1 / area", "long_name": "stiffness s"})},
         attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate},
     )
+
+
+# ---- experiments (the paper's experimental-analysis figures) ---------------
+EXAMPLE_CLASSES = ("exponential", "intermediate", "power law")  # smooth, intermediate, avalanche
+EXAMPLE_LABELS = ("smooth", "intermediate", "avalanche")
+
+
+def _pick_examples(exps, fits):
+    """One experiment per class (the one with most exits); gaps filled by flux order."""
+    chosen = []
+    for cls in EXAMPLE_CLASSES:
+        ok = [k for k, f in enumerate(fits) if f["class"] == cls and k not in chosen]
+        chosen.append(max(ok, key=lambda k: exps[k].exit_times.size) if ok else None)
+    by_flux = sorted(range(len(exps)), key=lambda k: -exps[k].flux)
+    fallback = {0: by_flux[0], 1: by_flux[len(by_flux) // 2], 2: by_flux[-1]}
+    for slot in range(3):
+        if chosen[slot] is None:
+            chosen[slot] = fallback[slot]
+    return chosen
+
+
+def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int = 0) -> xr.Dataset:
+    """Fits, classes, windowed counts and PDFs of every experiment (runs or user data)."""
+    from .experiments import load_experiment
+
+    exps = [load_experiment(p) for p in inputs]
+    rng = np.random.default_rng(seed)
+    fits = [analysis.fit_intervals(analysis.intervals(e.exit_times), rng=rng, bootstrap=bootstrap, gof=gof)
+            for e in exps]
+    skews, windows = [], []
+    for e in exps:
+        try:
+            w, _, sk = analysis.windowed_counts(e.exit_times)
+        except ValueError:
+            w, sk = np.nan, np.nan
+        windows.append(w)
+        skews.append(sk)
+    picks = _pick_examples(exps, fits)
+    cum_t, cum_n, counts, pdf_x, pdf_y = [], [], [], [], []
+    for k in picks:
+        e = exps[k]
+        t, n = analysis.cumulative_exits(e.exit_times)
+        cum_t.append(t - t[0])
+        cum_n.append(n)
+        try:
+            counts.append(analysis.windowed_counts(e.exit_times)[1])
+        except ValueError:
+            counts.append(np.zeros(0))
+        dt = analysis.intervals(e.exit_times)
+        mean = dt.mean() if dt.size else 1.0
+        c, d, _ = analysis.log_binned_pdf(dt / mean)
+        pdf_x.append(c)
+        pdf_y.append(d)
+
+    def col(key, sub=None):
+        return np.array([(f[key][sub] if sub else f[key]) if key in f else np.nan for f in fits], float)
+
+    ex = np.arange(len(exps))
+    units = exps[0].time_units
+    data = {
+        "experiment_id": _v("experiment", np.array([e.id for e in exps], object), "1", "experiment identifier"),
+        "source": _v("experiment", np.array([e.source for e in exps], object), "1", "simulation or experiment"),
+        "phi": _v("experiment", np.array([e.phi for e in exps]), "1", "area fraction near the exit"),
+        "flux": _v("experiment", np.array([e.flux for e in exps]), f"1 / {units}", "mean exit rate"),
+        "n_exits": _v("experiment", np.array([e.exit_times.size for e in exps]), "1", "exits analysed"),
+        "alpha": _v("experiment", col("alpha"), "1", "power-law exponent of P(Delta t) (x_min by KS)"),
+        "alpha_err": _v("experiment", col("alpha_err"), "1", "standard error of alpha at the chosen x_min"),
+        "alpha_boot_std": _v("experiment", col("alpha_boot_std"), "1",
+                             "bootstrap spread of alpha, x_min re-chosen each time"),
+        "xmin": _v("experiment", col("xmin"), units, "start of the power-law tail"),
+        "n_tail": _v("experiment", col("n_tail"), "1", "intervals in the tail"),
+        "exp_rate": _v("experiment", col("exponential", "rate"), f"1 / {units}", "exponential fit on the tail"),
+        "tpl_alpha": _v("experiment", col("truncated_power_law", "alpha"), "1", "truncated power law: exponent"),
+        "tpl_rate": _v("experiment", col("truncated_power_law", "rate"), f"1 / {units}",
+                       "truncated power law: cutoff rate"),
+        "lr_pl_exp": _v("experiment", col("pl_vs_exp", "R"), "1", "log-likelihood ratio power law / exponential (tail)"),
+        "p_pl_exp": _v("experiment", col("pl_vs_exp", "p"), "1", "Vuong p-value of lr_pl_exp"),
+        "lr_pl_exp_broad": _v("experiment", col("pl_vs_exp_broad", "R"), "1",
+                              "log-likelihood ratio power law / exponential (broad sample)"),
+        "p_pl_exp_broad": _v("experiment", col("pl_vs_exp_broad", "p"), "1", "Vuong p-value of lr_pl_exp_broad"),
+        "lr_pl_tpl": _v("experiment", col("pl_vs_truncated", "R"), "1",
+                        "log-likelihood ratio power law / truncated power law"),
+        "p_pl_tpl": _v("experiment", col("pl_vs_truncated", "p"), "1", "chi^2 (1 dof) p-value of lr_pl_tpl"),
+        "flow_class": _v("experiment", np.array([f["class"] for f in fits], object), "1",
+                         "power law / intermediate / exponential (analysis.classify)"),
+        "window": _v("experiment", np.array(windows), units, "window holding 10 exits on average"),
+        "count_skewness": _v("experiment", np.array(skews), "1", "skewness of exits per window"),
+        "example_index": _v("example", np.array(picks), "1", "experiment shown as smooth / intermediate / avalanche"),
+        "example_time": _v(("example", "exit_rank"), _pad(cum_t), units, "exit time from the first exit"),
+        "example_cumulative": _v(("example", "exit_rank"), _pad(cum_n), "1", "droplets out"),
+        "example_counts": _v(("example", "window_index"), _pad(counts), "1", "exits per window"),
+        "example_pdf_x": _v(("example", "bin"), _pad(pdf_x), "1", "Delta t / <Delta t> (log-bin centre)"),
+        "example_pdf": _v(("example", "bin"), _pad(pdf_y), "1", "probability density of Delta t / <Delta t>"),
+    }
+    return xr.Dataset(data, coords={"experiment": ex, "example": ("example", list(EXAMPLE_LABELS))},
+                      attrs={**_attrs("experiments", inputs), "time_units": units,
+                             "classification_rule": yaml.safe_dump(analysis.CLASS_RULE),
+                             "bootstrap": bootstrap, "gof": gof})

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import importlib
 
-NAMES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
+NAMES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
+         "ava", "intervalhist", "phase", "intervalfitting")
 
 
 def draw(name: str, summary):

@@ -1,0 +1,197 @@
+"""Exit-time data from anywhere: our runs, CSV files of exit times, particle tracks.
+
+An *experiment* is one sequence of exit times plus metadata.  Accepted inputs:
+
+- a hopperflow run (``.nc``): its steady-state exits; metadata from the
+  file (rate, stiffness, exit width, phi_exit averaged over the steady state);
+- a CSV of exit times (``.csv`` with a column ``exit_time``, in seconds),
+  with an optional sidecar ``<name>.yaml`` holding ``id``, ``phi``,
+  ``source`` and ``time_units`` (must be ``s`` if given);
+- particle trajectories in trackpy's table layout (``.csv`` with columns
+  ``frame, particle, x, y``), with a sidecar that has ``frame_rate``
+  (frames per second) and ``exit_line: {axis: x or y, position: P,
+  direction: +1 or -1}``.  A particle's exit time is when it first crosses
+  the line in that direction, interpolated linearly between frames.
+
+Bad input gets a ``DataError`` naming the file and the problem.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+TIME_UNITS = ("s", "second", "seconds")
+TRACK_COLUMNS = ("frame", "particle", "x", "y")
+
+
+class DataError(ValueError):
+    """Input data that cannot be analysed; the message names the file."""
+
+
+@dataclass
+class Experiment:
+    id: str
+    exit_times: np.ndarray  # seconds (or simulation time units for our runs)
+    phi: float = math.nan
+    source: str = "experiment"
+    time_units: str = "s"
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def flux(self) -> float:
+        t = self.exit_times
+        return (t.size - 1) / (t[-1] - t[0]) if t.size > 1 and t[-1] > t[0] else math.nan
+
+
+def _check_times(path, t: np.ndarray) -> np.ndarray:
+    if t.size == 0:
+        raise DataError(f"{path}: no exit times")
+    if not np.isfinite(t).all():
+        bad = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise DataError(f"{path}: exit time {bad + 1} is not a finite number ({t[bad]})")
+    if t.size < 2:
+        raise DataError(f"{path}: fewer than 2 exits ({t.size}): no interval to analyse")
+    d = np.diff(t)
+    if (d < 0).any():
+        k = int(np.flatnonzero(d < 0)[0])
+        raise DataError(f"{path}: exit times are not in increasing order (row {k + 2}: {t[k + 1]} after {t[k]})")
+    return t
+
+
+def _sidecar(path: Path) -> dict:
+    side = path.with_suffix(".yaml")
+    if not side.exists():
+        return {}
+    try:
+        meta = yaml.safe_load(side.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise DataError(f"{side}: not valid YAML: {exc}") from None
+    if not isinstance(meta, dict):
+        raise DataError(f"{side}: must be a mapping of keys (id, phi, ...)")
+    units = meta.get("time_units")
+    if units is not None and str(units).lower() not in TIME_UNITS:
+        raise DataError(f"{side}: time_units = {units!r}: exit times must be in seconds (time_units: s)")
+    return meta
+
+
+def _read_table(path: Path) -> tuple[list[str], list[list[str]]]:
+    try:
+        with open(path, newline="") as f:
+            rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise DataError(f"{path}: file does not exist") from None
+    except UnicodeDecodeError:
+        raise DataError(f"{path}: not a text CSV file") from None
+    if not rows:
+        raise DataError(f"{path}: empty file")
+    return [h.strip() for h in rows[0]], rows[1:]
+
+
+def _column(path, header, rows, name) -> np.ndarray:
+    if name not in header:
+        raise DataError(f"{path}: missing column {name!r} (columns: {', '.join(header)})")
+    k = header.index(name)
+    out = np.empty(len(rows))
+    for i, r in enumerate(rows):
+        try:
+            out[i] = float(r[k])
+        except (ValueError, IndexError):
+            raise DataError(f"{path}: row {i + 2}, column {name!r}: {r[k] if k < len(r) else ''!r} is not a number") from None
+    return out
+
+
+def exit_times_from_tracks(path, header, rows, meta) -> np.ndarray:
+    """Exit times from trackpy-style trajectories and the sidecar's exit line."""
+    for key in ("frame_rate", "exit_line"):
+        if key not in meta:
+            raise DataError(f"{path}: trajectories need {key!r} in the sidecar {Path(path).with_suffix('.yaml').name}")
+    line = meta["exit_line"]
+    axis, pos, sign = line.get("axis", "x"), float(line["position"]), float(line.get("direction", 1))
+    if axis not in ("x", "y") or sign not in (1.0, -1.0):
+        raise DataError(f"{path}: exit_line needs axis x or y and direction +1 or -1 (got {line})")
+    rate = float(meta["frame_rate"])
+    if not rate > 0:
+        raise DataError(f"{path}: frame_rate = {meta['frame_rate']!r} must be > 0 (frames per second)")
+    frame = _column(path, header, rows, "frame")
+    part = _column(path, header, rows, "particle")
+    coord = _column(path, header, rows, axis)
+    if not (np.isfinite(frame).all() and np.isfinite(coord).all()):
+        raise DataError(f"{path}: non-finite frame or {axis} values")
+    order = np.lexsort((frame, part))
+    frame, part, s = frame[order], part[order], sign * (coord[order] - pos)
+    times = []
+    same = part[1:] == part[:-1]
+    cross = same & (s[:-1] < 0) & (s[1:] >= 0)
+    first = {}
+    for k in np.flatnonzero(cross):
+        p = part[k]
+        if p in first:
+            continue
+        f = frame[k] + (frame[k + 1] - frame[k]) * (-s[k]) / (s[k + 1] - s[k])
+        first[p] = f / rate
+    times = np.sort(np.fromiter(first.values(), float, len(first)))
+    return times
+
+
+def load_experiment(path) -> Experiment:
+    """One experiment from a run file, an exit-time CSV or a trajectory CSV."""
+    path = Path(path)
+    if not path.exists():
+        raise DataError(f"{path}: file does not exist")
+    if path.suffix == ".nc":
+        return _from_run(path)
+    if path.suffix != ".csv":
+        raise DataError(f"{path}: unknown kind of file (expected .nc run, or .csv of exit times or trajectories)")
+    meta = _sidecar(path)
+    header, rows = _read_table(path)
+    if not rows:
+        raise DataError(f"{path}: header only, no data rows")
+    if all(c in header for c in TRACK_COLUMNS):
+        t = exit_times_from_tracks(path, header, rows, meta)
+        kind = "trajectories"
+    else:
+        t = _column(path, header, rows, "exit_time")
+        kind = "exit times"
+    t = _check_times(path, t)
+    return Experiment(id=str(meta.get("id", path.stem)), exit_times=t, phi=float(meta.get("phi", math.nan)),
+                      source=str(meta.get("source", "experiment")), time_units="s",
+                      meta={k: v for k, v in meta.items() if k not in ("id", "phi", "source")} | {"input": kind})
+
+
+def _from_run(path: Path) -> Experiment:
+    import xarray as xr
+
+    from .params import load_params
+
+    try:
+        ds = xr.load_dataset(path, engine="netcdf4")
+        p = load_params(yaml.safe_load(ds.attrs["config"]))
+    except (OSError, KeyError, ValueError) as exc:
+        raise DataError(f"{path}: not a hopperflow run file ({exc})") from None
+    steady = ds.steady.values == 1
+    t = _check_times(path, ds.exit_time.values[steady])
+    t0 = ds.attrs.get("transient_end_time", math.nan)
+    phi = math.nan
+    if "phi_exit" in ds and np.isfinite(t0):
+        phi = float(ds.phi_exit.values[ds.time.values > t0].mean())
+    pid = f"w{p.hopper.exit_width:g} r{p.driving.rate:g} s{p.driving.stiffness:g} seed{p.run.seed}"
+    return Experiment(id=pid, exit_times=t, phi=phi, source="simulation", time_units="simulation time",
+                      meta={"rate": p.driving.rate, "stiffness": p.driving.stiffness,
+                            "exit_width": p.hopper.exit_width, "seed": p.run.seed, "input": "run"})
+
+
+def load_directory(directory) -> list[Experiment]:
+    """Every experiment in a directory: each .csv (with its sidecar) and each .nc run."""
+    d = Path(directory)
+    if not d.is_dir():
+        raise DataError(f"{d}: not a directory")
+    files = sorted(list(d.glob("*.csv")) + list(d.glob("*.nc")))
+    if not files:
+        raise DataError(f"{d}: no .csv or .nc files")
+    return [load_experiment(f) for f in files]
