@@ -17,4 +17,5 @@ dependencies:
   - matplotlib>=3.8
   - snakemake>=8.0
   - pytest>=8
+  - powerlaw>=1.5
   - pip

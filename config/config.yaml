@@ -14,6 +14,7 @@ engine:
 seeds: [1, 2]
 compliance: {exits: 150, transient_exits: 50, max_time: 1.0e+6}
 fixed: {exits: 300, transient_exits: 20, clogs: 25, max_time: 5.0e+4}
+experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 30, pack_runtime_min: 10, mem_mb: 1000}
 scenes:
   chamber: {exit_width: 1.4}

@@ -13,6 +13,7 @@ engine:
 seeds: [1, 2, 3]
 compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
 fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
+experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 10080, pack_runtime_min: 120, mem_mb: 2000}
 scenes:
   chamber: {exit_width: 1.4}

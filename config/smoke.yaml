@@ -11,6 +11,7 @@ engine:
 seeds: [1]
 compliance: {exits: 25, transient_exits: 10, max_time: 2.0e+4}
 fixed: {exits: 40, transient_exits: 5, clogs: 3, max_time: 4000.0}
+experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 10, pack_runtime_min: 5, mem_mb: 500}
 scenes:
   chamber: {exit_width: 1.4}

@@ -12,7 +12,9 @@ import xarray as xr
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-FIGURES = ["chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha"]
+FIGURES = ["chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
+           "ava", "intervalhist", "phase", "intervalfitting"]
+SUMMARY = {f: ("experiments" if f in ("ava", "intervalhist", "phase", "intervalfitting") else f) for f in FIGURES}
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
 
 
@@ -25,7 +27,7 @@ def snakemake(cwd, *args, check=True):
 
 
 def copy_workflow(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config"):
+    for name in ("Snakefile", "workflow", "config", "examples"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
     return dest
@@ -74,8 +76,8 @@ def test_smoke_run_makes_every_figure_and_summary(smoke_dir):
         pdf, png = smoke_dir / f"figures/{f}.pdf", smoke_dir / f"figures/{f}.png"
         assert pdf.read_bytes()[:5] == b"%PDF-"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        s = xr.load_dataset(smoke_dir / f"results/summaries/{f}.nc")
-        assert s.attrs["figure"] == f and "git_commit" in s.attrs
+        s = xr.load_dataset(smoke_dir / f"results/summaries/{SUMMARY[f]}.nc")
+        assert s.attrs["figure"] == SUMMARY[f] and "git_commit" in s.attrs
         for v in s.data_vars:
             assert s[v].attrs.get("units") is not None, (f, v)
     alpha = xr.load_dataset(smoke_dir / "results/summaries/alpha.nc")
@@ -89,6 +91,30 @@ def test_smoke_run_makes_every_figure_and_summary(smoke_dir):
         rel = r.relative_to(smoke_dir / "results/runs").with_suffix("")
         assert (smoke_dir / "benchmarks/simulate" / f"{rel}.tsv").exists()
         assert (smoke_dir / "logs/simulate" / f"{rel}.log").exists()
+
+
+def test_experimental_figures_from_user_data_run_no_simulation(tmp_path):
+    """With experiments.data_dir set, the four experimental figures come from that data alone."""
+    d = copy_workflow(tmp_path)
+    targets = ["fig_ava", "fig_intervalhist", "fig_phase", "fig_intervalfitting"]
+    (d / "config/userdata.yaml").write_text("experiments: {data_dir: examples/experiments, bootstrap: 10}\n")
+    cfg = ["--configfile", "config/smoke.yaml", "config/userdata.yaml"]
+    jobs = _planned(snakemake(d, *targets, "-n", *cfg).stdout)
+    assert sorted(r for r, _ in jobs) == sorted(["summary_experiments", *targets])
+    snakemake(d, *targets, "--cores", "2", *cfg)
+    s = xr.load_dataset(d / "results/summaries/experiments.nc")
+    assert set(s.experiment_id.values) == {"sim_smooth", "sim_intermediate", "sim_avalanche", "sim_tracks"}
+    assert set(s.source.values) == {"simulation"}
+    assert {"power law", "exponential"} <= set(s.flow_class.values)
+    for f in ("ava", "intervalhist", "phase", "intervalfitting"):
+        assert (d / f"figures/{f}.png").stat().st_size > 1000
+
+
+def test_missing_data_dir_stops_before_any_job(tmp_path):
+    d = copy_workflow(tmp_path)
+    (d / "config/nodata.yaml").write_text("experiments: {data_dir: no/such/dir, bootstrap: 10}\n")
+    out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/nodata.yaml", check=False)
+    assert out.returncode != 0 and "no/such/dir" in out.stdout + out.stderr
 
 
 def test_report_has_every_figure(smoke_dir):

@@ -5,4 +5,4 @@ compliant chamber g(t) = ln(1 + s A_excess(t)).  See MODEL.md in the study's
 shared folder and README.md.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

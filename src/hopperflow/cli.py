@@ -7,6 +7,7 @@
     hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
     hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
     hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
+    hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
 """
 
 from __future__ import annotations
@@ -47,7 +48,8 @@ def main(argv=None) -> int:
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--rate", type=float, help="alpha: the fixed r of panel (b)")
     s.add_argument("--stiffness", type=float, help="alpha: the fixed s of panel (a)")
-    s.add_argument("--bootstrap", type=int, default=50, help="experiments: resamples for alpha's spread")
+    s.add_argument("--bootstrap", type=int, default=50,
+                   help="alpha, simpdf, experiments: resamples for alpha's spread over the x_min choice")
     s = sub.add_parser("figure", help="draw one figure (PDF and PNG) from its summary")
     s.add_argument("figure")
     s.add_argument("summary")
@@ -68,7 +70,22 @@ def main(argv=None) -> int:
     s.add_argument("--max-candidates", type=int, default=1000, help="x_min candidates scanned")
     s.add_argument("--seed", type=int, default=0)
 
+    s = sub.add_parser("export", help="write a run as experiment data: exit-time CSV or trajectories, with sidecar")
+    s.add_argument("run")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--tracks", action="store_true", help="trajectories from the run's snapshots")
+    s.add_argument("--id", help="experiment id for the sidecar")
+
     args = ap.parse_args(argv)
+    if args.cmd == "export":
+        from .experiments import DataError, export_exit_times, export_tracks
+
+        try:
+            (export_tracks if args.tracks else export_exit_times)(args.run, args.output, args.id)
+        except DataError as exc:
+            print(f"hopperflow: {exc}", file=sys.stderr)
+            return 2
+        return 0
     if args.cmd == "fit":
         return _fit(args)
     if args.cmd == "estimate-cost":
@@ -186,7 +203,9 @@ def _summarize(args) -> int:
         if args.rate is None or args.stiffness is None:
             print("hopperflow: alpha needs --rate and --stiffness", file=sys.stderr)
             return 2
-        ds = fn(args.inputs, rate=args.rate, stiffness=args.stiffness)
+        ds = fn(args.inputs, rate=args.rate, stiffness=args.stiffness, bootstrap=args.bootstrap)
+    elif f == "simpdf":
+        ds = fn(args.inputs, bootstrap=args.bootstrap)
     else:
         ds = fn(args.inputs)
     write_atomic(ds, args.output)

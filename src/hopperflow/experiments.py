@@ -71,12 +71,13 @@ def _sidecar(path: Path) -> dict:
     try:
         meta = yaml.safe_load(side.read_text()) or {}
     except yaml.YAMLError as exc:
-        raise DataError(f"{side}: not valid YAML: {exc}") from None
+        raise DataError(f"{side} (sidecar of {path.name}): not valid YAML: {exc}") from None
     if not isinstance(meta, dict):
-        raise DataError(f"{side}: must be a mapping of keys (id, phi, ...)")
+        raise DataError(f"{side} (sidecar of {path.name}): must be a mapping of keys (id, phi, ...)")
     units = meta.get("time_units")
     if units is not None and str(units).lower() not in TIME_UNITS:
-        raise DataError(f"{side}: time_units = {units!r}: exit times must be in seconds (time_units: s)")
+        raise DataError(f"{side} (sidecar of {path.name}): time_units = {units!r}: exit times must be in seconds "
+                        f"(time_units: s)")
     return meta
 
 
@@ -195,3 +196,51 @@ def load_directory(directory) -> list[Experiment]:
     if not files:
         raise DataError(f"{d}: no .csv or .nc files")
     return [load_experiment(f) for f in files]
+
+
+def export_exit_times(run_path, out_csv, experiment_id: str | None = None) -> Path:
+    """Write a run's steady exit times as an exit-time CSV with its sidecar (labelled simulation)."""
+    ex = _from_run(Path(run_path))
+    out = Path(out_csv)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="") as f:
+        f.write("# made by hopperflow from a simulation run; times in simulation units, labelled seconds\n")
+        w = csv.writer(f)
+        w.writerow(["exit_time"])
+        w.writerows([[f"{t:.6f}"] for t in ex.exit_times])
+    meta = {"id": experiment_id or ex.id, "phi": None if math.isnan(ex.phi) else round(ex.phi, 4),
+            "source": "simulation", "time_units": "s", "made_from": Path(run_path).name, **ex.meta}
+    meta.pop("input", None)
+    out.with_suffix(".yaml").write_text(yaml.safe_dump(meta, sort_keys=False))
+    return out
+
+
+def export_tracks(run_path, out_csv, experiment_id: str | None = None) -> Path:
+    """Write a run's snapshots as trackpy-style trajectories (frame, particle, x, y) with a sidecar.
+
+    Frames are the snapshots, one every ``run.transient_snapshot_dt``; the
+    exit line is x = 0 crossed in +x.
+    """
+    import xarray as xr
+
+    ds = xr.load_dataset(run_path, engine="netcdf4")
+    if ds.sizes["snapshot"] < 2:
+        raise DataError(f"{run_path}: needs snapshots (run.transient_snapshots) to make trajectories")
+    st = ds.snapshot_time.values
+    dt = float(np.median(np.diff(st)))
+    out = Path(out_csv)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="") as f:
+        f.write("# made by hopperflow from simulation snapshots; positions in simulation length units\n")
+        w = csv.writer(f)
+        w.writerow(["frame", "particle", "x", "y"])
+        for k in range(st.size):
+            ids = ds.snapshot_droplet_id.values[k]
+            keep = ids >= 0
+            for i, x, y in zip(ids[keep], ds.snapshot_x.values[k][keep], ds.snapshot_y.values[k][keep]):
+                w.writerow([k, int(i), f"{x:.4f}", f"{y:.4f}"])
+    meta = {"id": experiment_id or out.stem, "source": "simulation", "frame_rate": 1.0 / dt,
+            "exit_line": {"axis": "x", "position": 0.0, "direction": 1}, "first_frame_time": float(st[0]),
+            "made_from": Path(run_path).name}
+    out.with_suffix(".yaml").write_text(yaml.safe_dump(meta, sort_keys=False))
+    return out

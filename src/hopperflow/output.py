@@ -61,7 +61,7 @@ def run_dataset(run) -> xr.Dataset:
         "A_out": _v("time", np.asarray(r.sample_out, float), A_UNITS,
                     "area that has left: removed droplets plus segments beyond x = 0"),
         "phi_exit": _v("time", np.asarray(r.sample_phi, float), "1",
-                       "area fraction of droplets (by centre) within run.phi_depth d behind the exit"),
+                       "area fraction of droplets within run.phi_depth d behind the exit"),
         "clog_time": _v("clog", np.asarray(r.clog_time, float), T_UNITS, "time of the last exit before the clog"),
         "unclog_time": _v("clog", np.asarray(r.unclog_time, float), T_UNITS,
                           "time the clog was detected and its arch removed"),

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import arches
-from .driving import D_AREMOVED, D_BLOCKED, drive_array, driving_state
+from .driving import D_AREMOVED, D_BLOCKED, cap_area, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
     C_DT, C_MAXIT, C_METHOD, C_SKIN, C_TOL, C_VISCOUS, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
@@ -235,10 +235,15 @@ class Engine:
 
     # ---- inspection -------------------------------------------------------
     def exit_area_fraction(self, depth: float) -> float:
-        """Area fraction of droplets (by centre) in the hopper within ``depth`` behind the exit."""
-        x = self.pos[: self.n, 0]
-        inside = (x <= 0.0) & (x >= -depth)
-        return float(np.pi * (self.rad[: self.n][inside] ** 2).sum() / self.hopper.region_area(depth))
+        """Area fraction of droplets in the hopper between x = -depth and the exit line.
+
+        Each droplet contributes the part of its disk inside the slab
+        (difference of two circular segments); the region is the hopper's
+        cross-section over the slab.  Overlaps count twice, as in an image.
+        """
+        inside = sum(cap_area(x + depth, R) - cap_area(x, R) for x, R in zip(self.pos[: self.n, 0], self.rad[: self.n])
+                     if -depth - R < x < R)
+        return float(inside / self.hopper.region_area(depth))
 
     def max_speed(self) -> float:
         return float(self.info[I_VMAX])

@@ -164,29 +164,29 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
     )
 
 
-def _interval_fits(groups):
-    """Per group: pooled normalised intervals, their PDF and fits, per-seed alpha spread."""
+def _interval_fits(groups, bootstrap: int = 0, seed: int = 0):
+    """Per group: pooled normalised intervals, every fit of them, per-seed alpha spread."""
+    rng = np.random.default_rng(seed)
     out = []
     for key, runs in groups.items():
         r = runs[0][1].driving.rate
         pooled = np.concatenate([steady_intervals(ds) * r for ds, _, _ in runs])
-        fit = analysis.fit_power_law(pooled)
+        fit = analysis.fit_intervals(pooled, rng=rng, bootstrap=bootstrap)
         per_seed = [analysis.fit_power_law(steady_intervals(ds) * r)["alpha"] for ds, _, _ in runs]
         per_seed = np.array([a for a in per_seed if np.isfinite(a)])
-        expo = analysis.fit_exponential(pooled)
-        out.append((key, pooled, fit, per_seed, expo))
+        out.append((key, pooled, fit, per_seed, fit["exponential"]))
     return out
 
 
-def summarize_simpdf(run_paths) -> xr.Dataset:
-    """P(Delta t r) for each rate with power-law and exponential fits."""
+def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
+    """P(Delta t r) for each rate with power-law and exponential fits and the flow class."""
     groups = _group(run_paths, lambda p: p.driving.rate)
     centres, dens, fits = [], [], []
-    for rate, pooled, fit, per_seed, expo in _interval_fits(groups):
+    for rate, pooled, fit, per_seed, expo in _interval_fits(groups, bootstrap):
         c, d, _ = analysis.log_binned_pdf(pooled)
         centres.append(c)
         dens.append(d)
-        fits.append((rate, fit, expo, pooled.size))
+        fits.append((rate, fit, expo, pooled.size, analysis.fit_exponential(pooled)))
     rates = np.array([f[0] for f in fits])
     p0 = next(iter(groups.values()))[0][1]
     return xr.Dataset(
@@ -196,9 +196,17 @@ def summarize_simpdf(run_paths) -> xr.Dataset:
          "alpha_err": _v("rate", np.array([f[1]["alpha_err"] for f in fits]), "1", "standard error of alpha"),
          "xmin": _v("rate", np.array([f[1]["xmin"] for f in fits]), "1", "start of the power-law tail (r Delta t)"),
          "n_tail": _v("rate", np.array([f[1]["n_tail"] for f in fits]), "1", "intervals in the tail"),
-         "exp_rate": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
-                        "exponential fit: decay rate of p(r Delta t)"),
-         "n_intervals": _v("rate", np.array([f[3] for f in fits]), "1", "intervals pooled over seeds")},
+         "exp_rate": _v("rate", np.array([f[4]["rate"] for f in fits]), "1",
+                        "exponential fit to all intervals: decay rate of p(r Delta t)"),
+         "n_intervals": _v("rate", np.array([f[3] for f in fits]), "1", "intervals pooled over seeds"),
+         "flow_class": _v("rate", np.array([f[1]["class"] for f in fits], object), "1",
+                          "power law / intermediate / exponential (analysis.classify)"),
+         "p_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["p"] for f in fits]), "1",
+                        "Vuong p-value, power law vs exponential on the tail"),
+         "lr_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["R"] for f in fits]), "1",
+                         "log-likelihood ratio, power law vs exponential on the tail"),
+         "exp_rate_tail": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
+                             "exponential fitted to the tail (x >= xmin): decay rate")},
         coords={"rate": ("rate", rates, {"units": "1 / time", "long_name": "flux rate r"})},
         attrs={**_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness, "exit_width_d": p0.hopper.exit_width},
     )
@@ -279,16 +287,16 @@ def summarize_gravity(run_paths) -> xr.Dataset:
     )
 
 
-def summarize_alpha(run_paths, rate: float, stiffness: float) -> xr.Dataset:
+def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0) -> xr.Dataset:
     """alpha versus r (at stiffness) and versus s (at rate), for each exit width."""
     groups = _group(run_paths, lambda p: (p.hopper.exit_width, p.driving.rate, p.driving.stiffness))
-    fits = {k: (fit, per_seed) for k, _, fit, per_seed, _ in _interval_fits(groups)}
+    fits = {k: (fit, per_seed) for k, _, fit, per_seed, _ in _interval_fits(groups, bootstrap)}
     widths = sorted({k[0] for k in fits})
     rates = sorted({k[1] for k in fits if math.isclose(k[2], stiffness)})
     stiffs = sorted({k[2] for k in fits if math.isclose(k[1], rate)})
 
     def table(axis_vals, key_of):
-        a, e, sd, n = (np.full((len(widths), len(axis_vals)), np.nan) for _ in range(4))
+        a, e, sd, n, bs = (np.full((len(widths), len(axis_vals)), np.nan) for _ in range(5))
         for i, w in enumerate(widths):
             for j, v in enumerate(axis_vals):
                 got = fits.get(key_of(w, v))
@@ -296,7 +304,8 @@ def summarize_alpha(run_paths, rate: float, stiffness: float) -> xr.Dataset:
                     fit, per_seed = got
                     a[i, j], e[i, j], n[i, j] = fit["alpha"], fit["alpha_err"], fit["n_tail"]
                     sd[i, j] = per_seed.std(ddof=1) if per_seed.size > 1 else np.nan
-        return a, e, sd, n
+                    bs[i, j] = fit.get("alpha_boot_std", np.nan)
+        return a, e, sd, n, bs
 
     ar = table(rates, lambda w, r: (w, r, stiffness))
     as_ = table(stiffs, lambda w, s: (w, rate, s))
@@ -306,14 +315,16 @@ def summarize_alpha(run_paths, rate: float, stiffness: float) -> xr.Dataset:
          "alpha_vs_rate_err": _v(dims_r, ar[1], "1", "standard error of the pooled fit"),
          "alpha_vs_rate_seed_sd": _v(dims_r, ar[2], "1", "spread of alpha over seeds"),
          "alpha_vs_rate_n_tail": _v(dims_r, ar[3], "1", "intervals in the fitted tail"),
+         "alpha_vs_rate_boot_std": _v(dims_r, ar[4], "1", "bootstrap spread of alpha, x_min re-chosen"),
          "alpha_vs_stiffness": _v(dims_s, as_[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
          "alpha_vs_stiffness_err": _v(dims_s, as_[1], "1", "standard error of the pooled fit"),
          "alpha_vs_stiffness_seed_sd": _v(dims_s, as_[2], "1", "spread of alpha over seeds"),
-         "alpha_vs_stiffness_n_tail": _v(dims_s, as_[3], "1", "intervals in the fitted tail")},
+         "alpha_vs_stiffness_n_tail": _v(dims_s, as_[3], "1", "intervals in the fitted tail"),
+         "alpha_vs_stiffness_boot_std": _v(dims_s, as_[4], "1", "bootstrap spread of alpha, x_min re-chosen")},
         coords={"exit_width": ("exit_width", np.array(widths), {"units": "d", "long_name": "exit width w/d"}),
                 "rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"}),
                 "stiffness": ("stiffness", np.array(stiffs), {"units": "1 / area", "long_name": "stiffness s"})},
-        attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate},
+        attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate, "bootstrap": bootstrap},
     )
 
 

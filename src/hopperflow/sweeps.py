@@ -18,7 +18,32 @@ from .params import load_params
 
 # figures that need simulation points, and the keys their scene entry holds
 SIM_FIGURES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
-ALL_FIGURES = ("chamber", *SIM_FIGURES)
+# the paper's experimental-analysis figures, all drawn from one summary ("experiments")
+EXPERIMENT_FIGURES = ("ava", "intervalhist", "phase", "intervalfitting")
+ALL_FIGURES = ("chamber", *SIM_FIGURES, *EXPERIMENT_FIGURES)
+
+
+def summary_name(figure: str) -> str:
+    return "experiments" if figure in EXPERIMENT_FIGURES else figure
+
+
+def experiment_points(cfg: dict) -> list[Point]:
+    """Default data of the experimental figures: every compliance run of the sweeps, one experiment each."""
+    pts = {p for f in ("gravity", "alpha") for p in scene_points(cfg, f) if p.kind == "compliance"}
+    return sorted(pts)
+
+
+def experiment_inputs(cfg: dict, results_dir: str) -> list[str]:
+    """The files the experimental figures analyse: user data if configured, else simulated runs."""
+    from pathlib import Path
+
+    d = (cfg.get("experiments") or {}).get("data_dir")
+    if d:
+        files = sorted(str(p) for p in Path(d).iterdir() if p.suffix in (".csv", ".nc"))
+        if not files:
+            raise ValueError(f"experiments.data_dir = {d!r}: no .csv or .nc files there")
+        return files
+    return [f"{results_dir}/runs/{p.name}.nc" for p in experiment_points(cfg)]
 
 
 @dataclass(frozen=True, order=True)

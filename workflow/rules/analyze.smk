@@ -25,12 +25,29 @@ rule summary:
             if wc.figure == "alpha"
             else ""
         ),
+        bootstrap=config["experiments"]["bootstrap"],
     log:
         "logs/summaries/{figure}.log",
     conda:
         "../envs/hopperflow.yaml"
     shell:
-        "hopperflow summarize {wildcards.figure} {input} {params.extra} -o {output} > {log} 2>&1"
+        "hopperflow summarize {wildcards.figure} {input} {params.extra} --bootstrap {params.bootstrap} "
+        "-o {output} > {log} 2>&1"
 
 
-ruleorder: summary_chamber > summary
+rule summary_experiments:
+    input:
+        experiment_files,
+    output:
+        f"{RESULTS}/summaries/experiments.nc",
+    params:
+        bootstrap=config["experiments"]["bootstrap"],
+    log:
+        "logs/summaries/experiments.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow summarize experiments {input} --bootstrap {params.bootstrap} -o {output} > {log} 2>&1"
+
+
+ruleorder: summary_chamber > summary_experiments > summary

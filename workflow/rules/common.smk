@@ -3,6 +3,7 @@
 import yaml
 from snakemake.utils import validate
 
+from hopperflow import __version__ as ENGINE_VERSION
 from hopperflow import sweeps
 from hopperflow.params import ConfigError
 
@@ -14,6 +15,10 @@ except ConfigError as exc:
     raise ValueError(f"invalid workflow configuration: {exc}") from None
 
 RESULTS = config["results_dir"]
+try:  # a configured data directory must exist and hold data before anything runs
+    sweeps.experiment_inputs(config, RESULTS)
+except (OSError, ValueError) as exc:
+    raise ValueError(f"invalid workflow configuration: {exc}") from None
 FIGDIR = config["figures_dir"]
 FIGURES = list(sweeps.ALL_FIGURES)
 POINTS = {p.name: p for p in sweeps.all_points(config)}
@@ -23,7 +28,7 @@ PACKINGS = {sweeps.packing_name(w, s): (w, s) for w, s in sweeps.packings(config
 wildcard_constraints:
     point="(compliance|fixed)/[A-Za-z0-9_.+-]+",
     packing="w[0-9.]+_seed[0-9]+",
-    figure="|".join(sweeps.ALL_FIGURES),
+    figure="|".join(sweeps.SIM_FIGURES),
 
 
 def run_file(p):
@@ -53,6 +58,10 @@ def packing_config(wildcards):
 
 def point_packing(wildcards):
     return packing_file(POINTS[wildcards.point].packing)
+
+
+def experiment_files(wildcards):
+    return sweeps.experiment_inputs(config, RESULTS)
 
 
 def chamber_packing(wildcards):

@@ -1,4 +1,4 @@
-# Figures: one rule each, reading only that figure's summary. Restyling reruns no simulation.
+# Figures: one rule each, reading only its summary. Restyling one reruns no simulation.
 
 
 rule fig_chamber:
@@ -97,3 +97,59 @@ rule fig_alpha:
         "../envs/hopperflow.yaml"
     shell:
         "hopperflow figure alpha {input} -o {output.pdf} > {log} 2>&1"
+
+
+rule fig_ava:
+    input:
+        f"{RESULTS}/summaries/experiments.nc",
+    output:
+        pdf=report(f"{FIGDIR}/ava.pdf", caption="../report/fig_ava.rst", category="Figures"),
+        png=report(f"{FIGDIR}/ava.png", caption="../report/fig_ava.rst", category="Figures (PNG)"),
+    log:
+        "logs/figures/ava.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow figure ava {input} -o {output.pdf} > {log} 2>&1"
+
+
+rule fig_intervalhist:
+    input:
+        f"{RESULTS}/summaries/experiments.nc",
+    output:
+        pdf=report(f"{FIGDIR}/intervalhist.pdf", caption="../report/fig_intervalhist.rst", category="Figures"),
+        png=report(f"{FIGDIR}/intervalhist.png", caption="../report/fig_intervalhist.rst", category="Figures (PNG)"),
+    log:
+        "logs/figures/intervalhist.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow figure intervalhist {input} -o {output.pdf} > {log} 2>&1"
+
+
+rule fig_phase:
+    input:
+        f"{RESULTS}/summaries/experiments.nc",
+    output:
+        pdf=report(f"{FIGDIR}/phase.pdf", caption="../report/fig_phase.rst", category="Figures"),
+        png=report(f"{FIGDIR}/phase.png", caption="../report/fig_phase.rst", category="Figures (PNG)"),
+    log:
+        "logs/figures/phase.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow figure phase {input} -o {output.pdf} > {log} 2>&1"
+
+
+rule fig_intervalfitting:
+    input:
+        f"{RESULTS}/summaries/experiments.nc",
+    output:
+        pdf=report(f"{FIGDIR}/intervalfitting.pdf", caption="../report/fig_intervalfitting.rst", category="Figures"),
+        png=report(f"{FIGDIR}/intervalfitting.png", caption="../report/fig_intervalfitting.rst", category="Figures (PNG)"),
+    log:
+        "logs/figures/intervalfitting.log",
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow figure intervalfitting {input} -o {output.pdf} > {log} 2>&1"

@@ -32,6 +32,8 @@ rule pack:
         cfg=f"{RESULTS}/configs/packings/{{packing}}.yaml",
     output:
         f"{RESULTS}/packings/{{packing}}.nc",
+    params:
+        engine=ENGINE_VERSION,
     log:
         "logs/pack/{packing}.log",
     benchmark:
@@ -52,6 +54,8 @@ rule simulate:
         packing=point_packing,
     output:
         f"{RESULTS}/runs/{{point}}.nc",
+    params:
+        engine=ENGINE_VERSION,
     log:
         "logs/simulate/{point}.log",
     benchmark:

@@ -41,6 +41,14 @@ properties:
       simulate_runtime_min: {type: integer, minimum: 1, default: 120}
       pack_runtime_min: {type: integer, minimum: 1, default: 30}
       mem_mb: {type: integer, minimum: 100, default: 2000}
+  experiments:
+    description: data of the experimental-analysis figures (fig_ava, fig_intervalhist, fig_phase, fig_intervalfitting)
+    type: object
+    additionalProperties: false
+    default: {data_dir: null, bootstrap: 50}
+    properties:
+      data_dir: {type: [string, "null"], default: null}
+      bootstrap: {type: integer, minimum: 0, default: 50}
   scenes:
     type: object
     additionalProperties: false

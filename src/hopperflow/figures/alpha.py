@@ -4,9 +4,13 @@ from .common import colour, marker, np, plt
 
 
 def _err(d, name):
+    """The largest of: the fit's standard error, the spread over seeds, the bootstrap over x_min."""
     e = d[f"{name}_err"].values
-    sd = d[f"{name}_seed_sd"].values
-    return np.where(np.isfinite(sd), np.fmax(e, sd), e)
+    for extra in (f"{name}_seed_sd", f"{name}_boot_std"):
+        if extra in d:
+            v = d[extra].values
+            e = np.where(np.isfinite(v), np.fmax(e, v), e)
+    return e
 
 
 def draw(s):

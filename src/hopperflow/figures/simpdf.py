@@ -24,7 +24,8 @@ def draw(s):
             ax.loglog(xx, lam * np.exp(-lam * xx), "--", color="tab:blue", label=f"exponential, rate {lam:.2f}")
         ax.set_ylim(max(p[ok].min() / 5, 1e-8), p[ok].max() * 5)
         ax.set_ylabel("P(r Δt)")
-        ax.set_title(f"({lab}) r = {r:g}", fontsize=9, loc="left")
+        cls = f", class: {d.flow_class.values.item()}" if "flow_class" in d else ""
+        ax.set_title(f"({lab}) r = {r:g}{cls}", fontsize=9, loc="left")
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("r Δt")
     fig.tight_layout()

@@ -1,0 +1,9 @@
+id: sim_avalanche
+phi: 0.8696
+source: simulation
+time_units: s
+made_from: avalanche.nc
+rate: 0.001
+stiffness: 0.0001
+exit_width: 1.4
+seed: 1

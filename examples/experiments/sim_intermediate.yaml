@@ -1,0 +1,9 @@
+id: sim_intermediate
+phi: 0.944
+source: simulation
+time_units: s
+made_from: intermediate.nc
+rate: 0.01
+stiffness: 0.0001
+exit_width: 1.4
+seed: 1

@@ -1,0 +1,9 @@
+id: sim_smooth
+phi: 1.069
+source: simulation
+time_units: s
+made_from: smooth.nc
+rate: 0.03
+stiffness: 0.001
+exit_width: 1.4
+seed: 1
