@@ -140,7 +140,8 @@ def test_output_schema_has_units_names_and_provenance(small_packing, tmp_path):
 
 
 def test_blow_up_stops_with_a_message_and_leaves_no_file(small_packing, tmp_path):
-    p = params({**SMALL, "driving": {"mode": "fixed", "g": 1.0}, "integrator": {"dt": 2.5, "viscous": "lagged"},
+    p = params({**SMALL, "driving": {"mode": "fixed", "g": 1.0},
+                "integrator": {"dt": 2.5, "viscous": "lagged", "allow_unstable_dt": True},
                 "run": {"max_time": 100.0}})
     out = tmp_path / "boom.nc"
     with pytest.raises(SimulationError) as err:
@@ -148,6 +149,26 @@ def test_blow_up_stops_with_a_message_and_leaves_no_file(small_packing, tmp_path
     msg = str(err.value)
     assert "droplet" in msg and "t = " in msg and "step" in msg and "stability limit" in msg
     assert not out.exists() and not (tmp_path / "boom.nc.ckpt").exists()
+
+
+@pytest.mark.parametrize("method,law", [("rk4", "linear"), ("rk2", "linear"), ("euler", "inverse")])
+def test_dt_above_the_stability_limit_is_refused_with_the_bound(small_packing, method, law):
+    from hopperflow.params import ConfigError
+    from hopperflow.stability import dt_limit
+
+    p = params({**SMALL, "hopper": {**SMALL["hopper"], "wall_force": law}, "integrator": {"method": method}})
+    rmin = 1.0 * (1 - 3 * 0.1)  # the smallest radius the distribution can draw
+    limit = dt_limit(method, rmin, law)
+    ds = xr.load_dataset(small_packing)
+    pos, rad = np.stack([ds.x.values, ds.y.values], 1), ds.radius.values
+
+    def engine(dt):
+        return Engine(p.replace({"integrator.dt": dt}), pos, rad, ds.droplet_id.values, np.random.default_rng(0))
+
+    engine(0.999 * limit)  # just below: accepted
+    with pytest.raises(ConfigError) as err:
+        engine(1.01 * limit)
+    assert f"{limit:.4g}" in str(err.value) and "integrator.dt" in str(err.value)
 
 
 def test_packing_mismatch_is_refused(small_packing):

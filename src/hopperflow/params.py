@@ -84,6 +84,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "tol": Key("float", 1.0e-8, _between(0, 1e-2, True), "in (0, 1e-2] (relative residual)"),
         "max_iter": Key("int", 1000, _ge(1), ">= 1"),
         "skin": Key("float", 0.3, _between(0, 5, True), "in (0, 5] (units of radius_mean)"),
+        "allow_unstable_dt": Key("bool", False),
     },
     "clog": {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),

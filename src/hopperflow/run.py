@@ -34,7 +34,7 @@ from .integrate import (
 )
 from .neighbours import build_neighbours
 from .placement import fresh_droplet, place_at_back
-from .stability import dt_limit
+from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
 
@@ -80,6 +80,7 @@ class Engine:
     """One hopper's droplets and the machinery to step them."""
 
     def __init__(self, p, pos, rad, ids, rng, blocked: bool | None = None):
+        check_dt(p, rad)
         self.p = p
         self.hopper = Hopper.from_params(p, blocked=blocked)
         self.geom = self.hopper.as_array()

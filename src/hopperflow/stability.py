@@ -26,3 +26,29 @@ def wall_relaxation_rate(radius: float, wall_law: str) -> float:
 def dt_limit(method: str, smallest_radius: float, wall_law: str) -> float:
     """Largest stable dt for a lone droplet of the smallest radius on a wall."""
     return STABILITY_INTERVAL[method] / wall_relaxation_rate(smallest_radius, wall_law)
+
+
+def check_dt(p, radii) -> None:
+    """Refuse a dt above the stability limit for this run's smallest droplet and wall law.
+
+    The smallest droplet is the smaller of the given radii and the smallest
+    replacement the radius distribution can draw.  Above the limit a droplet
+    on a wall settles at a wrong rest position (or oscillates), so the run
+    would be wrong without failing; ``integrator.allow_unstable_dt: true``
+    lets a stability study run there anyway.
+    """
+    from .params import ConfigError
+    from .radii import smallest_radius
+
+    if p.integrator.allow_unstable_dt:
+        return
+    rmin = smallest_radius(p.droplets.radius_mean, p.droplets.polydispersity)
+    if len(radii):
+        rmin = min(rmin, float(min(radii)))
+    limit = dt_limit(p.integrator.method, rmin, p.hopper.wall_force)
+    if p.integrator.dt > limit:
+        raise ConfigError(
+            f"integrator.dt = {p.integrator.dt:g} is above the {p.integrator.method} stability limit "
+            f"{limit:.4g} for the smallest droplet (R = {rmin:.3g}, {p.hopper.wall_force} walls: relaxation "
+            f"rate {wall_relaxation_rate(rmin, p.hopper.wall_force):.3g}); use dt <= {limit:.4g} "
+            f"(or integrator.allow_unstable_dt: true to run anyway)")

@@ -13,4 +13,5 @@ def draw(s):
     ax.set_xlabel(f"flux (exits per {s.attrs['time_units']})")
     ax.set_ylabel("α")
     ax.set_title(f"power-law exponent of P(Δt), bootstrap over x_min ({s.attrs['bootstrap']} resamples)", fontsize=8)
+    fig.tight_layout()
     return fig

@@ -18,4 +18,5 @@ def draw(s):
     ax.legend(fontsize=7)
     if not np.isfinite(s.phi.values).any():
         ax.text(0.5, 0.5, "no φ recorded", transform=ax.transAxes, ha="center")
+    fig.tight_layout()
     return fig
