@@ -152,3 +152,33 @@ def test_outflow_bookkeeping_is_exact_over_ten_million_time_units():
     # A_excess is O(10) while r a0 t is O(3e4): its error stays at the rounding of r a0 t
     assert abs(Fraction(a_exc) - exact) < 4 * Fraction(r * a0 * t) * Fraction(2**-53)
     assert a_exc == pytest.approx(float(exact), abs=1e-10)
+
+
+@pytest.mark.parametrize("method", ["rk4", "rk2", "euler"])
+def test_measured_lone_droplet_limit_matches_the_analytic_bound(method):
+    from hopperflow.stability import dt_limit
+    from hopperflow.studies.stability import largest_stable, lone_droplet_ok
+
+    R = 0.7
+    bound = dt_limit(method, R, "linear")
+    measured = largest_stable(lambda dt: lone_droplet_ok(R, "linear", method, dt), 0.05 * bound, 4 * bound)
+    assert measured == pytest.approx(bound, rel=0.01)
+
+
+def test_above_the_limit_a_droplet_parks_wrongly_without_blowing_up():
+    """Just above the limit nothing is NaN: the droplet is simply not where it should rest."""
+    from hopperflow.stability import dt_limit
+    from hopperflow.studies.stability import lone_droplet_ok
+
+    from hopperflow.run import Engine
+
+    R, g = 0.7, 0.05
+    bound = dt_limit("rk4", R, "linear")
+    assert lone_droplet_ok(R, "linear", "rk4", 0.98 * bound)
+    assert not lone_droplet_ok(R, "linear", "rk4", 1.05 * bound)
+    p = params({"hopper": {"exit_blocked": True}, "driving": {"mode": "fixed", "g": g}, "droplets": {"n": 1},
+                "integrator": {"dt": 1.05 * bound, "allow_unstable_dt": True}, "run": {"max_time": 1e9, "sample_dt": 1e6}})
+    e = Engine(p, np.array([[-R, 0.0]]), np.array([R]), np.arange(1), np.random.default_rng(0), blocked=True)
+    e.advance(3000)  # no SimulationError: bounded
+    rest = -R * (1 - g * R * R)
+    assert np.isfinite(e.pos[0]).all() and abs(e.pos[0, 0] - rest) > 1e-3 * R

@@ -8,6 +8,7 @@
     hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
     hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
     hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
+    hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
 """
 
 from __future__ import annotations
@@ -76,7 +77,23 @@ def main(argv=None) -> int:
     s.add_argument("--tracks", action="store_true", help="trajectories from the run's snapshots")
     s.add_argument("--id", help="experiment id for the sidecar")
 
+    s = sub.add_parser("study", help="numerical studies (stability: largest stable dt, measured)")
+    s.add_argument("name", choices=["stability"])
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--csv", help="also write the table as CSV")
+
     args = ap.parse_args(argv)
+    if args.cmd == "study":
+        from pathlib import Path
+
+        from .output import write_atomic
+        from .studies import stability
+
+        ds = stability.run_study()
+        write_atomic(ds, args.output)
+        if args.csv:
+            Path(args.csv).write_text(stability.to_table(ds))
+        return 0
     if args.cmd == "export":
         from .experiments import DataError, export_exit_times, export_tracks
 

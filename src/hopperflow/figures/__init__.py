@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 
 NAMES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
-         "ava", "intervalhist", "phase", "intervalfitting")
+         "ava", "intervalhist", "phase", "intervalfitting", "stability")
 
 
 def draw(name: str, summary):

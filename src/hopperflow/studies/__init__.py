@@ -1,0 +1,1 @@
+"""Numerical studies: measured stability limits (and, later, the speed/accuracy trade)."""
