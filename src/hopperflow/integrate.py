@@ -95,8 +95,8 @@ def velocity(pos, rad, n, t, geom, drive, ctrl, nb, wall_cand, n_wall, F, nc, el
 
 
 @njit(cache=True)
-def _guess(n, out, a, ca, b, cb):
-    """out = ca a + cb b: the exact solver's initial guess for a stage."""
+def _lincomb(n, out, a, ca, b, cb):
+    """out = ca a + cb b over the first n rows (stage positions, updates, solver guesses)."""
     for i in range(n):
         out[i, 0] = ca * a[i, 0] + cb * b[i, 0]
         out[i, 1] = ca * a[i, 1] + cb * b[i, 1]
@@ -123,39 +123,33 @@ def take_step(pos, rad, n, step, geom, drive, ctrl, nb, wall_cand, n_wall, ref_p
     t = step * dt
     # stage 1 at (t, pos)
     if exact:
-        _guess(n, k[0], vel, 1.0, vel, 0.0)
+        _lincomb(n, k[0], vel, 1.0, vel, 0.0)
     code = velocity(pos, rad, n, t, geom, drive, ctrl, nb, wall_cand, n_wall,
                     F, nc, ell, S, vel, k[0], cg, dinv, stats, info)
     if code != 0:
         return code
     if method == 0:
-        for i in range(n):
-            xnew[i, 0] = pos[i, 0] + dt * k[0, i, 0]
-            xnew[i, 1] = pos[i, 1] + dt * k[0, i, 1]
+        _lincomb(n, xnew, pos, 1.0, k[0], dt)
         return 0
     n_more = 1 if method == 1 else 3
     for s in range(n_more):
         c = 0.5 if s < 2 else 1.0  # rk2: (1/2); rk4: (1/2, 1/2, 1)
-        for i in range(n):
-            xs[i, 0] = pos[i, 0] + c * dt * k[s, i, 0]
-            xs[i, 1] = pos[i, 1] + c * dt * k[s, i, 1]
+        _lincomb(n, xs, pos, 1.0, k[s], c * dt)
         if max_displacement2(xs, ref_pos, n) >= half_skin2:
             return -1
         if exact:
             if s == 0:
-                _guess(n, k[1], k[0], 2.0, k[1], -1.0)
+                _lincomb(n, k[1], k[0], 2.0, k[1], -1.0)
             elif s == 1:
-                _guess(n, k[2], k[1], 1.0, k[1], 0.0)
+                _lincomb(n, k[2], k[1], 1.0, k[1], 0.0)
             else:
-                _guess(n, k[3], k[2], 2.0, k[0], -1.0)
+                _lincomb(n, k[3], k[2], 2.0, k[0], -1.0)
         code = velocity(xs, rad, n, (step + c) * dt, geom, drive, ctrl, nb, wall_cand,
                         n_wall, F, nc, ell, S, k[s], k[s + 1], cg, dinv, stats, info)
         if code != 0:
             return code
     if method == 1:
-        for i in range(n):
-            xnew[i, 0] = pos[i, 0] + dt * k[1, i, 0]
-            xnew[i, 1] = pos[i, 1] + dt * k[1, i, 1]
+        _lincomb(n, xnew, pos, 1.0, k[1], dt)
     else:
         w = dt / 6.0
         for i in range(n):
