@@ -174,11 +174,8 @@ def test_convergence_order_with_time_dependent_compliance_drive(method, order):
 
 def _jammed():
     from hopperflow.packing import make_packing
-    from hopperflow.run import Engine
 
-    p = params({"droplets": {"n": 200}, "hopper": {"channel_width": 10.0}, "driving": {"mode": "fixed", "g": 0.01},
-                "hopper__exit_blocked": True} if False else
-               {"droplets": {"n": 200}, "hopper": {"channel_width": 10.0, "exit_blocked": True},
+    p = params({"droplets": {"n": 200}, "hopper": {"channel_width": 10.0, "exit_blocked": True},
                 "driving": {"mode": "fixed", "g": 0.01}, "packing": {"max_time": 2000.0}})
     pk = make_packing(p)
     return p, pk

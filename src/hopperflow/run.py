@@ -25,12 +25,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import arches
-from .driving import D_AREMOVED, D_BLOCKED, cap_area, drive_array, driving_state
+from .driving import D_AREMOVED, cap_area, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
-    C_DT, C_MAXIT, C_METHOD, C_SKIN, C_TOL, C_VISCOUS, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
+    C_DT, C_SKIN, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
     METHODS, RET_CONTACTS, RET_DONE, RET_EXITBUF, RET_LOGDOMAIN, RET_NBCAP, RET_NOCONV, RET_NONFINITE, RET_REMOVE,
-    RET_RUNAWAY, S_ITERS, S_REBUILDS, S_SOLVES, S_STEPS, VISCOUS, Buffers, advance,
+    RET_RUNAWAY, VISCOUS, Buffers, advance,
 )
 from .neighbours import build_neighbours
 from .placement import fresh_droplet, place_at_back

@@ -10,7 +10,7 @@ def draw(s):
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     draw_disks(ax, x, y, r, "0.85")
     draw_hopper(ax, a, back)
-    hw, hch, xm, th = a["half_exit"], a["half_channel"], a["x_meet"], a["theta_rad"]
+    hw, hch, th = a["half_exit"], a["half_channel"], a["theta_rad"]
     ax.annotate("", xy=(1.0, hw), xytext=(1.0, -hw), arrowprops=dict(arrowstyle="<->", lw=0.8))
     ax.text(1.6, 0, f"w = {a['exit_width_d']:g} d", va="center", fontsize=8)
     ax.annotate("", xy=(back + 1.5, hch), xytext=(back + 1.5, -hch), arrowprops=dict(arrowstyle="<->", lw=0.8))
