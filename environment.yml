@@ -16,6 +16,7 @@ dependencies:
   - tqdm>=4.66
   - matplotlib>=3.8
   - snakemake>=8.0
+  - snakemake-executor-plugin-slurm>=1.0
   - pytest>=8
   - powerlaw>=1.5
   - pip

@@ -1,4 +1,9 @@
 # Analysis: each figure's runs reduced to one summary NetCDF (fits live here).
+# Summaries and figures are quick: they run where snakemake runs, not on the cluster.
+localrules:
+    summary_chamber,
+    summary,
+    summary_experiments,
 
 
 rule summary_chamber:

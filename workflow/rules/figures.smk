@@ -1,5 +1,18 @@
 # Figures: one rule each, reading only its summary. Restyling one reruns no simulation.
 
+localrules:
+    fig_chamber,
+    fig_simpic,
+    fig_intervala,
+    fig_gravtime,
+    fig_simpdf,
+    fig_gravity,
+    fig_alpha,
+    fig_ava,
+    fig_intervalhist,
+    fig_phase,
+    fig_intervalfitting,
+
 
 rule fig_chamber:
     input:

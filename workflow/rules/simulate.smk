@@ -1,6 +1,12 @@
 # Simulation jobs: one settled packing per (exit width, seed), one run per sweep point.
 
 
+# bookkeeping rules run where snakemake runs, never as cluster jobs
+localrules:
+    point_config,
+    packing_config,
+
+
 rule point_config:
     output:
         f"{RESULTS}/configs/{{point}}.yaml",
