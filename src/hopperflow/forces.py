@@ -25,7 +25,9 @@ from numba import njit
 from .hopper import F0, wall_force
 
 
-@njit(cache=True)
+# contract (fused multiply-add) and arcp (reciprocal instead of division) cut
+# about 8% of a lagged step; results stay deterministic for a given build.
+@njit(cache=True, fastmath={"contract", "arcp"})
 def contact_and_driving_forces(pos, rad, n, g, start, idx, inv_s, wall_cand, n_wall, geom,
                                F, nc, ell, lag, v_prev, S):
     """Fill F (n, 2), nc (n) and ``ell``; S too if ``lag``.
