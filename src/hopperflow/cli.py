@@ -62,7 +62,7 @@ def main(argv=None) -> int:
     s.add_argument("--runs", default="results/runs")
     s.add_argument("--viscous-factor", type=float, default=None,
                    help="cost ratio of the config's viscous scheme to the measured one (default: 1, or the "
-                        "benchmark's exact/lagged ratio 3.2 when they differ)")
+                        "benchmark's exact/lagged ratio 3.7 when they differ)")
 
     s = sub.add_parser("fit", help="fit the exit intervals of one experiment; print JSON")
     s.add_argument("file", help="hopperflow run (.nc), CSV with column exit_time (s), or trackpy trajectories")
@@ -177,7 +177,7 @@ def _fit(args) -> int:
     return 0
 
 
-EXACT_OVER_LAGGED = 3.2  # python -m hopperflow.bench, N = 500 (README)
+EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 µs (README)
 
 
 def _estimate_cost(args) -> int:
