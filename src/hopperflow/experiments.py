@@ -126,7 +126,6 @@ def exit_times_from_tracks(path, header, rows, meta) -> np.ndarray:
         raise DataError(f"{path}: non-finite frame or {axis} values")
     order = np.lexsort((frame, part))
     frame, part, s = frame[order], part[order], sign * (coord[order] - pos)
-    times = []
     same = part[1:] == part[:-1]
     cross = same & (s[:-1] < 0) & (s[1:] >= 0)
     first = {}
@@ -136,8 +135,7 @@ def exit_times_from_tracks(path, header, rows, meta) -> np.ndarray:
             continue
         f = frame[k] + (frame[k + 1] - frame[k]) * (-s[k]) / (s[k + 1] - s[k])
         first[p] = f / rate
-    times = np.sort(np.fromiter(first.values(), float, len(first)))
-    return times
+    return np.sort(np.fromiter(first.values(), float, len(first)))
 
 
 def load_experiment(path) -> Experiment:
