@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
+import xarray as xr
 
 from hopperflow.params import load_params
 from hopperflow.run import Engine
@@ -53,3 +57,23 @@ def small_packing(tmp_path_factory):
     path = tmp_path_factory.mktemp("packing") / "packing.nc"
     write_atomic(packing_dataset(p, make_packing(p)), path)
     return path
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def copy_workflow(dest: Path) -> Path:
+    """A copy of the workflow (Snakefile, workflow/, config/, examples/) to run in isolation."""
+    for name in ("Snakefile", "workflow", "config", "examples"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
+    return dest
+
+
+def assert_same_data(a, b):
+    """Two NetCDF files (or datasets) with bit-identical data variables and coordinates."""
+    a = xr.load_dataset(a) if not isinstance(a, xr.Dataset) else a
+    b = xr.load_dataset(b) if not isinstance(b, xr.Dataset) else b
+    assert set(a.data_vars) == set(b.data_vars)
+    for k in list(a.data_vars) + list(a.coords):
+        assert np.array_equal(a[k].values, b[k].values, equal_nan=True), k

@@ -8,14 +8,11 @@ import shutil
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-import numpy as np
 import pytest
-import xarray as xr
 import yaml
+from conftest import ROOT, assert_same_data, copy_workflow
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def _slurm_up() -> bool:
@@ -28,13 +25,6 @@ def _slurm_up() -> bool:
 pytestmark = [pytest.mark.slurm, pytest.mark.skipif(not _slurm_up(), reason="no SLURM cluster (workflow/cluster/start_slurm.sh)")]
 
 
-def _copy(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "examples"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
-    return dest
-
-
 def _snakemake(cwd, *args):
     out = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True,
                          timeout=1200)
@@ -42,24 +32,17 @@ def _snakemake(cwd, *args):
     return out
 
 
-def _same_data(a: Path, b: Path):
-    x, y = xr.load_dataset(a), xr.load_dataset(b)
-    assert set(x.data_vars) == set(y.data_vars)
-    for v in x.data_vars:
-        assert np.array_equal(x[v].values, y[v].values, equal_nan=True), (a, v)
-
-
 def test_smoke_workflow_on_slurm_matches_a_local_run(tmp_path):
     (tmp_path / "slurm").mkdir()
     (tmp_path / "local").mkdir()
-    sl, lo = _copy(tmp_path / "slurm"), _copy(tmp_path / "local")
+    sl, lo = copy_workflow(tmp_path / "slurm"), copy_workflow(tmp_path / "local")
     out = _snakemake(sl, "--workflow-profile", "workflow/profiles/slurm", "--configfile", "config/smoke.yaml")
     assert "submitted with SLURM jobid" in out.stdout + out.stderr
     _snakemake(lo, "--cores", "2", "--configfile", "config/smoke.yaml")
     runs = sorted(p.relative_to(lo / "results/runs") for p in (lo / "results/runs").rglob("*.nc"))
     assert len(runs) >= 10
     for r in runs:
-        _same_data(sl / "results/runs" / r, lo / "results/runs" / r)
+        assert_same_data(sl / "results/runs" / r, lo / "results/runs" / r)
     for f in ("alpha", "gravity", "simpdf"):
         assert (sl / f"figures/{f}.png").exists()
 
@@ -100,4 +83,4 @@ def test_scancel_mid_run_then_resubmit_resumes_to_the_same_file(tmp_path):
     while state(job) and time.time() < deadline:
         time.sleep(0.5)
     assert out.exists() and not ck.exists()
-    _same_data(ref, out)
+    assert_same_data(ref, out)

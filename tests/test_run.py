@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import SMALL, params
+from conftest import SMALL, assert_same_data, params
 
 from hopperflow.driving import cap_area
 from hopperflow.output import run_dataset
@@ -105,19 +105,11 @@ def test_draining_without_replacement_records_what_is_left(small_packing, tmp_pa
     assert (left == 0) == (ds.attrs["stop_reason"] == "empty")
 
 
-def _data_equal(a: xr.Dataset, b: xr.Dataset):
-    assert set(a.data_vars) == set(b.data_vars)
-    for k in a.data_vars:
-        assert np.array_equal(a[k].values, b[k].values, equal_nan=True), k
-    for k in a.coords:
-        assert np.array_equal(a[k].values, b[k].values, equal_nan=True), k
-
-
 def test_same_seed_gives_identical_files_and_another_seed_does_not(tmp_path):
     cfg = {**COMPLIANCE, "droplets": {"n": 40}, "packing": {"max_time": 500.0}, "run": {**COMPLIANCE["run"], "exits": 15}}
     a = simulate(params(cfg), tmp_path / "a.nc")
     b = simulate(params(cfg), tmp_path / "b.nc")
-    _data_equal(xr.load_dataset(tmp_path / "a.nc"), xr.load_dataset(tmp_path / "b.nc"))
+    assert_same_data(xr.load_dataset(tmp_path / "a.nc"), xr.load_dataset(tmp_path / "b.nc"))
     c = simulate(params(cfg, run__seed=2), tmp_path / "c.nc")
     assert not np.array_equal(a.exit_time.values[:5], c.exit_time.values[:5])
     assert a.attrs["config"] == b.attrs["config"] and yaml.safe_load(a.attrs["config"])["run"]["seed"] == 1
@@ -203,7 +195,7 @@ def test_kill_and_resume_gives_an_identical_file(small_packing, tmp_path):
     assert _cli("simulate", str(tmp_path / "c.yaml"), "-o", str(out), "--packing", str(small_packing),
                 "--quiet").wait(timeout=300) == 0
     assert not ck.exists()
-    _data_equal(xr.load_dataset(ref), xr.load_dataset(out))
+    assert_same_data(xr.load_dataset(ref), xr.load_dataset(out))
 
 
 def test_cli_reports_bad_config_without_running(tmp_path):

@@ -1,17 +1,15 @@
 """The Snakemake workflow: lint, DAGs for every target and config, a smoke run, partial reruns."""
 
 import re
-import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from conftest import copy_workflow
 
-ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ["chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
            "ava", "intervalhist", "phase", "intervalfitting"]
 SUMMARY = {f: ("experiments" if f in ("ava", "intervalhist", "phase", "intervalfitting") else f) for f in FIGURES}
@@ -24,13 +22,6 @@ def snakemake(cwd, *args, check=True):
     if check and out.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{out.stdout[-4000:]}\n{out.stderr[-4000:]}")
     return out
-
-
-def copy_workflow(dest: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "examples"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
-    return dest
 
 
 @pytest.fixture(scope="module")

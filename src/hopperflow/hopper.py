@@ -83,13 +83,6 @@ class Hopper:
         funnel = 2.0 * (self.half_exit * u_meet + 0.5 * t * u_meet * u_meet)
         return funnel + 2.0 * self.half_channel * max(depth - u_meet, 0.0)
 
-    def outline(self, back: float) -> tuple[np.ndarray, np.ndarray]:
-        """Wall polylines (upper, lower) from x = ``back`` to the exit corners."""
-        xm = self.x_meet
-        up = np.array([[back, self.half_channel], [xm, self.half_channel], [0.0, self.half_exit]])
-        lo = up * np.array([1.0, -1.0])
-        return up, lo
-
 
 @njit(cache=True, inline="always")
 def _push(h, R, law):

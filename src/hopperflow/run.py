@@ -249,10 +249,6 @@ class Engine:
     def max_speed(self) -> float:
         return float(self.info[I_VMAX])
 
-    def contacts_and_walls(self):
-        """Overlapping pairs (i<j) and wall-side flags at the current positions."""
-        return arches.contacts_and_walls(self.pos[: self.n], self.rad[: self.n], self.geom)
-
     # ---- checkpoint state ---------------------------------------------------
     def state(self) -> dict:
         b = self.buf

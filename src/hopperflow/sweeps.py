@@ -23,9 +23,6 @@ EXPERIMENT_FIGURES = ("ava", "intervalhist", "phase", "intervalfitting")
 ALL_FIGURES = ("chamber", *SIM_FIGURES, *EXPERIMENT_FIGURES)
 
 
-def summary_name(figure: str) -> str:
-    return "experiments" if figure in EXPERIMENT_FIGURES else figure
-
 
 def experiment_points(cfg: dict) -> list[Point]:
     """Default data of the experimental figures: every compliance run of the sweeps, one experiment each."""
