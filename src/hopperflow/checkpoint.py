@@ -27,7 +27,8 @@ def save(run, path: Path, key: str) -> None:
         "format": FORMAT, "key": key, "engine": run.e.state(), "records": run.rec.__dict__,
         "rules": {k: getattr(run, k) for k in ("transient_end", "transient_end_exit", "last_event",
                                                "exits_since_clog", "steady_exits", "stop_reason", "wall_seconds",
-                                               "snap_steps")},
+                                               "snap_steps", "ff_active", "ff_scale", "quiet_start", "ff_backoff",
+                                               "ff_stats")},
     }
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:

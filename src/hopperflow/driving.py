@@ -7,10 +7,15 @@ droplets straddling the exit line x = 0, the circular segment beyond it, so
 A_out and g are continuous in time.  While the exit is blocked nothing has
 left: A_out is the removed area only.
 
+A warm start (``driving.g_start`` > 0) begins the chamber already inflated:
+A_excess(0) = (e^g_start - 1)/s, so g(0) = g_start and the ramp from g = 0
+is skipped; the transient rule still discards everything before the
+outflow settles at r.
+
 Fixed g (the paper's no-compliance runs, s -> infinity): g is a constant.
 
 ``drive`` is the small float array the kernels read:
-    [mode, r, s, a0, g_fixed, A_removed, blocked]
+    [mode, r, s, a0, g_fixed, A_removed, blocked, A_excess(0)]
 """
 
 from __future__ import annotations
@@ -21,11 +26,11 @@ import numpy as np
 from numba import njit
 
 MODE_COMPLIANCE, MODE_FIXED = 0, 1
-D_MODE, D_RATE, D_STIFF, D_A0, D_GFIX, D_AREMOVED, D_BLOCKED = range(7)
+D_MODE, D_RATE, D_STIFF, D_A0, D_GFIX, D_AREMOVED, D_BLOCKED, D_AEX0 = range(8)
 
 
 def drive_array(p, a_removed: float = 0.0, blocked: bool | None = None) -> np.ndarray:
-    d = np.zeros(7)
+    d = np.zeros(8)
     d[D_MODE] = MODE_COMPLIANCE if p.driving.mode == "compliance" else MODE_FIXED
     d[D_RATE] = p.driving.rate
     d[D_STIFF] = p.driving.stiffness
@@ -33,7 +38,13 @@ def drive_array(p, a_removed: float = 0.0, blocked: bool | None = None) -> np.nd
     d[D_GFIX] = p.driving.g
     d[D_AREMOVED] = a_removed
     d[D_BLOCKED] = 1.0 if (p.hopper.exit_blocked if blocked is None else blocked) else 0.0
+    d[D_AEX0] = initial_excess(p.driving.g_start, p.driving.stiffness)
     return d
+
+
+def initial_excess(g_start: float, stiffness: float) -> float:
+    """A_excess(0) that makes g(0) = g_start."""
+    return math.expm1(g_start) / stiffness
 
 
 @njit(cache=True)
@@ -81,7 +92,7 @@ def driving_state(pos, rad, n, t, drive):
     a_out = outflow_area(pos, rad, n, drive)
     if drive[D_MODE] == MODE_FIXED:
         return drive[D_GFIX], 0.0, a_out
-    a_exc = drive[D_RATE] * drive[D_A0] * t - a_out
+    a_exc = drive[D_RATE] * drive[D_A0] * t + drive[D_AEX0] - a_out
     arg = drive[D_STIFF] * a_exc
     if arg <= -1.0:
         return math.nan, a_exc, a_out

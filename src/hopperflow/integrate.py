@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .driving import driving_state
+from .driving import D_BLOCKED, driving_state
 from .forces import contact_and_driving_forces
 from .neighbours import build_neighbours, max_displacement2
 from .viscous import exact_velocities, lagged_velocities
@@ -175,7 +175,7 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
     half_skin = 0.5 * skin
     nstage = 4 if int(ctrl[C_METHOD]) == 2 else int(ctrl[C_METHOD]) + 1
     last = nstage - 1
-    blocked = drive[6] != 0.0
+    blocked = drive[D_BLOCKED] != 0.0
     for s in range(max_steps):
         step = step0 + s
         if exit_count[0] > exit_t.shape[0] - n:  # room for every droplet exiting at once

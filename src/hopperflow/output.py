@@ -95,6 +95,7 @@ def run_dataset(run) -> xr.Dataset:
         "transient_exits_count": run.transient_end_exit if run.transient_end_exit is not None else len(et),
         "wall_seconds": run.wall_seconds,
         "packing": run.packing_source,
+        **{f"fastforward_{k}": v for k, v in run.ff_stats.items()},
         **provenance(),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)

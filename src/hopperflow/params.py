@@ -76,6 +76,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "rate": Key("float", 1.0e-3, _gt(0), "> 0 (droplets per unit time)"),
         "stiffness": Key("float", 1.0e-4, _gt(0), "> 0 (per unit area)"),
         "g": Key("float", 0.01, _ge(0), ">= 0 (driving force per R^2)"),
+        "g_start": Key("float", 0.0, _between(0, 1), "in [0, 1] (compliance: g at t = 0, a warm start)"),
     },
     "integrator": {
         "method": Key("str", "rk4", choices=("rk4", "rk2", "euler")),
@@ -89,6 +90,19 @@ SPEC: dict[str, dict[str, Key]] = {
     "clog": {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
         "v_max": Key("float", 1.0e-5, _gt(0), "> 0 (simulation speed units)"),
+    },
+    # quasi-static jumps through clogs (quasistatic.py); compliance runs only: at
+    # fixed g a clog never breaks and the clog rule ends it instead
+    "fastforward": {
+        "enabled": Key("bool", False),
+        "v_enter": Key("float", 1.0e-3, _gt(0), "> 0 (largest speed of a quiescent hopper)"),
+        "quiet_time": Key("float", 50.0, _gt(0), "> 0 (simulation time quiescent, no exit, before jumping)"),
+        "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per jump)"),
+        "max_jump": Key("float", 1.0e4, _gt(0), "> 0 (simulation time units)"),
+        "min_jump": Key("float", 10.0, _gt(0), "> 0 (simulation time units; shorter jumps hand back to the dynamics)"),
+        "ftol": Key("float", 1.0e-7, _between(0, 1e-4, True), "in (0, 1e-4] (largest net force at equilibrium)"),
+        "d_yield": Key("float", 4.0, _gt(0), "> 0 (units of radius_mean: largest move per jump)"),
+        "max_iter": Key("int", 20000, _ge(10), ">= 10 (force evaluations per jump)"),
     },
     "packing": {
         "g": Key("float", 1.0e-2, _gt(0), "> 0 (driving force per R^2 while settling)"),
@@ -296,6 +310,9 @@ def _cross_checks(p: dict) -> list[str]:
         errs.append("run: exits, clogs and max_time are all .inf: the run would never stop (set one finite)")
     if p["driving"]["mode"] == "compliance" and r["clogs"] != INF:
         errs.append(f"run.clogs = {r['clogs']!r}: clog counting applies to driving.mode fixed only (use .inf)")
+    ff = p["fastforward"]
+    if ff["min_jump"] > ff["max_jump"]:
+        errs.append(f"fastforward.min_jump = {ff['min_jump']!r}: must be <= fastforward.max_jump ({ff['max_jump']})")
     if r["sample_dt"] < integ["dt"]:
         errs.append(f"run.sample_dt = {r['sample_dt']!r}: must be >= integrator.dt ({integ['dt']})")
     return errs

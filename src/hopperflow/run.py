@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import arches
-from .driving import D_AREMOVED, cap_area, drive_array, driving_state
+from .driving import D_AEX0, D_AREMOVED, cap_area, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
     C_DT, C_SKIN, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
@@ -34,9 +34,11 @@ from .integrate import (
 )
 from .neighbours import build_neighbours
 from .placement import fresh_droplet, place_at_back
+from . import quasistatic as qs
 from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
+QS_G_PASSES = 8  # force balances per jump, alternating with the update of g from the new positions
 
 
 class SimulationError(RuntimeError):
@@ -164,6 +166,59 @@ class Engine:
             else:
                 self._fail(code)
         return exits
+
+    def jump(self, nsteps: int, ff) -> tuple[int, np.ndarray]:
+        """Advance the clock ``nsteps`` steps with the droplets at the force balance of the new g.
+
+        Returns the quasistatic.relax code and its (evaluations, residual,
+        displacement).  On anything but QS_CONVERGED the state is unchanged.
+        """
+        n, b = self.n, self.buf
+        self.drive[D_AREMOVED] = self.a_removed[0] + self.a_removed[1]
+        # g at the new time for the present segments beyond the exit (they move by ~ the creep only)
+        g, a_exc, _ = driving_state(self.pos, self.rad, n, (self.step + nsteps) * self.dt, self.drive)
+        if math.isnan(g):
+            self.info[I_ERR_VALUE] = a_exc
+            self._fail(RET_LOGDOMAIN)
+        saved = self.pos[:n].copy()
+        if not hasattr(self, "_qs"):
+            self._qs = (np.zeros((self.cap + 1, 2)), np.zeros((self.cap, 2)), np.zeros((self.cap, 2)), np.zeros(3))
+        zero, v, x0, out = self._qs
+        dt_max = qs.fire_step_max(float(self.rad[:n].min()))
+        r2max = float((self.rad[:n] ** 2).max())
+        evals = 0
+        for _ in range(QS_G_PASSES):
+            code = qs.relax(self.pos, self.rad, n, g, self.geom, self.ctrl[C_SKIN], b.nb_start, b.nb_idx, b.nb_inv,
+                            b.ref_pos, b.wall_cand, b.nb_meta, b.F, b.nc, b.ell, b.S, zero, v, x0, ff.ftol,
+                            ff.max_iter, ff.d_yield * self.p.droplets.radius_mean, dt_max, out)
+            evals += int(out[0]) if code != qs.QS_NBCAP else 0
+            if code == qs.QS_NBCAP:
+                need = int(out[0])
+                b.nb_idx = np.zeros(2 * need + 64, np.int64)
+                b.nb_inv = np.zeros(2 * need + 64)
+                self.pos[:n] = saved
+                continue
+            if code != qs.QS_CONVERGED:
+                break
+            # g depends on the positions through the segments beyond the exit: balance again
+            # at the g of the new positions until the change is below the force tolerance
+            g_new, _, _ = driving_state(self.pos, self.rad, n, (self.step + nsteps) * self.dt, self.drive)
+            if abs(g_new - g) * r2max <= ff.ftol:
+                break
+            g = g_new
+        else:
+            code = qs.QS_NOCONV
+        out[0] = evals
+        if code != qs.QS_CONVERGED:
+            self.pos[:n] = saved
+            return code, out.copy()
+        self.step += nsteps
+        # at rest: the dynamics restarts from zero velocities (its guesses and lagged sums read them)
+        self.vel[: n + 1] = 0.0
+        b.k[:, : n + 1] = 0.0
+        self.info[I_VMAX] = 0.0
+        self.info[I_G] = g
+        return code, out.copy()
 
     def _remove_exited(self):
         """Droplets wholly past the exit leave; replaced at the back unless draining."""
@@ -316,6 +371,13 @@ class Run:
         self.steady_exits = 0
         self.stop_reason = None
         self.wall_seconds = 0.0
+        # fast-forward (quasistatic.py): compliance runs only
+        self.ff_on = p.fastforward.enabled and not self.fixed
+        self.ff_active = False
+        self.ff_scale = math.inf  # longest jump allowed now (halved on each rejection)
+        self.quiet_start = 0.0  # since when the hopper has been quiescent (at chunk boundaries)
+        self.ff_backoff = 1  # quiet_time multiplier: doubles on each hand-back until a jump or an exit succeeds
+        self.ff_stats = {"jumps": 0, "rejected": 0, "handbacks": 0, "jumped_time": 0.0, "evaluations": 0}
 
     # ---- rules ------------------------------------------------------------
     def _on_exit(self, t, did, R):
@@ -324,6 +386,7 @@ class Run:
         r.exit_id.append(did)
         r.exit_radius.append(R)
         self.last_event = max(self.last_event, t)
+        self.ff_backoff = 1
         self.exits_since_clog += 1
         if self.transient_end is None:
             self._check_transient()
@@ -399,6 +462,66 @@ class Run:
             if len(r.clog_time) >= self.p.run.clogs:
                 self.stop_reason = "clogs"
 
+    # ---- fast-forward ---------------------------------------------------------
+    def _check_quiescent(self):
+        """Start jumping once no droplet has moved faster than v_enter, nor exited, for quiet_time."""
+        e, ff = self.e, self.p.fastforward
+        if e.max_speed() >= ff.v_enter:
+            self.quiet_start = e.time
+        elif e.n and e.time - max(self.quiet_start, self.last_event) >= ff.quiet_time * self.ff_backoff:
+            self.ff_active = True
+            self.ff_scale = math.inf
+
+    def _jump(self):
+        """One quasi-static jump, or its rejection (halving the next; handing back below min_jump)."""
+        e, p, ff = self.e, self.p, self.p.fastforward
+        s0, dt = e.step, e.dt
+        t0 = e.time
+        g0, a_exc0, a_out0 = e.driving()
+        T = min(qs.jump_time(ff, p.driving.rate, p.driving.stiffness, p.a0, a_exc0), self.ff_scale)
+        # whole chunks, so the run's chunk, sample and clog grid stays aligned
+        m = max(1, int(T / dt) // self.chunk) * self.chunk
+        later = [k for k in self.snap_steps if k > s0]
+        if self.max_step is not None:
+            later.append(self.max_step)
+        if later:
+            m = min(m, min(later) - s0)
+        phi_depth = p.run.phi_depth * p.diameter
+        phi0 = e.exit_area_fraction(phi_depth)
+        code, out = e.jump(m, ff)
+        self.ff_stats["evaluations"] += int(out[0])
+        if code != qs.QS_CONVERGED:
+            self.ff_stats["rejected"] += 1
+            # bisect towards the yield point, by quarters: a yield seen at the full jump is usually
+            # close (the previous jump was accepted), a rejection at the first try is a flow
+            self.ff_scale = 0.25 * m * dt
+            if self.ff_scale < ff.min_jump:
+                self.ff_active = False
+                self.ff_stats["handbacks"] += 1
+                # the dynamics gets quiet_time (doubling while tries keep failing) before the next try
+                self.quiet_start = e.time
+                self.ff_backoff = min(2 * self.ff_backoff, 64)
+            return
+        self.ff_backoff = 1
+        self.ff_stats["jumps"] += 1
+        self.ff_stats["jumped_time"] += m * dt
+        _, _, a_out1 = e.driving()
+        phi1 = e.exit_area_fraction(phi_depth)
+        ks = range((s0 // self.sample_every + 1) * self.sample_every, s0 + m + 1, self.sample_every)
+        if len(ks):
+            times = [k * dt for k in ks]
+            g, a_exc, a_out, phi = qs.interpolate_samples(
+                t0, e.time, a_out0, a_out1, phi0, phi1, times, p.driving.rate, p.driving.stiffness, p.a0,
+                e.drive[D_AEX0])
+            r = self.rec
+            r.sample_time.extend(times)
+            r.sample_g.extend(g.tolist())
+            r.sample_excess.extend(a_exc.tolist())
+            r.sample_out.extend(a_out.tolist())
+            r.sample_phi.extend(phi.tolist())
+        if e.step in self.snap_steps:
+            self._snapshot()
+
     def _check_stop(self):
         if self.stop_reason:
             return True
@@ -429,6 +552,15 @@ class Run:
             if 0 in self.snap_steps:
                 self._snapshot()
         while not self._check_stop():
+            if self.ff_active:
+                self._jump()
+                if progress:
+                    progress(self)
+                if checkpoint:
+                    self.wall_seconds += time.perf_counter() - t0
+                    t0 = time.perf_counter()
+                    checkpoint(self)
+                continue
             target = self._next_boundary()
             for t, did, R in sorted(e.advance(target - e.step)):
                 self._on_exit(t, did, R)
@@ -440,6 +572,8 @@ class Run:
             if s % self.chunk == 0:
                 if self.fixed and e.n:
                     self._check_clog()
+                elif self.ff_on:
+                    self._check_quiescent()
                 if progress:
                     progress(self)
                 if checkpoint:
