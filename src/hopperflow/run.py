@@ -25,16 +25,33 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import arches
+from . import quasistatic as qs
 from .driving import D_AEX0, D_AREMOVED, cap_area, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
-    C_DT, C_SKIN, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VMAX,
-    METHODS, RET_CONTACTS, RET_DONE, RET_EXITBUF, RET_LOGDOMAIN, RET_NBCAP, RET_NOCONV, RET_NONFINITE, RET_REMOVE,
-    RET_RUNAWAY, VISCOUS, Buffers, advance,
+    C_DT,
+    C_SKIN,
+    I_ERR_DROPLET,
+    I_ERR_VALUE,
+    I_G,
+    I_NEED,
+    I_VMAX,
+    METHODS,
+    RET_CONTACTS,
+    RET_DONE,
+    RET_EXITBUF,
+    RET_LOGDOMAIN,
+    RET_NBCAP,
+    RET_NOCONV,
+    RET_NONFINITE,
+    RET_REMOVE,
+    RET_RUNAWAY,
+    VISCOUS,
+    Buffers,
+    advance,
 )
 from .neighbours import build_neighbours
 from .placement import fresh_droplet, place_at_back
-from . import quasistatic as qs
 from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
