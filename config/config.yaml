@@ -33,3 +33,26 @@ scenes:
     rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [3.0e-5, 1.0e-4, 1.0e-3]
+# Speed versus accuracy (snakemake study_accuracy; README "Speed versus accuracy").
+# The reference scene at this config's size (150 droplets); config/paper.yaml runs it at 500.
+accuracy:
+  exit_width: 1.4
+  rates: [1.0e-2, 1.0e-3]
+  stiffness: 1.0e-4
+  g: 0.005            # fixed-g scene, where P_clog changes fastest
+  g_start: 0.005      # deterministic window: compliance starts warm, so the hopper flows at once
+  seeds: [1, 2, 3]
+  reference: {method: rk4, dt: 0.05, viscous: exact, tol: 1.0e-10}
+  methods: [rk4, rk2, euler]
+  dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]   # cut at each method's stability bound
+  viscous: [exact, lagged]
+  tols: [1.0e-6, 1.0e-8]
+  fastforward: [rk4_dt0.1_lagged]
+  window: 50.0
+  warmup: 200.0
+  statistical: [rk4_dt0.1_exact_tol1e-08, rk4_dt0.1_lagged, rk4_dt0.2_lagged, rk2_dt0.1_lagged,
+                euler_dt0.05_lagged, rk4_dt0.1_lagged_ff]
+  exits: 60
+  transient_exits: 30
+  clogs: 10
+  max_time: 1.0e+5

@@ -22,3 +22,24 @@ scenes:
   gravity: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], g: [0.01, 0.05]}
   alpha: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], rate: 1.0e-2,
           stiffnesses: [1.0e-3, 3.0e-3]}
+# speed/accuracy study (snakemake study_accuracy): a tiny grid, for the tests
+accuracy:
+  exit_width: 1.4
+  rates: [3.0e-2]
+  stiffness: 1.0e-3
+  g: 0.02
+  g_start: 0.01
+  seeds: [1, 2]
+  reference: {method: rk4, dt: 0.05, viscous: exact, tol: 1.0e-10}
+  methods: [rk4, euler]
+  dts: [0.1, 0.2]
+  viscous: [exact, lagged]
+  tols: [1.0e-6]
+  fastforward: [rk4_dt0.1_lagged]
+  window: 20.0
+  warmup: 50.0
+  statistical: [rk4_dt0.1_lagged, rk4_dt0.1_lagged_ff]
+  exits: 12
+  transient_exits: 3
+  clogs: 2
+  max_time: 3000.0

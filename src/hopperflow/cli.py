@@ -77,23 +77,23 @@ def main(argv=None) -> int:
     s.add_argument("--tracks", action="store_true", help="trajectories from the run's snapshots")
     s.add_argument("--id", help="experiment id for the sidecar")
 
-    s = sub.add_parser("study", help="numerical studies (stability: largest stable dt, measured)")
-    s.add_argument("name", choices=["stability"])
+    s = sub.add_parser("study", help="numerical studies: stability (largest stable dt, measured); accuracy "
+                                     "(speed versus accuracy: accuracy-window, accuracy-config, accuracy-table)")
+    s.add_argument("name", choices=["stability", "accuracy-window", "accuracy-config", "accuracy-table"])
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--csv", help="also write the table as CSV")
+    s.add_argument("--config", help="accuracy: the workflow config (YAML)")
+    s.add_argument("--scene", help="accuracy: r<rate> or g<g>")
+    s.add_argument("--seed", type=int)
+    s.add_argument("--candidate", help="accuracy-config: candidate name")
+    s.add_argument("--packing", help="accuracy-window: the packing to start from")
+    s.add_argument("--windows", nargs="*", default=[], help="accuracy-table: the window files")
+    s.add_argument("--results", help="accuracy-table: the results directory")
+    s.add_argument("--benchmarks", help="accuracy-table: the benchmark directory")
 
     args = ap.parse_args(argv)
     if args.cmd == "study":
-        from pathlib import Path
-
-        from .output import write_atomic
-        from .studies import stability
-
-        ds = stability.run_study()
-        write_atomic(ds, args.output)
-        if args.csv:
-            Path(args.csv).write_text(stability.to_table(ds))
-        return 0
+        return _study(args)
     if args.cmd == "export":
         from .experiments import DataError, export_exit_times, export_tracks
 
@@ -178,6 +178,38 @@ def _fit(args) -> int:
 
 
 EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 µs (README)
+
+
+def _study(args) -> int:
+    from pathlib import Path
+
+    import yaml
+
+    from .output import write_atomic
+
+    if args.name == "stability":
+        from .studies import stability
+
+        ds = stability.run_study()
+        write_atomic(ds, args.output)
+        if args.csv:
+            Path(args.csv).write_text(stability.to_table(ds))
+        return 0
+    from .studies import accuracy
+
+    cfg = yaml.safe_load(Path(args.config).read_text())
+    if args.name == "accuracy-window":
+        write_atomic(accuracy.divergence(cfg, args.scene, args.seed, args.packing), args.output)
+    elif args.name == "accuracy-config":
+        out = accuracy.run_config(cfg, args.scene, args.candidate, args.seed)
+        Path(args.output).write_text(yaml.safe_dump(out, sort_keys=True))
+    else:
+        import xarray as xr
+
+        div = [xr.load_dataset(f, engine="netcdf4") for f in args.windows]
+        stat = accuracy.statistical_table(cfg, args.results, args.benchmarks)
+        accuracy.write_outputs(accuracy.combine(div, stat), args.output, args.csv or args.output + ".csv")
+    return 0
 
 
 def _estimate_cost(args) -> int:

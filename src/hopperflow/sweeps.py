@@ -159,11 +159,14 @@ def packing_config(cfg: dict, exit_width: float, seed: int) -> dict:
 def packings(cfg: dict) -> list[tuple[float, int]]:
     pk = {(p.exit_width, p.seed) for p in all_points(cfg)}
     pk.add((float(cfg["scenes"]["chamber"]["exit_width"]), int(cfg["seeds"][0])))
+    acc = cfg.get("accuracy")  # the speed/accuracy study starts from the same packings
+    if acc:
+        pk.update((float(acc["exit_width"]), int(s)) for s in acc["seeds"])
     return sorted(pk)
 
 
 def validate_points(cfg: dict) -> None:
-    """Validate every point's engine config now, before any job runs."""
+    """Validate every point's engine config now, before any job runs (the accuracy study's too)."""
     from .params import ConfigError
 
     for p in all_points(cfg):
@@ -171,3 +174,19 @@ def validate_points(cfg: dict) -> None:
             load_params(engine_config(cfg, p))
         except ConfigError as exc:
             raise ConfigError(f"simulation point {p.name}: {exc}") from None
+    if cfg.get("accuracy"):
+        from .studies import accuracy
+
+        try:
+            names = accuracy.by_name(cfg)
+        except StopIteration:
+            raise ConfigError("accuracy.fastforward: names a candidate that is not in the grid") from None
+        for name in cfg["accuracy"]["statistical"]:
+            if name not in names:
+                raise ConfigError(f"accuracy.statistical: {name!r} is not a candidate (known: {', '.join(names)})")
+        for scene in accuracy.scenes(cfg):
+            for name in names:
+                try:
+                    load_params(accuracy.run_config(cfg, scene, name, cfg["accuracy"]["seeds"][0]))
+                except ConfigError as exc:
+                    raise ConfigError(f"accuracy candidate {name} ({scene}): {exc}") from None

@@ -34,3 +34,120 @@ rule study_stability:
         f"{RESULTS}/studies/stability.csv",
         f"{FIGDIR}/stability.pdf",
         f"{FIGDIR}/stability.png",
+
+
+# ---- speed versus accuracy (hopperflow.studies.accuracy) ---------------------------
+if config.get("accuracy"):
+    from hopperflow.studies import accuracy as ACCURACY
+
+    ACC = config["accuracy"]
+    ACC_DIR = f"{RESULTS}/studies/accuracy"
+    ACC_SCENES = ACCURACY.scenes(config)
+    ACC_REF = ACCURACY.candidate_name(ACCURACY.candidates(config)[0])
+    ACC_STAT = [ACC_REF] + [n for n in ACC["statistical"] if n != ACC_REF]
+
+    localrules:
+        accuracy_study_config,
+        accuracy_run_config,
+
+    wildcard_constraints:
+        scene="(r|g)[0-9.e+-]+",
+        candidate="[A-Za-z0-9_.+-]+",
+
+    def acc_packing(wildcards):
+        return packing_file(sweeps.packing_name(float(ACC["exit_width"]), int(wildcards.seed)))
+
+    rule accuracy_study_config:
+        output:
+            f"{ACC_DIR}/config.yaml",
+        params:
+            cfg={k: config[k] for k in ("engine", "seeds", "compliance", "fixed", "scenes", "accuracy")},
+        log:
+            "logs/studies/accuracy/config.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        script:
+            "../scripts/write_config.py"
+
+    rule accuracy_window:
+        input:
+            cfg=f"{ACC_DIR}/config.yaml",
+            packing=lambda w: packing_file(sweeps.packing_name(float(ACC["exit_width"]), int(ACC["seeds"][0]))),
+        output:
+            f"{ACC_DIR}/window_{{scene}}.nc",
+        params:
+            seed=ACC["seeds"][0],
+        log:
+            "logs/studies/accuracy/window_{scene}.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow study accuracy-window -o {output} --config {input.cfg} --scene {wildcards.scene} "
+            "--seed {params.seed} --packing {input.packing} > {log} 2>&1"
+
+    rule accuracy_run_config:
+        output:
+            f"{ACC_DIR}/configs/{{scene}}/{{candidate}}_seed{{seed}}.yaml",
+        params:
+            cfg=lambda w: ACCURACY.run_config(config, w.scene, w.candidate, int(w.seed)),
+        log:
+            "logs/studies/accuracy/configs/{scene}/{candidate}_seed{seed}.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        script:
+            "../scripts/write_config.py"
+
+    rule accuracy_run:
+        input:
+            cfg=f"{ACC_DIR}/configs/{{scene}}/{{candidate}}_seed{{seed}}.yaml",
+            packing=acc_packing,
+        output:
+            f"{ACC_DIR}/runs/{{scene}}/{{candidate}}_seed{{seed}}.nc",
+        log:
+            "logs/studies/accuracy/runs/{scene}/{candidate}_seed{seed}.log",
+        benchmark:
+            f"benchmarks/studies/accuracy/runs/{{scene}}/{{candidate}}_seed{{seed}}.tsv"
+        threads: 1
+        resources:
+            runtime=config["resources"]["simulate_runtime_min"],
+            mem_mb=config["resources"]["mem_mb"],
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow simulate {input.cfg} --packing {input.packing} -o {output} --quiet > {log} 2>&1"
+
+    rule accuracy_table:
+        input:
+            cfg=f"{ACC_DIR}/config.yaml",
+            windows=expand(f"{ACC_DIR}/window_{{scene}}.nc", scene=ACC_SCENES),
+            runs=expand(f"{ACC_DIR}/runs/{{scene}}/{{candidate}}_seed{{seed}}.nc",
+                        scene=ACC_SCENES, candidate=ACC_STAT, seed=ACC["seeds"]),
+        output:
+            nc=f"{RESULTS}/studies/accuracy.nc",
+            csv=f"{RESULTS}/studies/accuracy.csv",
+        log:
+            "logs/studies/accuracy/table.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow study accuracy-table -o {output.nc} --csv {output.csv} --config {input.cfg} "
+            "--windows {input.windows} --results {RESULTS} --benchmarks benchmarks > {log} 2>&1"
+
+    rule fig_accuracy:
+        input:
+            f"{RESULTS}/studies/accuracy.nc",
+        output:
+            pdf=report(f"{FIGDIR}/accuracy.pdf", caption="../report/fig_accuracy.rst", category="Studies"),
+            png=report(f"{FIGDIR}/accuracy.png", caption="../report/fig_accuracy.rst", category="Studies"),
+        log:
+            "logs/figures/accuracy.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow figure accuracy {input} -o {output.pdf} > {log} 2>&1"
+
+    rule study_accuracy:
+        input:
+            f"{RESULTS}/studies/accuracy.csv",
+            f"{FIGDIR}/accuracy.pdf",
+            f"{FIGDIR}/accuracy.png",

@@ -49,6 +49,40 @@ properties:
     properties:
       data_dir: {type: [string, "null"], default: null}
       bootstrap: {type: integer, minimum: 0, default: 50}
+  accuracy:
+    description: the speed/accuracy study (snakemake study_accuracy; hopperflow.studies.accuracy)
+    type: object
+    additionalProperties: false
+    required: [exit_width, rates, stiffness, g, g_start, seeds, reference, methods, dts, viscous, tols,
+               window, warmup, statistical, exits, transient_exits, clogs, max_time]
+    properties:
+      exit_width: {$ref: "#/definitions/width"}
+      rates: {$ref: "#/definitions/rates"}
+      stiffness: {$ref: "#/definitions/posnum"}
+      g: {$ref: "#/definitions/posnum"}
+      g_start: {type: number, minimum: 0, maximum: 1}
+      seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2}
+      reference:
+        type: object
+        additionalProperties: false
+        required: [method, dt, viscous, tol]
+        properties:
+          method: {enum: [euler, rk2, rk4]}
+          dt: {$ref: "#/definitions/posnum"}
+          viscous: {enum: [exact, lagged]}
+          tol: {$ref: "#/definitions/posnum"}
+      methods: {type: array, items: {enum: [euler, rk2, rk4]}, minItems: 1}
+      dts: {$ref: "#/definitions/rates"}
+      viscous: {type: array, items: {enum: [exact, lagged]}, minItems: 1}
+      tols: {$ref: "#/definitions/rates"}
+      fastforward: {type: array, items: {type: string}}
+      window: {$ref: "#/definitions/posnum"}
+      warmup: {$ref: "#/definitions/posnum"}
+      statistical: {type: array, items: {type: string}}
+      exits: {type: integer, minimum: 1}
+      transient_exits: {type: integer, minimum: 0}
+      clogs: {type: integer, minimum: 1}
+      max_time: {$ref: "#/definitions/posnum"}
   scenes:
     type: object
     additionalProperties: false

@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 
 NAMES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
-         "ava", "intervalhist", "phase", "intervalfitting", "stability")
+         "ava", "intervalhist", "phase", "intervalfitting", "stability", "accuracy")
 
 
 def draw(name: str, summary):

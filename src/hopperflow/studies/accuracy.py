@@ -1,0 +1,345 @@
+"""Speed versus accuracy: integrator settings against a tight reference.
+
+The reference scene is the workflow's hopper (its engine section: N, exit
+width ``accuracy.exit_width``) driven three ways: compliance at two rates
+(``accuracy.rates``, stiffness ``accuracy.stiffness``) and a fixed g near
+where P_clog changes fastest (``accuracy.g``).  Candidates are the grid
+method x dt x viscous (x tol for exact), cut at the stability bound of the
+smallest radius the radius distribution can draw, plus fast-forward
+variants of some of them.
+
+Two kinds of error:
+- deterministic: from one flowing state (a warm-up with the reference
+  settings), every candidate runs ``window`` time units; the error is the
+  RMS distance of the droplets to where the reference put them (common
+  droplet ids, units of radius_mean) and the largest |g - g_ref| over the
+  window relative to the mean g.  Cost: process time per simulated time
+  unit, measured in the same process one candidate after another;
+- statistical: full runs (``accuracy.exits`` exits, every seed) of the
+  candidates in ``accuracy.statistical``: mean g, mean flux and the tail
+  exponent alpha of the exit intervals (compliance), P_clog and the flowing
+  flux (fixed g).  Each is a mean over seeds with its standard error; a
+  candidate is "within noise" of the reference when the difference is at
+  most twice the combined standard error.  Cost: CPU seconds of the runs
+  from their Snakemake benchmark files.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..params import load_params
+from ..radii import CUT_SIGMAS
+from ..run import Engine, SimulationError
+from ..stability import dt_limit
+from ..sweeps import Point, _merge, engine_config
+
+DIVERGENCE_SAMPLE = 1.0  # time between g samples of the deterministic window
+
+
+# ---- candidates -------------------------------------------------------------
+def candidate_name(c: dict) -> str:
+    name = f"{c['method']}_dt{c['dt']:g}_{c['viscous']}"
+    if c["viscous"] == "exact":
+        name += f"_tol{c['tol']:g}"
+    return name + ("_ff" if c.get("fastforward") else "")
+
+
+def smallest_radius(engine: dict) -> float:
+    p = load_params(engine)
+    return p.droplets.radius_mean * (1.0 - CUT_SIGMAS * p.droplets.polydispersity)
+
+
+def candidates(cfg: dict) -> list[dict]:
+    """The reference first, then the grid (stable dts only), then the fast-forward variants."""
+    acc = cfg["accuracy"]
+    law = load_params(cfg["engine"]).hopper.wall_force
+    rmin = smallest_radius(cfg["engine"])
+    ref = {**acc["reference"], "fastforward": False}
+    out = [ref]
+    for m, dt, v in itertools.product(acc["methods"], acc["dts"], acc["viscous"]):
+        if dt > dt_limit(m, rmin, law):
+            continue
+        for tol in (acc["tols"] if v == "exact" else [None]):
+            c = {"method": m, "dt": float(dt), "viscous": v, "tol": tol, "fastforward": False}
+            if candidate_name(c) != candidate_name(ref):
+                out.append(c)
+    for name in acc.get("fastforward", []):
+        base = next(c for c in out if candidate_name(c) == name)
+        out.append({**base, "fastforward": True})
+    return out
+
+
+def by_name(cfg: dict) -> dict[str, dict]:
+    return {candidate_name(c): c for c in candidates(cfg)}
+
+
+def overrides(c: dict) -> dict:
+    o = {"integrator": {"method": c["method"], "dt": c["dt"], "viscous": c["viscous"]},
+         "fastforward": {"enabled": bool(c.get("fastforward"))}}
+    if c["viscous"] == "exact":
+        o["integrator"]["tol"] = c["tol"]
+    return o
+
+
+# ---- scenes -----------------------------------------------------------------
+def scenes(cfg: dict) -> list[str]:
+    acc = cfg["accuracy"]
+    return [f"r{r:g}" for r in acc["rates"]] + [f"g{acc['g']:g}"]
+
+
+def scene_point(cfg: dict, scene: str, seed: int) -> Point:
+    acc = cfg["accuracy"]
+    w = float(acc["exit_width"])
+    if scene.startswith("r"):
+        return Point("compliance", w, int(seed), rate=float(scene[1:]), stiffness=float(acc["stiffness"]))
+    return Point("fixed", w, int(seed), g=float(scene[1:]))
+
+
+def run_config(cfg: dict, scene: str, name: str, seed: int) -> dict:
+    """Engine config of one statistical run: the scene's point, the study's stop rules, the candidate."""
+    acc = cfg["accuracy"]
+    pt = scene_point(cfg, scene, seed)
+    base = engine_config(cfg, pt)
+    stop = {"exits": acc["exits"], "transient_exits": acc["transient_exits"], "max_time": acc["max_time"]}
+    if pt.kind == "fixed":
+        stop["clogs"] = acc["clogs"]
+    return _merge(base, {**overrides(by_name(cfg)[name]), "run": stop})
+
+
+# ---- deterministic divergence -------------------------------------------------
+def _warm_state(cfg, scene, seed, packing):
+    """A flowing state: the packing run with the reference settings for ``warmup`` time units.
+
+    Compliance scenes start warm (driving.g_start = accuracy.g_start), so the
+    hopper flows from the first step instead of spending the ramp clogged.
+    """
+    from ..packing import load_packing
+
+    acc = cfg["accuracy"]
+    eng = _merge(engine_config(cfg, scene_point(cfg, scene, seed)), overrides(candidates(cfg)[0]))
+    if scene.startswith("r"):
+        eng = _merge(eng, {"driving": {"g_start": float(acc["g_start"])}})
+    p = load_params(eng)
+    pk = load_packing(packing, p)
+    e = Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([seed, 1]))
+    e.advance(int(round(acc["warmup"] / p.integrator.dt)))
+    g, a_exc, _ = e.driving()
+    return eng, e, g, a_exc
+
+
+def _window(eng: dict, state, c: dict, window: float):
+    """Run one candidate over the window from ``state``; (positions by id, g samples, seconds)."""
+    pos, rad, ids, a_removed, g0, a_exc0, next_id = state
+    over = overrides(c)
+    drive = {"g_start": math.log1p(load_params(eng).driving.stiffness * a_exc0)} \
+        if load_params(eng).driving.mode == "compliance" else {}
+    p = load_params(_merge(eng, {**over, "driving": drive}))
+    e = Engine(p, pos, rad, ids, np.random.default_rng(0))
+    e.a_removed = a_removed
+    e.next_id = next_id
+    every = int(round(DIVERGENCE_SAMPLE / p.integrator.dt))
+    g = [e.driving()[0]]
+    t0 = time.process_time()
+    for _ in range(int(round(window / DIVERGENCE_SAMPLE))):
+        e.advance(every)
+        g.append(e.driving()[0])
+    cost = time.process_time() - t0
+    return dict(zip(e.ids[: e.n].tolist(), e.pos[: e.n].copy())), np.array(g), cost
+
+
+def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
+    """Deterministic errors of every candidate over the window, from one flowing state."""
+    acc = cfg["accuracy"]
+    eng, e, g0, a_exc0 = _warm_state(cfg, scene, seed, packing)
+    state = (e.pos[: e.n].copy(), e.rad[: e.n].copy(), e.ids[: e.n].copy(), e.a_removed, g0, a_exc0, e.next_id)
+    cands = candidates(cfg)
+    ref_pos, ref_g, _ = _window(eng, state, cands[0], acc["window"])
+    rows = []
+    for c in cands:
+        try:
+            pos, g, cost = _window(eng, state, c, acc["window"])
+        except SimulationError:
+            rows.append((math.inf, math.inf, math.nan, 0))
+            continue
+        common = sorted(set(pos) & set(ref_pos))
+        d2 = [float(np.sum((pos[i] - ref_pos[i]) ** 2)) for i in common]
+        r_mean = load_params(eng).droplets.radius_mean
+        pos_err = math.sqrt(np.mean(d2)) / r_mean if d2 else math.inf
+        g_err = float(np.max(np.abs(g - ref_g)) / np.mean(np.abs(ref_g)))
+        rows.append((pos_err, g_err, cost / acc["window"], 1))
+    pos_err, g_err, cost, ok = (np.array(v) for v in zip(*rows))
+    return xr.Dataset(
+        {
+            **_candidate_vars(cands),
+            "position_error": ("candidate", pos_err, {"units": "radius_mean",
+                                                      "long_name": "RMS distance to the reference after the window"}),
+            "g_error": ("candidate", g_err, {"units": "1", "long_name": "max |g - g_ref| over the window / mean g"}),
+            "cost": ("candidate", cost, {"units": "core-s per time unit",
+                                          "long_name": "process time per simulated time unit"}),
+            "stable": ("candidate", ok.astype(np.int8), {"long_name": "ran the window without a blow-up"}),
+        },
+        coords={"candidate": [candidate_name(c) for c in cands]},
+        attrs={"scene": scene, "seed": seed, "window": acc["window"], "warmup": acc["warmup"], "g_start": g0},
+    )
+
+
+def _candidate_vars(cands):
+    return {
+        "method": ("candidate", [c["method"] for c in cands]),
+        "dt": ("candidate", np.array([c["dt"] for c in cands], float)),
+        "viscous": ("candidate", [c["viscous"] for c in cands]),
+        "tol": ("candidate", np.array([c["tol"] if c["tol"] is not None else np.nan for c in cands], float)),
+        "fastforward": ("candidate", np.array([int(bool(c.get("fastforward"))) for c in cands], np.int8)),
+    }
+
+
+# ---- statistical errors -------------------------------------------------------
+def run_observables(path) -> dict:
+    """The statistical observables of one finished run."""
+    from ..analysis.clogging import clog_probability, flowing_flux
+    from ..analysis.tails import fit_power_law
+    from ..summaries import steady_exit_times, steady_intervals
+
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        ds = ds.load()
+    t_end = float(ds.final_time)
+    t0 = float(ds.attrs["transient_end_time"])
+    t0 = 0.0 if not math.isfinite(t0) else t0
+    if ds.attrs["driving_mode"] == "compliance":
+        steady = ds.time.values > t0
+        n = steady_exit_times(ds).size
+        iv = steady_intervals(ds)
+        alpha = fit_power_law(iv)["alpha"] if iv.size >= 20 else math.nan
+        return {"mean_g": float(ds.g.values[steady].mean()), "flux": n / (t_end - t0) if t_end > t0 else math.nan,
+                "alpha": float(alpha)}
+    pc = clog_probability(ds.clog_exits.values)
+    return {"p_clog": pc["p_clog"],
+            "flux": flowing_flux(ds.exit_time.values, ds.clog_time.values, ds.unclog_time.values, 0.0, t_end)}
+
+
+OBSERVABLES = {"compliance": ("mean_g", "flux", "alpha"), "fixed": ("p_clog", "flux")}
+
+
+def _bench_cpu(tsv) -> float:
+    with open(tsv) as f:
+        row = next(csv.DictReader(f, delimiter="\t"))
+    return float(row.get("cpu_time") or 0.0) or float(row["s"])
+
+
+def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
+    """Per scene and statistical candidate: each observable's mean, standard error, error and noise."""
+    acc = cfg["accuracy"]
+    names = [candidate_name(candidates(cfg)[0])] + [n for n in acc["statistical"]
+                                                     if n != candidate_name(candidates(cfg)[0])]
+    obs_all = ("mean_g", "flux", "alpha", "p_clog")
+    sc = scenes(cfg)
+    shape = (len(sc), len(names))
+    mean = {o: np.full(shape, np.nan) for o in obs_all}
+    sem = {o: np.full(shape, np.nan) for o in obs_all}
+    cost = np.full(shape, np.nan)
+    for a, s in enumerate(sc):
+        for b, name in enumerate(names):
+            vals = [run_observables(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
+            cpu = [_bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
+            cost[a, b] = float(np.mean(cpu))
+            for o in vals[0]:
+                x = np.array([v[o] for v in vals], float)
+                x = x[np.isfinite(x)]
+                if x.size:
+                    mean[o][a, b] = x.mean()
+                    sem[o][a, b] = x.std(ddof=1) / math.sqrt(x.size) if x.size > 1 else np.nan
+    data = {"cost": (("scene", "candidate"), cost, {"units": "core-s per run", "long_name": "mean CPU time of a run"})}
+    for o in obs_all:
+        err = np.abs(mean[o] - mean[o][:, :1])
+        noise = np.sqrt(sem[o] ** 2 + sem[o][:, :1] ** 2)
+        data[o] = (("scene", "candidate"), mean[o], {"long_name": f"{o}, mean over seeds"})
+        data[f"{o}_sem"] = (("scene", "candidate"), sem[o], {"long_name": f"{o}, standard error over seeds"})
+        data[f"{o}_error"] = (("scene", "candidate"), err, {"long_name": f"|{o} - reference|"})
+        data[f"{o}_noise"] = (("scene", "candidate"), noise, {"long_name": "combined standard error"})
+    by = by_name(cfg)
+    return xr.Dataset({**data, **_candidate_vars([by[n] for n in names])},
+                      coords={"scene": sc, "candidate": names}, attrs={"seeds": len(acc["seeds"])})
+
+
+def stat_stem(scene: str, name: str, seed: int) -> str:
+    return f"studies/accuracy/runs/{scene}/{name}_seed{seed}"
+
+
+# ---- the table ------------------------------------------------------------------
+def combine(div: list[xr.Dataset], stat: xr.Dataset) -> xr.Dataset:
+    """One dataset: deterministic errors by scene (dims scene x candidate) and the statistical table."""
+    d = xr.concat([x.expand_dims(scene=[x.attrs["scene"]]) for x in div], dim="scene")
+    keep = ("position_error", "g_error", "cost", "stable")
+    out = xr.Dataset({f"window_{k}": d[k] for k in keep})
+    for k in ("method", "dt", "viscous", "tol", "fastforward"):
+        out[k] = div[0][k]
+    stat = stat.rename({"candidate": "stat_candidate"})
+    for k in stat.data_vars:
+        out[f"stat_{k}" if k in ("method", "dt", "viscous", "tol", "fastforward") else k] = stat[k]
+    out.attrs.update({"window": div[0].attrs["window"], "seeds": stat.attrs["seeds"]})
+    return out
+
+
+def within_noise(ds: xr.Dataset, scene: str, name: str) -> bool:
+    """Every statistical observable of the candidate within twice the combined standard error."""
+    sub = ds.sel({"scene": scene, "stat_candidate": name})
+    for o in ("mean_g", "flux", "alpha", "p_clog"):
+        e, n = float(sub[f"{o}_error"]), float(sub[f"{o}_noise"])
+        if math.isfinite(e) and math.isfinite(n) and e > 2.0 * n:
+            return False
+    return True
+
+
+def to_csv(ds: xr.Dataset) -> str:
+    """Two blocks: the deterministic table (one row per scene and candidate), then the statistical one."""
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["kind", "scene", "candidate", "method", "dt", "viscous", "tol", "fastforward", "cost_core_s",
+                "position_error", "g_error", "mean_g", "mean_g_sem", "flux", "flux_sem", "alpha", "alpha_sem",
+                "p_clog", "p_clog_sem", "within_noise"])
+    for s in ds.scene.values:
+        for c in ds.candidate.values:
+            x = ds.sel(scene=s, candidate=c)
+            w.writerow(["window", s, c, str(x.method.values), float(x.dt), str(x.viscous.values), float(x.tol),
+                        int(x.fastforward), f"{float(x.window_cost):.4g}", f"{float(x.window_position_error):.4g}",
+                        f"{float(x.window_g_error):.4g}"] + [""] * 9)
+        for c in ds.stat_candidate.values:
+            x = ds.sel(scene=s, stat_candidate=c)
+            vals = []
+            for o in ("mean_g", "flux", "alpha", "p_clog"):
+                vals += [f"{float(x[o]):.5g}", f"{float(x[o + '_sem']):.3g}"]
+            w.writerow(["runs", s, c, str(x.stat_method.values), float(x.stat_dt), str(x.stat_viscous.values),
+                        float(x.stat_tol), int(x.stat_fastforward), f"{float(x.cost):.4g}", "", "", *vals,
+                        int(within_noise(ds, str(s), str(c)))])
+    return buf.getvalue()
+
+
+def pareto_front(cost, err) -> np.ndarray:
+    """Indices of the candidates no other beats in both cost and error, by increasing cost."""
+    cost, err = np.asarray(cost, float), np.asarray(err, float)
+    ok = np.isfinite(cost) & np.isfinite(err)
+    idx = [i for i in np.argsort(cost) if ok[i]]
+    front, best = [], math.inf
+    for i in idx:
+        if err[i] < best:
+            front.append(i)
+            best = err[i]
+    return np.array(front, int)
+
+
+def write_outputs(ds: xr.Dataset, nc, csv_path) -> None:
+    from ..output import write_atomic
+    from ..provenance import provenance
+
+    ds.attrs.update({"title": "hopperflow speed/accuracy study", **provenance()})
+    write_atomic(ds, nc)
+    Path(csv_path).write_text(to_csv(ds))

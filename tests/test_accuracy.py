@@ -1,0 +1,84 @@
+"""The speed/accuracy study: candidate grid, Pareto front, and the smoke study end to end."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from conftest import ROOT, copy_workflow
+from test_workflow import snakemake
+
+from hopperflow.params import ConfigError
+from hopperflow.stability import dt_limit
+from hopperflow.studies import accuracy
+from hopperflow.sweeps import validate_points
+
+
+def _cfg(**acc):
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["accuracy"].update(acc)
+    return cfg
+
+
+def test_candidates_stop_at_each_methods_stability_bound():
+    cfg = _cfg()
+    cands = accuracy.candidates(cfg)
+    assert accuracy.candidate_name(cands[0]) == "rk4_dt0.05_exact_tol1e-10"
+    rmin = accuracy.smallest_radius(cfg["engine"])  # 0.7 at polydispersity 0.1
+    assert rmin == pytest.approx(0.7)
+    for c in cands:
+        assert c["dt"] <= dt_limit(c["method"], rmin, "linear")
+    dts = {m: {c["dt"] for c in cands if c["method"] == m} for m in ("rk4", "rk2", "euler")}
+    assert max(dts["rk4"]) == 0.8  # 0.8 < 2.785 x 0.7^3 = 0.955
+    assert max(dts["euler"]) == 0.4 and max(dts["rk2"]) == 0.4  # 0.8 > 2 x 0.7^3 = 0.686
+    names = [accuracy.candidate_name(c) for c in cands]
+    assert len(names) == len(set(names)) and "rk4_dt0.1_lagged_ff" in names
+    # exact comes with every tolerance, lagged without
+    assert {"rk4_dt0.1_exact_tol1e-06", "rk4_dt0.1_exact_tol1e-08", "rk4_dt0.1_lagged"} <= set(names)
+
+
+def test_unknown_statistical_candidate_is_refused_with_the_known_ones():
+    with pytest.raises(ConfigError, match=r"accuracy.statistical: 'rk5_dt0.1_lagged' is not a candidate .*rk4_dt0.1"):
+        validate_points(_cfg(statistical=["rk5_dt0.1_lagged"]))
+
+
+def test_pareto_front_keeps_only_undominated_points():
+    cost = [1.0, 2.0, 3.0, 4.0, 5.0, np.nan]
+    err = [5.0, 6.0, 2.0, 2.0, 1.0, 0.1]
+    assert accuracy.pareto_front(cost, err).tolist() == [0, 2, 4]
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    d = copy_workflow(tmp_path_factory.mktemp("acc"))
+    snakemake(d, "study_accuracy", "--cores", "2", "--configfile", "config/smoke.yaml")
+    return d
+
+
+def test_smoke_study_writes_table_figure_and_provenance(study):
+    rows = list(csv.DictReader(io.StringIO((study / "results/studies/accuracy.csv").read_text())))
+    cfg = yaml.safe_load((study / "config/smoke.yaml").read_text())
+    names = [accuracy.candidate_name(c) for c in accuracy.candidates(cfg)]
+    for scene in accuracy.scenes(cfg):
+        window = {r["candidate"]: r for r in rows if r["kind"] == "window" and r["scene"] == scene}
+        assert set(window) == set(names)
+        assert float(window[names[0]]["position_error"]) == 0.0  # the reference against itself
+        runs = {r["candidate"]: r for r in rows if r["kind"] == "runs" and r["scene"] == scene}
+        assert set(runs) == {names[0], *cfg["accuracy"]["statistical"]}
+        assert all(float(r["cost_core_s"]) > 0 for r in runs.values())
+    ds = xr.load_dataset(study / "results/studies/accuracy.nc")
+    assert ds.attrs["git_commit"] and ds.attrs["hopperflow_version"]
+    assert (study / "figures/accuracy.pdf").stat().st_size > 0 and (study / "figures/accuracy.png").exists()
+
+
+def test_window_error_of_euler_is_first_order_in_dt(study):
+    """Forward Euler's error over a fixed window doubles with dt (exact solve: the tolerance is far below it)."""
+    ds = xr.load_dataset(study / "results/studies/accuracy.nc")
+    for scene in ds.scene.values:
+        e = ds.window_position_error.sel(scene=scene)
+        ratio = float(e.sel(candidate="euler_dt0.2_exact_tol1e-06") / e.sel(candidate="euler_dt0.1_exact_tol1e-06"))
+        assert 1.6 < ratio < 2.5, (scene, ratio)
+        # and RK4 at the same dt is far closer to the reference than Euler
+        assert float(e.sel(candidate="rk4_dt0.1_exact_tol1e-06")) < 0.1 * float(e.sel(candidate="euler_dt0.1_exact_tol1e-06"))
