@@ -91,7 +91,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
         "v_max": Key("float", 1.0e-5, _gt(0), "> 0 (simulation speed units)"),
     },
-    # quasi-static jumps through clogs (quasistatic.py); compliance runs only: at
+    # implicit steps through slow stretches (implicit.py); compliance runs only: at
     # fixed g a clog never breaks and the clog rule ends it instead
     "fastforward": {
         "enabled": Key("bool", False),
@@ -100,9 +100,9 @@ SPEC: dict[str, dict[str, Key]] = {
         "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per jump)"),
         "max_jump": Key("float", 1.0e4, _gt(0), "> 0 (simulation time units)"),
         "min_jump": Key("float", 10.0, _gt(0), "> 0 (simulation time units; shorter jumps hand back to the dynamics)"),
-        "ftol": Key("float", 1.0e-7, _between(0, 1e-4, True), "in (0, 1e-4] (largest net force at equilibrium)"),
-        "d_yield": Key("float", 4.0, _gt(0), "> 0 (units of radius_mean: largest move per jump)"),
-        "max_iter": Key("int", 20000, _ge(10), ">= 10 (force evaluations per jump)"),
+        "xtol": Key("float", 1.0e-3, _between(0, 1, True), "in (0, 1] (units of radius_mean: local error per step)"),
+        "max_newton": Key("int", 8, _ge(1), ">= 1 (Newton iterations per implicit step)"),
+        "max_cg": Key("int", 200, _ge(1), ">= 1 (conjugate-gradient iterations per Newton iteration)"),
     },
     "packing": {
         "g": Key("float", 1.0e-2, _gt(0), "> 0 (driving force per R^2 while settling)"),

@@ -24,8 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import arches
-from . import quasistatic as qs
+from . import arches, implicit
 from .driving import D_AEX0, D_AREMOVED, cap_area, drive_array, driving_state
 from .hopper import Hopper
 from .integrate import (
@@ -55,7 +54,6 @@ from .placement import fresh_droplet, place_at_back
 from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
-QS_G_PASSES = 8  # force balances per jump, alternating with the update of g from the new positions
 
 
 class SimulationError(RuntimeError):
@@ -184,58 +182,62 @@ class Engine:
                 self._fail(code)
         return exits
 
-    def jump(self, nsteps: int, ff) -> tuple[int, np.ndarray]:
-        """Advance the clock ``nsteps`` steps with the droplets at the force balance of the new g.
+    def implicit_step(self, nsteps: int, ff) -> tuple[int, float, np.ndarray]:
+        """Try one backward-Euler step of ``nsteps`` x dt (implicit.py); nothing is changed yet.
 
-        Returns the quasistatic.relax code and its (evaluations, residual,
-        displacement).  On anything but QS_CONVERGED the state is unchanged.
+        Returns (code, local error estimate, (Newton iterations, force
+        evaluations)); ``accept_implicit`` applies a converged step.
         """
         n, b = self.n, self.buf
+        h = nsteps * self.dt
         self.drive[D_AREMOVED] = self.a_removed[0] + self.a_removed[1]
-        # g at the new time for the present segments beyond the exit (they move by ~ the creep only)
+        # g at the step's end for the present segments beyond the exit (they move by the creep only)
         g, a_exc, _ = driving_state(self.pos, self.rad, n, (self.step + nsteps) * self.dt, self.drive)
         if math.isnan(g):
             self.info[I_ERR_VALUE] = a_exc
             self._fail(RET_LOGDOMAIN)
-        saved = self.pos[:n].copy()
-        if not hasattr(self, "_qs"):
-            self._qs = (np.zeros((self.cap + 1, 2)), np.zeros((self.cap, 2)), np.zeros((self.cap, 2)), np.zeros(3))
-        zero, v, x0, out = self._qs
-        dt_max = qs.fire_step_max(float(self.rad[:n].min()))
-        r2max = float((self.rad[:n] ** 2).max())
-        evals = 0
-        for _ in range(QS_G_PASSES):
-            code = qs.relax(self.pos, self.rad, n, g, self.geom, self.ctrl[C_SKIN], b.nb_start, b.nb_idx, b.nb_inv,
-                            b.ref_pos, b.wall_cand, b.nb_meta, b.F, b.nc, b.ell, b.S, zero, v, x0, ff.ftol,
-                            ff.max_iter, ff.d_yield * self.p.droplets.radius_mean, dt_max, out)
-            evals += int(out[0]) if code != qs.QS_NBCAP else 0
-            if code == qs.QS_NBCAP:
-                need = int(out[0])
-                b.nb_idx = np.zeros(2 * need + 64, np.int64)
-                b.nb_inv = np.zeros(2 * need + 64)
-                self.pos[:n] = saved
-                continue
-            if code != qs.QS_CONVERGED:
+        if not hasattr(self, "_be"):
+            c = self.cap + 1
+            self._be = {"x1": np.zeros((c, 2)), "zero": np.zeros((c, 2)), "ncm": np.zeros(c, np.int64),
+                        "work": np.zeros((10, c, 2)), "out": np.zeros(3), "start": np.zeros(c, np.int64),
+                        "idx": np.zeros(16 * c, np.int64), "inv": np.zeros(16 * c), "ref": np.zeros((c, 2)),
+                        "wall": np.zeros(c, np.int64)}
+        be = self._be
+        # its own list, fresh, with a wider skin (a step may carry droplets a long way at low
+        # speed); the dynamics' list is left as it was, so a rejected step changes nothing
+        skin = 2.0 * self.ctrl[C_SKIN]
+        while True:
+            m, nw = build_neighbours(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"], be["inv"],
+                                     be["ref"], be["wall"])
+            if m >= 0:
                 break
-            # g depends on the positions through the segments beyond the exit: balance again
-            # at the g of the new positions until the change is below the force tolerance
-            g_new, _, _ = driving_state(self.pos, self.rad, n, (self.step + nsteps) * self.dt, self.drive)
-            if abs(g_new - g) * r2max <= ff.ftol:
+            be["idx"] = np.zeros(2 * (-m) + 64, np.int64)
+            be["inv"] = np.zeros(2 * (-m) + 64)
+        if "ellm" not in be or be["ellm"].shape != b.ell.shape:
+            be["ellm"] = np.zeros_like(b.ell)
+        xtol = ff.xtol * self.p.droplets.radius_mean
+        while True:
+            code = implicit.be_step(self.pos, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h, self.geom,
+                                    (be["start"], be["idx"], be["inv"]), be["wall"], nw, b.F, b.nc, b.ell, b.S,
+                                    be["zero"], be["ncm"], be["ellm"], be["work"], xtol, ff.max_newton, ff.max_cg,
+                                    be["out"])
+            if code != implicit.BE_CONTACTS:
                 break
-            g = g_new
-        else:
-            code = qs.QS_NOCONV
-        out[0] = evals
-        if code != qs.QS_CONVERGED:
-            self.pos[:n] = saved
-            return code, out.copy()
+            b.ell = np.zeros((b.ell.shape[0], 2 * b.ell.shape[1]), np.int64)
+            be["ellm"] = np.zeros_like(b.ell)
+        if code != implicit.BE_CONVERGED:
+            return code, math.inf, be["out"].copy()
+        return code, float(implicit.step_error(self.pos, be["x1"], self.vel, h, n)), be["out"].copy()
+
+    def accept_implicit(self, nsteps: int):
+        """Apply the step ``implicit_step`` converged on: positions, clock, and the mean velocity."""
+        n, h = self.n, nsteps * self.dt
+        x1 = self._be["x1"]
+        self.vel[:n] = (x1[:n] - self.pos[:n]) / h
+        self.pos[:n] = x1[:n]
         self.step += nsteps
-        # at rest: the dynamics restarts from zero velocities (its guesses and lagged sums read them)
-        self.vel[: n + 1] = 0.0
-        b.k[:, : n + 1] = 0.0
-        self.info[I_VMAX] = 0.0
-        self.info[I_G] = g
-        return code, out.copy()
+        self.buf.k[:, :n] = self.vel[:n]  # the exact solver's first guesses
+        self.info[I_VMAX] = float(np.sqrt((self.vel[:n] ** 2).sum(axis=1)).max()) if n else 0.0
 
     def _remove_exited(self):
         """Droplets wholly past the exit leave; replaced at the back unless draining."""
@@ -388,7 +390,7 @@ class Run:
         self.steady_exits = 0
         self.stop_reason = None
         self.wall_seconds = 0.0
-        # fast-forward (quasistatic.py): compliance runs only
+        # fast-forward (implicit.py): compliance runs only
         self.ff_on = p.fastforward.enabled and not self.fixed
         self.ff_active = False
         self.ff_scale = math.inf  # longest jump allowed now (halved on each rejection)
@@ -490,12 +492,12 @@ class Run:
             self.ff_scale = math.inf
 
     def _jump(self):
-        """One quasi-static jump, or its rejection (halving the next; handing back below min_jump)."""
+        """One implicit step, or its rejection (shorter next try; below min_jump back to the dynamics)."""
         e, p, ff = self.e, self.p, self.p.fastforward
         s0, dt = e.step, e.dt
         t0 = e.time
-        g0, a_exc0, a_out0 = e.driving()
-        T = min(qs.jump_time(ff, p.driving.rate, p.driving.stiffness, p.a0, a_exc0), self.ff_scale)
+        _, a_exc0, a_out0 = e.driving()
+        T = min(implicit.jump_time(ff, p.driving.rate, p.driving.stiffness, p.a0, a_exc0), self.ff_scale)
         # whole chunks, so the run's chunk, sample and clog grid stays aligned
         m = max(1, int(T / dt) // self.chunk) * self.chunk
         later = [k for k in self.snap_steps if k > s0]
@@ -505,13 +507,15 @@ class Run:
             m = min(m, min(later) - s0)
         phi_depth = p.run.phi_depth * p.diameter
         phi0 = e.exit_area_fraction(phi_depth)
-        code, out = e.jump(m, ff)
-        self.ff_stats["evaluations"] += int(out[0])
-        if code != qs.QS_CONVERGED:
+        code, err, out = e.implicit_step(m, ff)
+        self.ff_stats["evaluations"] += int(out[1])
+        xtol = ff.xtol * p.droplets.radius_mean
+        if code != implicit.BE_CONVERGED or err > xtol:
             self.ff_stats["rejected"] += 1
-            # bisect towards the yield point, by quarters: a yield seen at the full jump is usually
-            # close (the previous jump was accepted), a rejection at the first try is a flow
-            self.ff_scale = 0.25 * m * dt
+            # too inaccurate: the step the error estimate allows; no solution (an exit, an
+            # instability, too far for the list): a quarter, bisecting towards the event
+            shrink = max(0.1, 0.9 * math.sqrt(xtol / err)) if code == implicit.BE_CONVERGED else 0.25
+            self.ff_scale = shrink * m * dt
             if self.ff_scale < ff.min_jump:
                 self.ff_active = False
                 self.ff_stats["handbacks"] += 1
@@ -519,6 +523,8 @@ class Run:
                 self.quiet_start = e.time
                 self.ff_backoff = min(2 * self.ff_backoff, 64)
             return
+        e.accept_implicit(m)
+        self.ff_scale = m * dt * (min(2.0, 0.9 * math.sqrt(xtol / err)) if err > 0 else 2.0)
         self.ff_backoff = 1
         self.ff_stats["jumps"] += 1
         self.ff_stats["jumped_time"] += m * dt
@@ -527,7 +533,7 @@ class Run:
         ks = range((s0 // self.sample_every + 1) * self.sample_every, s0 + m + 1, self.sample_every)
         if len(ks):
             times = [k * dt for k in ks]
-            g, a_exc, a_out, phi = qs.interpolate_samples(
+            g, a_exc, a_out, phi = implicit.interpolate_samples(
                 t0, e.time, a_out0, a_out1, phi0, phi1, times, p.driving.rate, p.driving.stiffness, p.a0,
                 e.drive[D_AEX0])
             r = self.rec

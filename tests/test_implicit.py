@@ -1,4 +1,4 @@
-"""Fast-forward through clogs (quasistatic.py): equilibria, bookkeeping, hand-back, warm start."""
+"""Fast-forward through slow stretches (implicit.py): the backward-Euler map, bookkeeping, hand-back, resume."""
 
 import math
 
@@ -6,62 +6,57 @@ import numpy as np
 import pytest
 from conftest import SMALL, assert_same_data, params
 
-from hopperflow import quasistatic as qs
+from hopperflow import implicit
 from hopperflow.driving import initial_excess
-from hopperflow.forces import contact_and_driving_forces
 from hopperflow.output import run_dataset
-from hopperflow.run import make_run
+from hopperflow.run import Engine, make_run
 
 # a low-rate compliance run on the 60-droplet packing: long stretches with no exit
 SLOW = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-3, "stiffness": 1e-4},
         "run": {"exits": 15, "transient_exits": 5, "sample_dt": 10.0, "max_time": 4.0e4}}
 
 
-def _residual_forces(e, g):
-    b = e.buf
-    F = np.zeros((e.cap + 1, 2))
-    zero = np.zeros((e.cap + 1, 2))
-    contact_and_driving_forces(e.pos, e.rad, e.n, g, b.nb_start, b.nb_idx, b.nb_inv, b.wall_cand, b.nb_meta[1],
-                               e.geom, F, b.nc, b.ell, True, zero, b.S)
-    return np.hypot(F[: e.n, 0], F[: e.n, 1])
+def test_implicit_step_of_a_lone_droplet_is_the_exact_backward_euler_map():
+    """A droplet pressed on the closed exit relaxes linearly: x' = -lam (x - x_eq), lam = F0/(b_plate R^3).
+
+    Backward Euler maps x0 - x_eq to (x0 - x_eq)/(1 + lam h) exactly; at h = 50/lam (over 100 times the
+    explicit RK4 limit) the step must land there and be stable.
+    """
+    R, g = 0.8, 0.05
+    p = params({"hopper": {"exit_blocked": True}, "droplets": {"n": 1}, "driving": {"mode": "fixed", "g": g},
+                "run": {"max_time": 1e9}})
+    e = Engine(p, np.array([[-R, 0.3]]), np.array([R]), np.arange(1), np.random.default_rng(0), blocked=True)
+    lam = 1.0 / R**3
+    x_eq = -R * (1.0 - g * R * R)
+    nsteps = int(round(50.0 / lam / e.dt))
+    h = nsteps * e.dt
+    code, err, _ = e.implicit_step(nsteps, p.fastforward)
+    assert code == implicit.BE_CONVERGED
+    x1 = e._be["x1"][0]
+    assert x1[0] - x_eq == pytest.approx((-R - x_eq) / (1.0 + lam * h), rel=1e-6)
+    assert x1[1] == pytest.approx(0.3, abs=1e-12)  # no force across
+    e.accept_implicit(nsteps)
+    assert e.step == nsteps and e.time == nsteps * e.dt
+    assert e.vel[0, 0] == pytest.approx((x1[0] + R) / h)
+    assert err == pytest.approx(0.5 * h * abs(e.vel[0, 0]), rel=1e-12)  # v0 was 0
 
 
-def test_jump_lands_on_a_force_balance_and_keeps_time_an_integer_count_of_steps(small_packing):
-    p = params(SLOW, fastforward__enabled=True, driving__g_start=5e-4)
-    e = make_run(p, small_packing).e
-    e.advance(3000)  # the pile pressed against the exit at g ~ 5e-4 (at 1e-3 it squeezes through)
-    step0 = e.step
-    code, out = e.jump(300, p.fastforward)
-    assert code == qs.QS_CONVERGED
-    assert e.step == step0 + 300 and e.time == e.step * e.dt
-    g, _, _ = e.driving()
-    assert np.all(e.vel[: e.n] == 0.0)
-    # the net force is what the search stopped at, and far below the driving force on a droplet
-    f = _residual_forces(e, g)
-    assert f.max() <= p.fastforward.ftol * (1 + 1e-9)
-    assert f.max() < 1e-3 * g * e.rad[: e.n].min() ** 2
-    # a second jump by zero steps finds the same balance at once, without moving anything
-    before = e.pos[: e.n].copy()
-    code, out = e.jump(0, p.fastforward)
-    assert code == qs.QS_CONVERGED and out[0] == 1 and np.array_equal(before, e.pos[: e.n])
-
-
-def test_a_rejected_jump_leaves_the_state_untouched(small_packing):
-    p = params(SLOW, fastforward__enabled=True, fastforward__max_iter=10)
+def test_a_rejected_step_leaves_the_state_untouched(small_packing):
+    p = params(SLOW, fastforward__enabled=True, fastforward__max_newton=1, fastforward__max_cg=1)
     e = make_run(p, small_packing).e
     e.advance(500)
     st = e.state()
-    code, _ = e.jump(300, p.fastforward)
-    assert code == qs.QS_NOCONV
+    code, err, _ = e.implicit_step(3000, p.fastforward)
+    assert code != implicit.BE_CONVERGED and err == math.inf
     after = e.state()
     for k in ("pos", "vel", "step", "a_removed", "stages"):
         assert np.array_equal(np.asarray(st[k]), np.asarray(after[k])), k
 
 
 def test_fast_forward_that_never_succeeds_changes_nothing(small_packing):
-    """Every jump rejected (10 force evaluations cannot reach the balance): the run is the plain run."""
+    """Every step rejected (an error tolerance no step can meet): the run is the plain run."""
     ref = make_run(params(SLOW), small_packing).execute()
-    run = make_run(params(SLOW, fastforward__enabled=True, fastforward__max_iter=10), small_packing).execute()
+    run = make_run(params(SLOW, fastforward__enabled=True, fastforward__xtol=1e-14), small_packing).execute()
     assert run.ff_stats["rejected"] > 0 and run.ff_stats["jumps"] == 0
     for r in (ref, run):
         r.packing_source = "test"
@@ -116,7 +111,7 @@ def test_jump_length_follows_the_g_tolerance():
     ff = params({}).fastforward
     r, s, a0 = 1e-4, 1e-4, math.pi
     for a_exc in (0.0, 50.0, 1e4):
-        T = qs.jump_time(ff, r, s, a0, a_exc)
+        T = implicit.jump_time(ff, r, s, a0, a_exc)
         dg = math.log1p(s * (a_exc + r * a0 * T)) - math.log1p(s * a_exc)
         assert dg <= ff.dg * (1 + 1e-12) and (T == ff.max_jump or dg > 0.99 * ff.dg)
 

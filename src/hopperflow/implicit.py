@@ -1,0 +1,208 @@
+"""Large implicit steps for slow stretches: backward Euler by Newton-Krylov.
+
+Between avalanches at low flux the hopper is nearly still: g creeps up,
+droplets creep or slide at speeds ~1e-4 and below, and an explicit step is
+capped by the stability limit of the fastest (contact) modes, ~1 time unit,
+whatever the motion.  Backward Euler has no such cap (it is L-stable: the
+fast modes relax to their slaved values in one step), so its step is set by
+accuracy alone.
+
+One step of length h from x0 solves
+    M0 (x1 - x0) = h F(x1; g1)
+with M0 the viscous matrix of the contacts at x0 (the exact scheme's
+matrix, viscous.py) and g1 the driving at the step's end.  Newton on
+R(x) = M0 (x - x0) - h F(x): each correction solves
+    (M0 - h dF/dx) d = -R
+by conjugate gradients, the Jacobian applied matrix-free by a finite
+difference of the forces.  M0 - h dF/dx is symmetric, and positive
+definite except near a mechanical instability (an arch about to yield),
+where CG or Newton fail and the step is rejected.
+
+Accuracy: backward Euler's local error is about (h/2)|v1 - v0| per droplet,
+v1 = (x1 - x0)/h and v0 the velocity entering the step; the run accepts a
+step when the largest is below ``fastforward.xtol`` and scales h by
+0.9 sqrt(xtol/error) (at most doubling).  As h -> infinity a step lands on
+the force balance (the quasi-static limit), so a clog whose configuration
+does not change costs a few long steps.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .forces import contact_and_driving_forces
+from .hopper import F0
+from .viscous import B_DROPLET, B_PLATE, apply_matrix
+
+# be_step outcomes
+BE_CONVERGED, BE_NONEWTON, BE_INDEFINITE, BE_CONTACTS, BE_EXIT, BE_SKIN = range(6)
+CG_RTOL = 1e-2  # inexact Newton: each linear solve to this relative residual
+
+
+@njit(cache=True)
+def _dot(a, b, n):
+    s = 0.0
+    for i in range(n):
+        s += a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1]
+    return s
+
+
+@njit(cache=True)
+def _forces(x, rad, n, g, nb, wall_cand, n_wall, geom, F, nc, ell, S, zero):
+    contact_and_driving_forces(x, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
+                               F, nc, ell, True, zero, S)
+
+
+@njit(cache=True)
+def be_step(x0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wall,
+            F, nc, ell, S, zero, ncm, ellm, work, xtol, max_newton, max_cg, out):
+    """One backward-Euler step of length h from x0 into x1 (driving g held at the step's end).
+
+    ``work`` is a stack of ten (n+1, 2) arrays: R, d, r, z, p, q, xp, Fp, F1 and the preconditioner.
+    ``ncm``/``ellm`` receive the contacts at x0 (the matrix M0).  Newton
+    stops when the largest correction is below ``xtol`` x 1e-3.  Returns a
+    BE_* code; ``out`` = (Newton iterations, force evaluations, 0).
+    """
+    R, d, r, z, p, q, xp, Fp, F1 = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7], work[8]
+    # the matrix M0 and the contacts at the start
+    _, w = contact_and_driving_forces(x0, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
+                                      F1, ncm, ellm, False, zero, S)
+    evals = 1
+    if w < 0:
+        return BE_CONTACTS
+    # Jacobi preconditioner of M0 - h dF/dx: the viscous diagonal plus h times about half the
+    # normal stiffnesses F0/(R_i + R_j) of the droplet's contacts (both components share them)
+    for i in range(n):
+        k = 0.0
+        for c in range(ncm[i]):
+            j = ellm[i, c]
+            k += F0 / (rad[i] + rad[j])
+        z[i, 0] = 1.0 / (B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i] + 0.5 * h * k)
+        x1[i, 0] = x0[i, 0]
+        x1[i, 1] = x0[i, 1]
+    for a in range(9):
+        work[a][n, 0] = 0.0
+        work[a][n, 1] = 0.0
+    # keep the preconditioner apart (z is reused by CG)
+    pre = work[9]
+    for i in range(n):
+        pre[i, 0] = z[i, 0]
+    newton_tol = 1e-3 * xtol
+    half_skin2 = half_skin * half_skin
+    for it in range(max_newton):
+        # residual R = M0 (x1 - x0) - h F(x1)
+        _forces(x1, rad, n, g, nb, wall_cand, n_wall, geom, F1, nc, ell, S, zero)
+        evals += 1
+        for i in range(n):
+            d[i, 0] = x1[i, 0] - x0[i, 0]
+            d[i, 1] = x1[i, 1] - x0[i, 1]
+        apply_matrix(rad, n, ncm, ellm, d, R)
+        for i in range(n):
+            R[i, 0] -= h * F1[i, 0]
+            R[i, 1] -= h * F1[i, 1]
+        # CG on J s = -R, J v = M0 v - h (F(x1 + eps v) - F(x1)) / eps
+        for i in range(n):
+            d[i, 0] = 0.0
+            d[i, 1] = 0.0
+            r[i, 0] = -R[i, 0]
+            r[i, 1] = -R[i, 1]
+            z[i, 0] = pre[i, 0] * r[i, 0]
+            z[i, 1] = pre[i, 0] * r[i, 1]
+            p[i, 0] = z[i, 0]
+            p[i, 1] = z[i, 1]
+        rz = _dot(r, z, n)
+        r0 = math.sqrt(_dot(r, r, n))
+        if r0 == 0.0:
+            out[0] = it
+            out[1] = evals
+            return BE_CONVERGED
+        for _ in range(max_cg):
+            pn = math.sqrt(_dot(p, p, n) / max(n, 1))
+            eps = 1e-7 / pn if pn > 0.0 else 1e-7
+            for i in range(n):
+                xp[i, 0] = x1[i, 0] + eps * p[i, 0]
+                xp[i, 1] = x1[i, 1] + eps * p[i, 1]
+            _forces(xp, rad, n, g, nb, wall_cand, n_wall, geom, Fp, nc, ell, S, zero)
+            evals += 1
+            apply_matrix(rad, n, ncm, ellm, p, q)
+            for i in range(n):
+                q[i, 0] -= h * (Fp[i, 0] - F1[i, 0]) / eps
+                q[i, 1] -= h * (Fp[i, 1] - F1[i, 1]) / eps
+            pq = _dot(p, q, n)
+            if not pq > 0.0:
+                return BE_INDEFINITE
+            alpha = rz / pq
+            for i in range(n):
+                d[i, 0] += alpha * p[i, 0]
+                d[i, 1] += alpha * p[i, 1]
+                r[i, 0] -= alpha * q[i, 0]
+                r[i, 1] -= alpha * q[i, 1]
+                z[i, 0] = pre[i, 0] * r[i, 0]
+                z[i, 1] = pre[i, 0] * r[i, 1]
+            if math.sqrt(_dot(r, r, n)) <= CG_RTOL * r0:
+                break
+            rz_new = _dot(r, z, n)
+            beta = rz_new / rz
+            rz = rz_new
+            for i in range(n):
+                p[i, 0] = z[i, 0] + beta * p[i, 0]
+                p[i, 1] = z[i, 1] + beta * p[i, 1]
+        dmax2 = 0.0
+        for i in range(n):
+            x1[i, 0] += d[i, 0]
+            x1[i, 1] += d[i, 1]
+            d2 = d[i, 0] * d[i, 0] + d[i, 1] * d[i, 1]
+            if d2 > dmax2:
+                dmax2 = d2
+            ex = x1[i, 0] - ref_pos[i, 0]
+            ey = x1[i, 1] - ref_pos[i, 1]
+            if ex * ex + ey * ey >= half_skin2:
+                return BE_SKIN
+            if x0[i, 0] < 0.0 <= x1[i, 0]:
+                return BE_EXIT
+        if math.sqrt(dmax2) <= newton_tol:
+            out[0] = it + 1
+            out[1] = evals
+            return BE_CONVERGED
+    return BE_NONEWTON
+
+
+@njit(cache=True)
+def step_error(x0, x1, v0, h, n):
+    """Backward Euler's local error estimate: max over droplets of (h/2) |v1 - v0|."""
+    e2 = 0.0
+    for i in range(n):
+        ex = (x1[i, 0] - x0[i, 0]) / h - v0[i, 0]
+        ey = (x1[i, 1] - x0[i, 1]) / h - v0[i, 1]
+        s = ex * ex + ey * ey
+        if s > e2:
+            e2 = s
+    return 0.5 * h * math.sqrt(e2)
+
+
+def jump_time(ff, rate: float, stiffness: float, a0: float, a_excess: float) -> float:
+    """The stretch over which g = ln(1 + s A_excess) rises by ``ff.dg`` if nothing leaves (a step's cap).
+
+    dg/dt = s r a0 / (1 + s A_excess) while nothing leaves.
+    """
+    dgdt = stiffness * rate * a0 / (1.0 + stiffness * a_excess)
+    return min(ff.dg / dgdt, ff.max_jump)
+
+
+def interpolate_samples(t0, t1, a_out0, a_out1, phi0, phi1, times, rate, stiffness, a0, a_excess0=0.0):
+    """g, A_excess, A_out and phi at ``times`` inside an implicit step (linear in its end states).
+
+    Backward Euler moves every droplet on a straight line at the step's mean
+    velocity, so A_out and phi are interpolated linearly too; A_excess and g
+    then follow exactly from the clock.
+    """
+    times = np.asarray(times, float)
+    w = (times - t0) / (t1 - t0) if t1 > t0 else np.ones_like(times)
+    a_out = a_out0 + w * (a_out1 - a_out0)
+    a_exc = rate * a0 * times + a_excess0 - a_out
+    g = np.log1p(stiffness * a_exc)
+    phi = phi0 + w * (phi1 - phi0)
+    return g, a_exc, a_out, phi
