@@ -75,6 +75,18 @@ def straddling_area(pos, rad, n):
 
 
 @njit(cache=True)
+def slab_area(pos, rad, n, depth):
+    """Summed area of the disks' parts between x = -depth and x = 0 (overlaps count twice)."""
+    a = 0.0
+    for i in range(n):
+        x = pos[i, 0]
+        R = rad[i]
+        if -depth - R < x < R:
+            a += cap_area(x + depth, R) - cap_area(x, R)
+    return a
+
+
+@njit(cache=True)
 def outflow_area(pos, rad, n, drive):
     """A_out: removed area plus straddling segments (removed area only if blocked)."""
     if drive[D_BLOCKED] != 0.0:

@@ -40,6 +40,7 @@ from .viscous import B_DROPLET, B_PLATE, apply_matrix
 # be_step outcomes
 BE_CONVERGED, BE_NONEWTON, BE_INDEFINITE, BE_CONTACTS, BE_EXIT, BE_SKIN = range(6)
 CG_RTOL = 1e-2  # inexact Newton: each linear solve to this relative residual
+NEWTON_RTOL = 1e-2  # Newton stops when its largest correction is below this fraction of xtol
 
 
 @njit(cache=True)
@@ -57,13 +58,13 @@ def _forces(x, rad, n, g, nb, wall_cand, n_wall, geom, F, nc, ell, S, zero):
 
 
 @njit(cache=True)
-def be_step(x0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wall,
+def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wall,
             F, nc, ell, S, zero, ncm, ellm, work, xtol, max_newton, max_cg, out):
     """One backward-Euler step of length h from x0 into x1 (driving g held at the step's end).
 
     ``work`` is a stack of ten (n+1, 2) arrays: R, d, r, z, p, q, xp, Fp, F1 and the preconditioner.
     ``ncm``/``ellm`` receive the contacts at x0 (the matrix M0).  Newton
-    stops when the largest correction is below ``xtol`` x 1e-3.  Returns a
+    stops when the largest correction is below NEWTON_RTOL x ``xtol``.  Returns a
     BE_* code; ``out`` = (Newton iterations, force evaluations, 0).
     """
     R, d, r, z, p, q, xp, Fp, F1 = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7], work[8]
@@ -74,15 +75,19 @@ def be_step(x0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wal
     if w < 0:
         return BE_CONTACTS
     # Jacobi preconditioner of M0 - h dF/dx: the viscous diagonal plus h times about half the
-    # normal stiffnesses F0/(R_i + R_j) of the droplet's contacts (both components share them)
+    # normal stiffnesses F0/(R_i + R_j) of the droplet's contacts (both components share them).
+    # Predictor: on along the entering velocity (creep is smooth), unless that leaves the list.
+    reach2 = 0.0
     for i in range(n):
         k = 0.0
         for c in range(ncm[i]):
-            j = ellm[i, c]
-            k += F0 / (rad[i] + rad[j])
+            k += F0 / (rad[i] + rad[ellm[i, c]])
         z[i, 0] = 1.0 / (B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i] + 0.5 * h * k)
-        x1[i, 0] = x0[i, 0]
-        x1[i, 1] = x0[i, 1]
+        reach2 = max(reach2, (h * v0[i, 0]) ** 2 + (h * v0[i, 1]) ** 2)
+    lead = h if reach2 < 0.25 * half_skin * half_skin else 0.0
+    for i in range(n):
+        x1[i, 0] = x0[i, 0] + lead * v0[i, 0]
+        x1[i, 1] = x0[i, 1] + lead * v0[i, 1]
     for a in range(9):
         work[a][n, 0] = 0.0
         work[a][n, 1] = 0.0
@@ -90,7 +95,7 @@ def be_step(x0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wal
     pre = work[9]
     for i in range(n):
         pre[i, 0] = z[i, 0]
-    newton_tol = 1e-3 * xtol
+    newton_tol = NEWTON_RTOL * xtol
     half_skin2 = half_skin * half_skin
     for it in range(max_newton):
         # residual R = M0 (x1 - x0) - h F(x1)

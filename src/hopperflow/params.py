@@ -95,12 +95,12 @@ SPEC: dict[str, dict[str, Key]] = {
     # fixed g a clog never breaks and the clog rule ends it instead
     "fastforward": {
         "enabled": Key("bool", False),
-        "v_enter": Key("float", 1.0e-3, _gt(0), "> 0 (largest speed of a quiescent hopper)"),
-        "quiet_time": Key("float", 50.0, _gt(0), "> 0 (simulation time quiescent, no exit, before jumping)"),
-        "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per jump)"),
+        "v_enter": Key("float", 1.0e-2, _gt(0), "> 0 (largest speed at which implicit steps are tried)"),
+        "quiet_time": Key("float", 50.0, _gt(0), "> 0 (simulation time below v_enter, no exit, before trying)"),
+        "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per implicit step)"),
         "max_jump": Key("float", 1.0e4, _gt(0), "> 0 (simulation time units)"),
         "min_jump": Key("float", 10.0, _gt(0), "> 0 (simulation time units; shorter jumps hand back to the dynamics)"),
-        "xtol": Key("float", 1.0e-3, _between(0, 1, True), "in (0, 1] (units of radius_mean: local error per step)"),
+        "xtol": Key("float", 1.0e-2, _between(0, 1, True), "in (0, 1] (units of radius_mean: local error per step)"),
         "max_newton": Key("int", 8, _ge(1), ">= 1 (Newton iterations per implicit step)"),
         "max_cg": Key("int", 200, _ge(1), ">= 1 (conjugate-gradient iterations per Newton iteration)"),
     },

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import arches, implicit
-from .driving import D_AEX0, D_AREMOVED, cap_area, drive_array, driving_state
+from .driving import D_AEX0, D_AREMOVED, drive_array, driving_state, slab_area
 from .hopper import Hopper
 from .integrate import (
     C_DT,
@@ -54,6 +54,7 @@ from .placement import fresh_droplet, place_at_back
 from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
+BE_SKIN_FACTOR = 4.0  # implicit steps list pairs this many times the dynamics' skin further out
 
 
 class SimulationError(RuntimeError):
@@ -205,7 +206,7 @@ class Engine:
         be = self._be
         # its own list, fresh, with a wider skin (a step may carry droplets a long way at low
         # speed); the dynamics' list is left as it was, so a rejected step changes nothing
-        skin = 2.0 * self.ctrl[C_SKIN]
+        skin = BE_SKIN_FACTOR * self.ctrl[C_SKIN]
         while True:
             m, nw = build_neighbours(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"], be["inv"],
                                      be["ref"], be["wall"])
@@ -217,7 +218,7 @@ class Engine:
             be["ellm"] = np.zeros_like(b.ell)
         xtol = ff.xtol * self.p.droplets.radius_mean
         while True:
-            code = implicit.be_step(self.pos, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h, self.geom,
+            code = implicit.be_step(self.pos, self.vel, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h, self.geom,
                                     (be["start"], be["idx"], be["inv"]), be["wall"], nw, b.F, b.nc, b.ell, b.S,
                                     be["zero"], be["ncm"], be["ellm"], be["work"], xtol, ff.max_newton, ff.max_cg,
                                     be["out"])
@@ -316,9 +317,7 @@ class Engine:
         (difference of two circular segments); the region is the hopper's
         cross-section over the slab.  Overlaps count twice, as in an image.
         """
-        inside = sum(cap_area(x + depth, R) - cap_area(x, R) for x, R in zip(self.pos[: self.n, 0], self.rad[: self.n])
-                     if -depth - R < x < R)
-        return float(inside / self.hopper.region_area(depth))
+        return float(slab_area(self.pos, self.rad, self.n, depth) / self.hopper.region_area(depth))
 
     def max_speed(self) -> float:
         return float(self.info[I_VMAX])

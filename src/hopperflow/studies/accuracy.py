@@ -229,6 +229,39 @@ def run_observables(path) -> dict:
 OBSERVABLES = {"compliance": ("mean_g", "flux", "alpha"), "fixed": ("p_clog", "flux")}
 
 
+def run_samples(path, clog_time: float) -> dict:
+    """Samples for two-sample tests: steady exit intervals, and g when a clog breaks.
+
+    A compliance run's clog is an exit interval longer than ``clog_time``
+    (clog.quiet_time); it breaks at the exit that ends it, and g there is
+    interpolated from the g samples.  Fixed-g runs: the intervals only.
+    """
+    from ..summaries import steady_intervals
+
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        ds = ds.load()
+    iv = steady_intervals(ds)
+    out = {"intervals": iv, "g_break": np.array([])}
+    if ds.attrs["driving_mode"] == "compliance":
+        t0 = float(ds.attrs["transient_end_time"])
+        t = np.sort(ds.exit_time.values)
+        t = t[t > t0] if math.isfinite(t0) else t
+        if t.size > 1:
+            ends = t[1:][np.diff(t) > clog_time]
+            out["g_break"] = np.interp(ends, ds.time.values, ds.g.values)
+    return out
+
+
+def two_sample_p(a, b) -> float:
+    """Kolmogorov-Smirnov two-sample p-value (NaN when either sample is too small to test)."""
+    from scipy import stats
+
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.size < 5 or b.size < 5:
+        return math.nan
+    return float(stats.ks_2samp(a, b).pvalue)
+
+
 def _bench_cpu(tsv) -> float:
     with open(tsv) as f:
         row = next(csv.DictReader(f, delimiter="\t"))
@@ -246,7 +279,22 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     mean = {o: np.full(shape, np.nan) for o in obs_all}
     sem = {o: np.full(shape, np.nan) for o in obs_all}
     cost = np.full(shape, np.nan)
+    tests = {k: np.full(shape, np.nan) for k in ("ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
+                                                    "ks_g_break_p_base", "n_intervals", "n_g_break")}
+    clog_time = load_params(cfg["engine"]).clog.quiet_time
+    by = by_name(cfg)
     for a, s in enumerate(sc):
+        pooled = {}
+        for name in names:
+            smp = [run_samples(f"{results_dir}/{stat_stem(s, name, k)}.nc", clog_time) for k in acc["seeds"]]
+            pooled[name] = {q: np.concatenate([x[q] for x in smp]) for q in ("intervals", "g_break")}
+        for b, name in enumerate(names):
+            base = candidate_name({**by[name], "fastforward": False}) if by[name].get("fastforward") else None
+            for q in ("intervals", "g_break"):
+                tests[f"n_{q}"][a, b] = pooled[name][q].size
+                tests[f"ks_{q}_p"][a, b] = two_sample_p(pooled[name][q], pooled[names[0]][q])
+                if base in pooled:
+                    tests[f"ks_{q}_p_base"][a, b] = two_sample_p(pooled[name][q], pooled[base][q])
         for b, name in enumerate(names):
             vals = [run_observables(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
             cpu = [_bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
@@ -265,7 +313,17 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
         data[f"{o}_sem"] = (("scene", "candidate"), sem[o], {"long_name": f"{o}, standard error over seeds"})
         data[f"{o}_error"] = (("scene", "candidate"), err, {"long_name": f"|{o} - reference|"})
         data[f"{o}_noise"] = (("scene", "candidate"), noise, {"long_name": "combined standard error"})
-    by = by_name(cfg)
+    data["ks_intervals_p"] = (("scene", "candidate"), tests["ks_intervals_p"],
+                              {"long_name": "KS two-sample p, steady exit intervals (seeds pooled) vs reference"})
+    data["ks_g_break_p"] = (("scene", "candidate"), tests["ks_g_break_p"],
+                            {"long_name": "KS two-sample p, g where a clog breaks vs reference"})
+    data["ks_intervals_p_base"] = (("scene", "candidate"), tests["ks_intervals_p_base"],
+                                   {"long_name": "fast-forward candidates: KS p of the intervals vs the same "
+                                                 "settings without fast-forward"})
+    data["ks_g_break_p_base"] = (("scene", "candidate"), tests["ks_g_break_p_base"],
+                                 {"long_name": "fast-forward candidates: KS p of g at clog breaks vs without"})
+    data["n_intervals"] = (("scene", "candidate"), tests["n_intervals"], {"long_name": "intervals pooled"})
+    data["n_g_break"] = (("scene", "candidate"), tests["n_g_break"], {"long_name": "clog breaks pooled"})
     return xr.Dataset({**data, **_candidate_vars([by[n] for n in names])},
                       coords={"scene": sc, "candidate": names}, attrs={"seeds": len(acc["seeds"])})
 
@@ -305,21 +363,25 @@ def to_csv(ds: xr.Dataset) -> str:
     w = csv.writer(buf)
     w.writerow(["kind", "scene", "candidate", "method", "dt", "viscous", "tol", "fastforward", "cost_core_s",
                 "position_error", "g_error", "mean_g", "mean_g_sem", "flux", "flux_sem", "alpha", "alpha_sem",
-                "p_clog", "p_clog_sem", "within_noise"])
+                "p_clog", "p_clog_sem", "within_noise", "ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
+                "ks_g_break_p_base", "n_intervals", "n_g_break"])
     for s in ds.scene.values:
         for c in ds.candidate.values:
             x = ds.sel(scene=s, candidate=c)
             w.writerow(["window", s, c, str(x.method.values), float(x.dt), str(x.viscous.values), float(x.tol),
                         int(x.fastforward), f"{float(x.window_cost):.4g}", f"{float(x.window_position_error):.4g}",
-                        f"{float(x.window_g_error):.4g}"] + [""] * 9)
+                        f"{float(x.window_g_error):.4g}"] + [""] * 15)
         for c in ds.stat_candidate.values:
             x = ds.sel(scene=s, stat_candidate=c)
             vals = []
             for o in ("mean_g", "flux", "alpha", "p_clog"):
                 vals += [f"{float(x[o]):.5g}", f"{float(x[o + '_sem']):.3g}"]
+            tests = [f"{float(x[k]):.3g}" for k in ("ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
+                                                    "ks_g_break_p_base")]
+            tests += [int(x.n_intervals), int(x.n_g_break)]
             w.writerow(["runs", s, c, str(x.stat_method.values), float(x.stat_dt), str(x.stat_viscous.values),
                         float(x.stat_tol), int(x.stat_fastforward), f"{float(x.cost):.4g}", "", "", *vals,
-                        int(within_noise(ds, str(s), str(c)))])
+                        int(within_noise(ds, str(s), str(c))), *tests])
     return buf.getvalue()
 
 
