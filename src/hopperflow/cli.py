@@ -229,6 +229,9 @@ def _estimate_cost(args) -> int:
           f"(viscous {want}, factor {factor:g}); largest runs:")
     for name, s in est["largest"]:
         print(f"  {name}: {s / 3600:.3g} core-hours")
+    if cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
+        print("  fastforward.enabled: compliance runs are costed at fixed step, an upper bound (README, "
+              "'Fast-forward through slow stretches', has measured speed-ups)")
     return 0
 
 

@@ -13,8 +13,9 @@ with M0 the viscous matrix of the contacts at x0 (the exact scheme's
 matrix, viscous.py) and g1 the driving at the step's end.  Newton on
 R(x) = M0 (x - x0) - h F(x): each correction solves
     (M0 - h dF/dx) d = -R
-by conjugate gradients, the Jacobian applied matrix-free by a finite
-difference of the forces.  M0 - h dF/dx is symmetric, and positive
+by conjugate gradients with a 2x2 block-Jacobi preconditioner, dF/dx
+assembled analytically per contact (linearize) and, for the walls, by
+central differences of the wall force.  M0 - h dF/dx is symmetric, and positive
 definite except near a mechanical instability (an arch about to yield),
 where CG or Newton fail and the step is rejected.
 
@@ -34,7 +35,7 @@ import numpy as np
 from numba import njit
 
 from .forces import contact_and_driving_forces
-from .hopper import F0
+from .hopper import F0, wall_force
 from .viscous import B_DROPLET, B_PLATE, apply_matrix
 
 # be_step outcomes
@@ -58,64 +59,157 @@ def _forces(x, rad, n, g, nb, wall_cand, n_wall, geom, F, nc, ell, S, zero):
 
 
 @njit(cache=True)
+def linearize(x, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk):
+    """The force Jacobian at x as pair blocks and wall blocks; returns the number of contacts.
+
+    For a contact, F_i = f(d) u with u = (x_i - x_j)/d and f = F0 (1 - d/(R_i + R_j)), so
+    dF_i/dx_i = f'(d) u u^T + (f/d)(I - u u^T) =: A (and dF_i/dx_j = -A); ``pk`` holds
+    (A_xx, A_xy, A_yy) per contact.  Walls: the 2x2 Jacobian of wall_force by central
+    differences (it mixes funnel walls, channel walls and corners), ``wk``[i] per droplet
+    (zero away from walls).  Returns -1 if ``pi`` is too short.
+    """
+    start, idx = nb[0], nb[1]
+    m = 0
+    for i in range(n):
+        wk[i, 0] = 0.0
+        wk[i, 1] = 0.0
+        wk[i, 2] = 0.0
+        wk[i, 3] = 0.0
+        for q in range(start[i], start[i + 1]):
+            j = idx[q]
+            dx = x[i, 0] - x[j, 0]
+            dy = x[i, 1] - x[j, 1]
+            sr = rad[i] + rad[j]
+            d2 = dx * dx + dy * dy
+            if d2 < sr * sr and d2 > 0.0:
+                if m >= pi.shape[0]:
+                    return -1
+                d = math.sqrt(d2)
+                ux = dx / d
+                uy = dy / d
+                fp = -F0 / sr
+                fd = F0 * (1.0 / d - 1.0 / sr)
+                pi[m] = i
+                pj[m] = j
+                pk[m, 0] = fp * ux * ux + fd * (1.0 - ux * ux)
+                pk[m, 1] = (fp - fd) * ux * uy
+                pk[m, 2] = fp * uy * uy + fd * (1.0 - uy * uy)
+                m += 1
+    eps = 1e-6
+    for q in range(n_wall):
+        i = wall_cand[q]
+        R = rad[i]
+        ax, ay, _ = wall_force(x[i, 0] + eps, x[i, 1], R, geom)
+        bx, by, _ = wall_force(x[i, 0] - eps, x[i, 1], R, geom)
+        cx, cy, _ = wall_force(x[i, 0], x[i, 1] + eps, R, geom)
+        ex, ey, _ = wall_force(x[i, 0], x[i, 1] - eps, R, geom)
+        wk[i, 0] = (ax - bx) / (2 * eps)
+        wk[i, 1] = (cx - ex) / (2 * eps)
+        wk[i, 2] = (ay - by) / (2 * eps)
+        wk[i, 3] = (cy - ey) / (2 * eps)
+    return m
+
+
+@njit(cache=True)
+def apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, v, out):
+    """out = (M0 - h dF/dx) v, from the viscous rows and the linearization."""
+    apply_matrix(rad, n, ncm, ellm, v, out)
+    for i in range(n):
+        out[i, 0] -= h * (wk[i, 0] * v[i, 0] + wk[i, 1] * v[i, 1])
+        out[i, 1] -= h * (wk[i, 2] * v[i, 0] + wk[i, 3] * v[i, 1])
+    for c in range(m):
+        i = pi[c]
+        j = pj[c]
+        wx = v[i, 0] - v[j, 0]
+        wy = v[i, 1] - v[j, 1]
+        gx = h * (pk[c, 0] * wx + pk[c, 1] * wy)
+        gy = h * (pk[c, 1] * wx + pk[c, 2] * wy)
+        out[i, 0] -= gx
+        out[i, 1] -= gy
+        out[j, 0] += gx
+        out[j, 1] += gy
+
+
+@njit(cache=True)
 def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wall,
-            F, nc, ell, S, zero, ncm, ellm, work, xtol, max_newton, max_cg, out):
+            F, nc, ell, S, zero, ncm, ellm, work, pi, pj, pk, wk, pre, xtol, max_newton, max_cg, out):
     """One backward-Euler step of length h from x0 into x1 (driving g held at the step's end).
 
-    ``work`` is a stack of ten (n+1, 2) arrays: R, d, r, z, p, q, xp, Fp, F1 and the preconditioner.
-    ``ncm``/``ellm`` receive the contacts at x0 (the matrix M0).  Newton
+    ``out`` = (Newton iterations, work in force-evaluation units: one per force
+    evaluation and one per Jacobian product).
+
+    ``work`` is a stack of seven (n+1, 2) arrays (R, d, r, z, p, q, F1); ``pi``, ``pj``,
+    ``pk`` (contacts, linearize), ``wk`` (n, 4) wall blocks and ``pre`` (n, 4) the
+    block preconditioner.  ``ncm``/``ellm`` receive the contacts at x0 (the matrix M0).  Newton
     stops when the largest correction is below NEWTON_RTOL x ``xtol``.  Returns a
-    BE_* code; ``out`` = (Newton iterations, force evaluations, 0).
+    BE_* code.
     """
-    R, d, r, z, p, q, xp, Fp, F1 = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7], work[8]
-    # the matrix M0 and the contacts at the start
+    R, d, r, z, p, q, F1 = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
+    # the matrix M0: the contacts at the start
     _, w = contact_and_driving_forces(x0, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
                                       F1, ncm, ellm, False, zero, S)
     evals = 1
     if w < 0:
         return BE_CONTACTS
-    # Jacobi preconditioner of M0 - h dF/dx: the viscous diagonal plus h times about half the
-    # normal stiffnesses F0/(R_i + R_j) of the droplet's contacts (both components share them).
-    # Predictor: on along the entering velocity (creep is smooth), unless that leaves the list.
+    # predictor: on along the entering velocity (creep is smooth), unless that leaves the list
     reach2 = 0.0
     for i in range(n):
-        k = 0.0
-        for c in range(ncm[i]):
-            k += F0 / (rad[i] + rad[ellm[i, c]])
-        z[i, 0] = 1.0 / (B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i] + 0.5 * h * k)
         reach2 = max(reach2, (h * v0[i, 0]) ** 2 + (h * v0[i, 1]) ** 2)
     lead = h if reach2 < 0.25 * half_skin * half_skin else 0.0
     for i in range(n):
         x1[i, 0] = x0[i, 0] + lead * v0[i, 0]
         x1[i, 1] = x0[i, 1] + lead * v0[i, 1]
-    for a in range(9):
+    for a in range(7):
         work[a][n, 0] = 0.0
         work[a][n, 1] = 0.0
-    # keep the preconditioner apart (z is reused by CG)
-    pre = work[9]
-    for i in range(n):
-        pre[i, 0] = z[i, 0]
     newton_tol = NEWTON_RTOL * xtol
     half_skin2 = half_skin * half_skin
     for it in range(max_newton):
-        # residual R = M0 (x1 - x0) - h F(x1)
+        # residual R = M0 (x1 - x0) - h F(x1), and the Jacobian at x1
         _forces(x1, rad, n, g, nb, wall_cand, n_wall, geom, F1, nc, ell, S, zero)
         evals += 1
+        m = linearize(x1, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk)
+        if m < 0:
+            return BE_CONTACTS
         for i in range(n):
             d[i, 0] = x1[i, 0] - x0[i, 0]
             d[i, 1] = x1[i, 1] - x0[i, 1]
         apply_matrix(rad, n, ncm, ellm, d, R)
+        # block-Jacobi preconditioner: the inverse of each droplet's 2x2 diagonal block of J
         for i in range(n):
+            dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
+            pre[i, 0] = dg - h * wk[i, 0]
+            pre[i, 1] = -h * wk[i, 1]
+            pre[i, 2] = -h * wk[i, 2]
+            pre[i, 3] = dg - h * wk[i, 3]
             R[i, 0] -= h * F1[i, 0]
             R[i, 1] -= h * F1[i, 1]
-        # CG on J s = -R, J v = M0 v - h (F(x1 + eps v) - F(x1)) / eps
+        for c in range(m):
+            for e in (pi[c], pj[c]):
+                pre[e, 0] -= h * pk[c, 0]
+                pre[e, 1] -= h * pk[c, 1]
+                pre[e, 2] -= h * pk[c, 1]
+                pre[e, 3] -= h * pk[c, 2]
+        for i in range(n):
+            det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
+            if not det > 0.0 or not pre[i, 0] > 0.0:
+                return BE_INDEFINITE
+            a00 = pre[i, 3] / det
+            a01 = -pre[i, 1] / det
+            a10 = -pre[i, 2] / det
+            a11 = pre[i, 0] / det
+            pre[i, 0] = a00
+            pre[i, 1] = a01
+            pre[i, 2] = a10
+            pre[i, 3] = a11
+        # CG on J s = -R
         for i in range(n):
             d[i, 0] = 0.0
             d[i, 1] = 0.0
             r[i, 0] = -R[i, 0]
             r[i, 1] = -R[i, 1]
-            z[i, 0] = pre[i, 0] * r[i, 0]
-            z[i, 1] = pre[i, 0] * r[i, 1]
+            z[i, 0] = pre[i, 0] * r[i, 0] + pre[i, 1] * r[i, 1]
+            z[i, 1] = pre[i, 2] * r[i, 0] + pre[i, 3] * r[i, 1]
             p[i, 0] = z[i, 0]
             p[i, 1] = z[i, 1]
         rz = _dot(r, z, n)
@@ -125,17 +219,8 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
             out[1] = evals
             return BE_CONVERGED
         for _ in range(max_cg):
-            pn = math.sqrt(_dot(p, p, n) / max(n, 1))
-            eps = 1e-7 / pn if pn > 0.0 else 1e-7
-            for i in range(n):
-                xp[i, 0] = x1[i, 0] + eps * p[i, 0]
-                xp[i, 1] = x1[i, 1] + eps * p[i, 1]
-            _forces(xp, rad, n, g, nb, wall_cand, n_wall, geom, Fp, nc, ell, S, zero)
+            apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, p, q)
             evals += 1
-            apply_matrix(rad, n, ncm, ellm, p, q)
-            for i in range(n):
-                q[i, 0] -= h * (Fp[i, 0] - F1[i, 0]) / eps
-                q[i, 1] -= h * (Fp[i, 1] - F1[i, 1]) / eps
             pq = _dot(p, q, n)
             if not pq > 0.0:
                 return BE_INDEFINITE
@@ -145,8 +230,8 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
                 d[i, 1] += alpha * p[i, 1]
                 r[i, 0] -= alpha * q[i, 0]
                 r[i, 1] -= alpha * q[i, 1]
-                z[i, 0] = pre[i, 0] * r[i, 0]
-                z[i, 1] = pre[i, 0] * r[i, 1]
+                z[i, 0] = pre[i, 0] * r[i, 0] + pre[i, 1] * r[i, 1]
+                z[i, 1] = pre[i, 2] * r[i, 0] + pre[i, 3] * r[i, 1]
             if math.sqrt(_dot(r, r, n)) <= CG_RTOL * r0:
                 break
             rz_new = _dot(r, z, n)

@@ -54,7 +54,8 @@ from .placement import fresh_droplet, place_at_back
 from .stability import check_dt, dt_limit
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
-BE_SKIN_FACTOR = 4.0  # implicit steps list pairs this many times the dynamics' skin further out
+# implicit steps list pairs this many times the dynamics' skin further out (the next if a step outruns it)
+BE_SKIN_FACTORS = (4.0, 12.0)
 
 
 class SimulationError(RuntimeError):
@@ -200,32 +201,39 @@ class Engine:
         if not hasattr(self, "_be"):
             c = self.cap + 1
             self._be = {"x1": np.zeros((c, 2)), "zero": np.zeros((c, 2)), "ncm": np.zeros(c, np.int64),
-                        "work": np.zeros((10, c, 2)), "out": np.zeros(3), "start": np.zeros(c, np.int64),
+                        "work": np.zeros((7, c, 2)), "out": np.zeros(3), "start": np.zeros(c, np.int64),
+                        "pi": np.zeros(16 * c, np.int64), "pj": np.zeros(16 * c, np.int64), "pk": np.zeros((16 * c, 3)),
+                        "wk": np.zeros((c, 4)), "pre": np.zeros((c, 4)),
                         "idx": np.zeros(16 * c, np.int64), "inv": np.zeros(16 * c), "ref": np.zeros((c, 2)),
                         "wall": np.zeros(c, np.int64)}
         be = self._be
-        # its own list, fresh, with a wider skin (a step may carry droplets a long way at low
-        # speed); the dynamics' list is left as it was, so a rejected step changes nothing
-        skin = BE_SKIN_FACTOR * self.ctrl[C_SKIN]
-        while True:
-            m, nw = build_neighbours(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"], be["inv"],
-                                     be["ref"], be["wall"])
-            if m >= 0:
-                break
-            be["idx"] = np.zeros(2 * (-m) + 64, np.int64)
-            be["inv"] = np.zeros(2 * (-m) + 64)
         if "ellm" not in be or be["ellm"].shape != b.ell.shape:
             be["ellm"] = np.zeros_like(b.ell)
         xtol = ff.xtol * self.p.droplets.radius_mean
-        while True:
-            code = implicit.be_step(self.pos, self.vel, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h, self.geom,
-                                    (be["start"], be["idx"], be["inv"]), be["wall"], nw, b.F, b.nc, b.ell, b.S,
-                                    be["zero"], be["ncm"], be["ellm"], be["work"], xtol, ff.max_newton, ff.max_cg,
-                                    be["out"])
-            if code != implicit.BE_CONTACTS:
+        # its own list, fresh, with a wider skin (a step may carry droplets a long way at low
+        # speed), widened again if the step still outruns it; the dynamics' list is left as
+        # it was, so a rejected step changes nothing
+        for factor in BE_SKIN_FACTORS:
+            skin = factor * self.ctrl[C_SKIN]
+            while True:
+                m, nw = build_neighbours(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"], be["inv"],
+                                         be["ref"], be["wall"])
+                if m >= 0:
+                    break
+                be["idx"] = np.zeros(2 * (-m) + 64, np.int64)
+                be["inv"] = np.zeros(2 * (-m) + 64)
+            while True:
+                code = implicit.be_step(self.pos, self.vel, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h,
+                                        self.geom, (be["start"], be["idx"], be["inv"]), be["wall"], nw, b.F, b.nc,
+                                        b.ell, b.S, be["zero"], be["ncm"], be["ellm"], be["work"], be["pi"],
+                                        be["pj"], be["pk"], be["wk"], be["pre"], xtol, ff.max_newton, ff.max_cg,
+                                        be["out"])
+                if code != implicit.BE_CONTACTS:
+                    break
+                b.ell = np.zeros((b.ell.shape[0], 2 * b.ell.shape[1]), np.int64)
+                be["ellm"] = np.zeros_like(b.ell)
+            if code != implicit.BE_SKIN:
                 break
-            b.ell = np.zeros((b.ell.shape[0], 2 * b.ell.shape[1]), np.int64)
-            be["ellm"] = np.zeros_like(b.ell)
         if code != implicit.BE_CONVERGED:
             return code, math.inf, be["out"].copy()
         return code, float(implicit.step_error(self.pos, be["x1"], self.vel, h, n)), be["out"].copy()
