@@ -51,6 +51,11 @@ def point_config(wildcards):
     return sweeps.engine_config(config, POINTS[wildcards.point])
 
 
+def accuracy_packing(seed):
+    """The packing a speed/accuracy study run starts from (config section accuracy)."""
+    return packing_file(sweeps.packing_name(float(config["accuracy"]["exit_width"]), int(seed)))
+
+
 def packing_config(wildcards):
     w, s = PACKINGS[wildcards.packing]
     return sweeps.packing_config(config, w, s)

@@ -38,6 +38,8 @@ rule study_stability:
 
 # ---- speed versus accuracy (hopperflow.studies.accuracy) ---------------------------
 if config.get("accuracy"):
+    import os
+
     from hopperflow.studies import accuracy as ACCURACY
 
     ACC = config["accuracy"]
@@ -54,9 +56,6 @@ if config.get("accuracy"):
         scene="(r|g)[0-9.e+-]+",
         candidate="[A-Za-z0-9_.+-]+",
 
-    def acc_packing(wildcards):
-        return packing_file(sweeps.packing_name(float(ACC["exit_width"]), int(wildcards.seed)))
-
     rule accuracy_study_config:
         output:
             f"{ACC_DIR}/config.yaml",
@@ -72,7 +71,7 @@ if config.get("accuracy"):
     rule accuracy_window:
         input:
             cfg=f"{ACC_DIR}/config.yaml",
-            packing=lambda w: packing_file(sweeps.packing_name(float(ACC["exit_width"]), int(ACC["seeds"][0]))),
+            packing=lambda w: accuracy_packing(ACC["seeds"][0]),
         output:
             f"{ACC_DIR}/window_{{scene}}.nc",
         params:
@@ -100,7 +99,7 @@ if config.get("accuracy"):
     rule accuracy_run:
         input:
             cfg=f"{ACC_DIR}/configs/{{scene}}/{{candidate}}_seed{{seed}}.yaml",
-            packing=acc_packing,
+            packing=lambda w: accuracy_packing(w.seed),
         output:
             f"{ACC_DIR}/runs/{{scene}}/{{candidate}}_seed{{seed}}.nc",
         log:
@@ -125,13 +124,16 @@ if config.get("accuracy"):
         output:
             nc=f"{RESULTS}/studies/accuracy.nc",
             csv=f"{RESULTS}/studies/accuracy.csv",
+        params:
+            # the results directory, from where the study's config lies in it
+            results=lambda w, input: os.path.dirname(os.path.dirname(os.path.dirname(input.cfg))),
         log:
             "logs/studies/accuracy/table.log",
         conda:
             "../envs/hopperflow.yaml"
         shell:
             "hopperflow study accuracy-table -o {output.nc} --csv {output.csv} --config {input.cfg} "
-            "--windows {input.windows} --results {RESULTS} --benchmarks benchmarks > {log} 2>&1"
+            "--windows {input.windows} --results {params.results} --benchmarks benchmarks > {log} 2>&1"
 
     rule fig_accuracy:
         input:
