@@ -41,14 +41,14 @@ accuracy:
   stiffness: 1.0e-4
   g: 0.005            # fixed-g scene, where P_clog changes fastest
   g_start: 0.005      # deterministic window: compliance starts warm, so the hopper flows at once
-  seeds: [1, 2, 3]
+  seeds: [1, 2, 3, 4]
   reference: {method: rk4, dt: 0.05, viscous: exact, tol: 1.0e-10}
   methods: [rk4, rk2, euler]
   dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]   # cut at each method's stability bound
   viscous: [exact, lagged]
   tols: [1.0e-6, 1.0e-8]
   fastforward: [rk4_dt0.1_lagged]
-  window: 50.0
+  window: 48.0       # time units; a multiple of the sampling interval common to every dt (4.0 here)
   warmup: 200.0
   statistical: [rk4_dt0.1_exact_tol1e-08, rk4_dt0.1_lagged, rk4_dt0.2_lagged, rk2_dt0.1_lagged,
                 euler_dt0.05_lagged, rk4_dt0.1_lagged_ff]

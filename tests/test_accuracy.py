@@ -82,3 +82,33 @@ def test_window_error_of_euler_is_first_order_in_dt(study):
         assert 1.6 < ratio < 2.5, (scene, ratio)
         # and RK4 at the same dt is far closer to the reference than Euler
         assert float(e.sel(candidate="rk4_dt0.1_exact_tol1e-06")) < 0.1 * float(e.sel(candidate="euler_dt0.1_exact_tol1e-06"))
+
+
+def test_run_permutation_test_is_uniform_under_the_null_and_detects_a_shift():
+    """Same distribution: p rarely small; a shift of half a standard deviation with 4 runs of 40 a side: p near its
+    floor 2/C(8, 4) (the observed split and its mirror); runs correlated within themselves (a random offset per
+    run) make the textbook KS test reject almost always, and this test at its nominal rate."""
+    from scipy import stats
+
+    rng = np.random.default_rng(3)
+
+    def runs(mu=0.0, spread=0.0, sd=1.0):
+        return [rng.normal(mu + rng.normal(0, spread) if spread else mu, sd, size=40) for _ in range(4)]
+
+    same = [accuracy.two_sample_p(runs(), runs()) for _ in range(20)]
+    assert np.mean(np.array(same) <= 0.1) <= 0.3
+    assert accuracy.two_sample_p(runs(), runs(0.5)) <= 4 / 70
+    naive, ours = [], []
+    for _ in range(20):
+        a, b = runs(spread=2.0, sd=0.1), runs(spread=2.0, sd=0.1)
+        naive.append(stats.ks_2samp(np.concatenate(a), np.concatenate(b)).pvalue)
+        ours.append(accuracy.two_sample_p(a, b))
+    assert np.mean(np.array(naive) < 0.05) > 0.8
+    assert np.mean(np.array(ours) < 0.05) <= 0.3
+
+
+def test_window_samples_fall_on_whole_steps_of_every_candidate():
+    cands = accuracy.candidates(_cfg())
+    assert accuracy.sample_spacing(cands) == 4.0  # 0.8 x 5; 0.025 x 160
+    with pytest.raises(ValueError, match="accuracy.dts"):
+        accuracy.sample_spacing([{"dt": 0.3}, {"dt": 0.7e-3 * np.pi}])

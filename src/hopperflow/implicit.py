@@ -19,6 +19,11 @@ central differences of the wall force.  M0 - h dF/dx is symmetric, and positive
 definite except near a mechanical instability (an arch about to yield),
 where CG or Newton fail and the step is rejected.
 
+Instability: near its yield point an arch has a mode growing at a small
+rate lambda, which backward Euler would damp for h lambda > 2; the growth
+rate is estimated from the Rayleigh quotients of the CG directions and of
+the step, and steps with h lambda > GROWTH_LIMIT are rejected (shortened).
+
 Accuracy: backward Euler's local error is about (h/2)|v1 - v0| per droplet,
 v1 = (x1 - x0)/h and v0 the velocity entering the step; the run accepts a
 step when the largest is below ``fastforward.xtol`` and scales h by
@@ -42,6 +47,7 @@ from .viscous import B_DROPLET, B_PLATE, apply_matrix
 BE_CONVERGED, BE_NONEWTON, BE_INDEFINITE, BE_CONTACTS, BE_EXIT, BE_SKIN = range(6)
 CG_RTOL = 1e-2  # inexact Newton: each linear solve to this relative residual
 NEWTON_RTOL = 1e-2  # Newton stops when its largest correction is below this fraction of xtol
+GROWTH_LIMIT = 0.2  # largest h x growth rate accepted: BE then amplifies an unstable mode by >= 1.2
 
 
 @njit(cache=True)
@@ -112,8 +118,9 @@ def linearize(x, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk):
 
 @njit(cache=True)
 def apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, v, out):
-    """out = (M0 - h dF/dx) v, from the viscous rows and the linearization."""
+    """out = (M0 - h dF/dx) v, from the viscous rows and the linearization; returns v.M0 v."""
     apply_matrix(rad, n, ncm, ellm, v, out)
+    vmv = _dot(v, out, n)
     for i in range(n):
         out[i, 0] -= h * (wk[i, 0] * v[i, 0] + wk[i, 1] * v[i, 1])
         out[i, 1] -= h * (wk[i, 2] * v[i, 0] + wk[i, 3] * v[i, 1])
@@ -128,6 +135,7 @@ def apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, v, out):
         out[i, 1] -= gy
         out[j, 0] += gx
         out[j, 1] += gy
+    return vmv
 
 
 @njit(cache=True)
@@ -136,7 +144,12 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
     """One backward-Euler step of length h from x0 into x1 (driving g held at the step's end).
 
     ``out`` = (Newton iterations, work in force-evaluation units: one per force
-    evaluation and one per Jacobian product).
+    evaluation and one per Jacobian product, and the largest growth rate
+    lambda = -(v.K v)/(v.M0 v) seen along the CG directions and the step, K =
+    -dF/dx).  Backward Euler damps a mode growing at rate lambda > 0 once
+    h lambda > 2 (its factor 1/(1 - h lambda) has modulus < 1 there): a
+    yielding arch would look stable, so the caller rejects steps with
+    h lambda above GROWTH_LIMIT.
 
     ``work`` is a stack of seven (n+1, 2) arrays (R, d, r, z, p, q, F1); ``pi``, ``pj``,
     ``pk`` (contacts, linearize), ``wk`` (n, 4) wall blocks and ``pre`` (n, 4) the
@@ -164,6 +177,7 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
         work[a][n, 1] = 0.0
     newton_tol = NEWTON_RTOL * xtol
     half_skin2 = half_skin * half_skin
+    grow = 0.0
     for it in range(max_newton):
         # residual R = M0 (x1 - x0) - h F(x1), and the Jacobian at x1
         _forces(x1, rad, n, g, nb, wall_cand, n_wall, geom, F1, nc, ell, S, zero)
@@ -219,11 +233,13 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
             out[1] = evals
             return BE_CONVERGED
         for _ in range(max_cg):
-            apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, p, q)
+            pmp = apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, p, q)
             evals += 1
             pq = _dot(p, q, n)
             if not pq > 0.0:
                 return BE_INDEFINITE
+            # growth rate of the dynamics along p (> 0: an unstable direction, an arch yielding)
+            grow = max(grow, (pmp - pq) / (h * pmp)) if pmp > 0.0 else grow
             alpha = rz / pq
             for i in range(n):
                 d[i, 0] += alpha * p[i, 0]
@@ -254,8 +270,16 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
             if x0[i, 0] < 0.0 <= x1[i, 0]:
                 return BE_EXIT
         if math.sqrt(dmax2) <= newton_tol:
+            # and along the step itself, which follows an unstable mode once it dominates
+            for i in range(n):
+                d[i, 0] = x1[i, 0] - x0[i, 0]
+                d[i, 1] = x1[i, 1] - x0[i, 1]
+            dmd = apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, d, q)
+            if dmd > 0.0:
+                grow = max(grow, (dmd - _dot(d, q, n)) / (h * dmd))
             out[0] = it + 1
-            out[1] = evals
+            out[1] = evals + 1
+            out[2] = grow
             return BE_CONVERGED
     return BE_NONEWTON
 

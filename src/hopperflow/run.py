@@ -517,11 +517,18 @@ class Run:
         code, err, out = e.implicit_step(m, ff)
         self.ff_stats["evaluations"] += int(out[1])
         xtol = ff.xtol * p.droplets.radius_mean
-        if code != implicit.BE_CONVERGED or err > xtol:
+        h = m * dt
+        unstable = code == implicit.BE_CONVERGED and h * out[2] > implicit.GROWTH_LIMIT
+        if code != implicit.BE_CONVERGED or err > xtol or unstable:
             self.ff_stats["rejected"] += 1
-            # too inaccurate: the step the error estimate allows; no solution (an exit, an
-            # instability, too far for the list): a quarter, bisecting towards the event
-            shrink = max(0.1, 0.9 * math.sqrt(xtol / err)) if code == implicit.BE_CONVERGED else 0.25
+            # too inaccurate: the step the error estimate allows; a growing mode: the step that
+            # resolves it; no solution (an exit, too far for the list): a quarter, bisecting
+            if unstable:
+                shrink = max(0.1, 0.9 * implicit.GROWTH_LIMIT / (h * out[2]))
+            elif code == implicit.BE_CONVERGED:
+                shrink = max(0.1, 0.9 * math.sqrt(xtol / err))
+            else:
+                shrink = 0.25
             self.ff_scale = shrink * m * dt
             if self.ff_scale < ff.min_jump:
                 self.ff_active = False
@@ -531,7 +538,8 @@ class Run:
                 self.ff_backoff = min(2 * self.ff_backoff, 64)
             return
         e.accept_implicit(m)
-        self.ff_scale = m * dt * (min(2.0, 0.9 * math.sqrt(xtol / err)) if err > 0 else 2.0)
+        grow_cap = 0.9 * implicit.GROWTH_LIMIT / (h * out[2]) if out[2] > 0 else 2.0
+        self.ff_scale = h * min(2.0, grow_cap, 0.9 * math.sqrt(xtol / err) if err > 0 else 2.0)
         self.ff_backoff = 1
         self.ff_stats["jumps"] += 1
         self.ff_stats["jumped_time"] += m * dt

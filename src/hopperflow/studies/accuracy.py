@@ -20,8 +20,10 @@ Two kinds of error:
   exponent alpha of the exit intervals (compliance), P_clog and the flowing
   flux (fixed g).  Each is a mean over seeds with its standard error; a
   candidate is "within noise" of the reference when the difference is at
-  most twice the combined standard error.  Cost: CPU seconds of the runs
-  from their Snakemake benchmark files.
+  most twice the combined standard error.  The distributions of the exit
+  intervals and of g where clogs break are compared too, by a two-sample
+  test that permutes whole runs (two_sample_p).  Cost: CPU seconds of the
+  runs from their Snakemake benchmark files.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ from ..run import Engine, SimulationError
 from ..stability import dt_limit
 from ..sweeps import Point, _merge, engine_config
 
-DIVERGENCE_SAMPLE = 1.0  # time between g samples of the deterministic window
+DIVERGENCE_SAMPLE = 1.0  # g is compared at multiples of this (the shortest common to every dt)
 
 
 # ---- candidates -------------------------------------------------------------
@@ -136,7 +138,18 @@ def _warm_state(cfg, scene, seed, packing):
     return eng, e, g, a_exc
 
 
-def _window(eng: dict, state, c: dict, window: float):
+def sample_spacing(cands) -> float:
+    """The shortest multiple of DIVERGENCE_SAMPLE that is a whole number of steps of every candidate."""
+    k = 1
+    while k < 1000:
+        t = k * DIVERGENCE_SAMPLE
+        if all(abs(t / c["dt"] - round(t / c["dt"])) < 1e-9 for c in cands):
+            return t
+        k += 1
+    raise ValueError("accuracy.dts: no common sampling interval for the window (use dts like 0.025 x 2^k)")
+
+
+def _window(eng: dict, state, c: dict, window: float, spacing: float):
     """Run one candidate over the window from ``state``; (positions by id, g samples, seconds)."""
     pos, rad, ids, a_removed, g0, a_exc0, next_id = state
     over = overrides(c)
@@ -146,10 +159,10 @@ def _window(eng: dict, state, c: dict, window: float):
     e = Engine(p, pos, rad, ids, np.random.default_rng(0))
     e.a_removed = a_removed
     e.next_id = next_id
-    every = int(round(DIVERGENCE_SAMPLE / p.integrator.dt))
+    every = int(round(spacing / p.integrator.dt))
     g = [e.driving()[0]]
     t0 = time.process_time()
-    for _ in range(int(round(window / DIVERGENCE_SAMPLE))):
+    for _ in range(int(round(window / spacing))):
         e.advance(every)
         g.append(e.driving()[0])
     cost = time.process_time() - t0
@@ -162,11 +175,13 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
     eng, e, g0, a_exc0 = _warm_state(cfg, scene, seed, packing)
     state = (e.pos[: e.n].copy(), e.rad[: e.n].copy(), e.ids[: e.n].copy(), e.a_removed, g0, a_exc0, e.next_id)
     cands = candidates(cfg)
-    ref_pos, ref_g, _ = _window(eng, state, cands[0], acc["window"])
+    spacing = sample_spacing(cands)
+    window = spacing * max(1, round(acc["window"] / spacing))  # a whole number of samples
+    ref_pos, ref_g, _ = _window(eng, state, cands[0], window, spacing)
     rows = []
     for c in cands:
         try:
-            pos, g, cost = _window(eng, state, c, acc["window"])
+            pos, g, cost = _window(eng, state, c, window, spacing)
         except SimulationError:
             rows.append((math.inf, math.inf, math.nan, 0))
             continue
@@ -175,7 +190,7 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
         r_mean = load_params(eng).droplets.radius_mean
         pos_err = math.sqrt(np.mean(d2)) / r_mean if d2 else math.inf
         g_err = float(np.max(np.abs(g - ref_g)) / np.mean(np.abs(ref_g)))
-        rows.append((pos_err, g_err, cost / acc["window"], 1))
+        rows.append((pos_err, g_err, cost / window, 1))
     pos_err, g_err, cost, ok = (np.array(v) for v in zip(*rows))
     return xr.Dataset(
         {
@@ -188,7 +203,8 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
             "stable": ("candidate", ok.astype(np.int8), {"long_name": "ran the window without a blow-up"}),
         },
         coords={"candidate": [candidate_name(c) for c in cands]},
-        attrs={"scene": scene, "seed": seed, "window": acc["window"], "warmup": acc["warmup"], "g_start": g0},
+        attrs={"scene": scene, "seed": seed, "window": window, "sample_spacing": spacing, "warmup": acc["warmup"],
+               "g_start": g0},
     )
 
 
@@ -252,14 +268,38 @@ def run_samples(path, clog_time: float) -> dict:
     return out
 
 
-def two_sample_p(a, b) -> float:
-    """Kolmogorov-Smirnov two-sample p-value (NaN when either sample is too small to test)."""
+def _ks_distance(a, b) -> float:
     from scipy import stats
 
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    if a.size < 5 or b.size < 5:
+    return float(stats.ks_2samp(a, b).statistic)
+
+
+def two_sample_p(runs_a, runs_b) -> float:
+    """p-value that two candidates' samples (one array per seed) come from one distribution.
+
+    The statistic is the Kolmogorov-Smirnov distance between the pooled
+    samples; its null distribution comes from permuting whole runs between
+    the two sides (every split of the seeds' runs into two groups of the
+    original sizes).  Samples within a run are correlated (g drifts slowly,
+    avalanches cluster), which makes the textbook KS p-value far too small;
+    runs with different seeds are independent, so permuting runs is exact.
+    With k + k runs the smallest p possible is 1/C(2k, k).  NaN when either
+    side has fewer than 5 samples.
+    """
+    runs_a = [np.asarray(x, float) for x in runs_a]
+    runs_b = [np.asarray(x, float) for x in runs_b]
+    if sum(x.size for x in runs_a) < 5 or sum(x.size for x in runs_b) < 5:
         return math.nan
-    return float(stats.ks_2samp(a, b).pvalue)
+    every = runs_a + runs_b
+    obs = _ks_distance(np.concatenate(runs_a), np.concatenate(runs_b))
+    hits = total = 0
+    for left in itertools.combinations(range(len(every)), len(runs_a)):
+        a = np.concatenate([every[i] for i in left])
+        b = np.concatenate([every[i] for i in range(len(every)) if i not in left])
+        if a.size and b.size:
+            total += 1
+            hits += _ks_distance(a, b) >= obs - 1e-12
+    return hits / total
 
 
 def _bench_cpu(tsv) -> float:
@@ -284,17 +324,17 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     clog_time = load_params(cfg["engine"]).clog.quiet_time
     by = by_name(cfg)
     for a, s in enumerate(sc):
-        pooled = {}
+        per_run = {}
         for name in names:
             smp = [run_samples(f"{results_dir}/{stat_stem(s, name, k)}.nc", clog_time) for k in acc["seeds"]]
-            pooled[name] = {q: np.concatenate([x[q] for x in smp]) for q in ("intervals", "g_break")}
+            per_run[name] = {q: [x[q] for x in smp] for q in ("intervals", "g_break")}
         for b, name in enumerate(names):
             base = candidate_name({**by[name], "fastforward": False}) if by[name].get("fastforward") else None
             for q in ("intervals", "g_break"):
-                tests[f"n_{q}"][a, b] = pooled[name][q].size
-                tests[f"ks_{q}_p"][a, b] = two_sample_p(pooled[name][q], pooled[names[0]][q])
-                if base in pooled:
-                    tests[f"ks_{q}_p_base"][a, b] = two_sample_p(pooled[name][q], pooled[base][q])
+                tests[f"n_{q}"][a, b] = sum(x.size for x in per_run[name][q])
+                tests[f"ks_{q}_p"][a, b] = two_sample_p(per_run[name][q], per_run[names[0]][q])
+                if base in per_run:
+                    tests[f"ks_{q}_p_base"][a, b] = two_sample_p(per_run[name][q], per_run[base][q])
         for b, name in enumerate(names):
             vals = [run_observables(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
             cpu = [_bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
@@ -314,9 +354,9 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
         data[f"{o}_error"] = (("scene", "candidate"), err, {"long_name": f"|{o} - reference|"})
         data[f"{o}_noise"] = (("scene", "candidate"), noise, {"long_name": "combined standard error"})
     data["ks_intervals_p"] = (("scene", "candidate"), tests["ks_intervals_p"],
-                              {"long_name": "KS two-sample p, steady exit intervals (seeds pooled) vs reference"})
+                              {"long_name": "p, steady exit intervals vs reference (KS distance, runs permuted)"})
     data["ks_g_break_p"] = (("scene", "candidate"), tests["ks_g_break_p"],
-                            {"long_name": "KS two-sample p, g where a clog breaks vs reference"})
+                            {"long_name": "p, g where a clog breaks vs reference (KS distance, runs permuted)"})
     data["ks_intervals_p_base"] = (("scene", "candidate"), tests["ks_intervals_p_base"],
                                    {"long_name": "fast-forward candidates: KS p of the intervals vs the same "
                                                  "settings without fast-forward"})
