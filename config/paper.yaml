@@ -32,3 +32,26 @@ scenes:
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]
+# Speed versus accuracy at the paper's size (snakemake study_accuracy --configfile config/paper.yaml):
+# the issue's reference scene, 500 droplets, tighter reference and longer statistical runs than config.yaml.
+accuracy:
+  exit_width: 1.4
+  rates: [1.0e-2, 1.0e-3]
+  stiffness: 1.0e-4
+  g: 0.005
+  g_start: 0.005
+  seeds: [1, 2, 3, 4, 5, 6]
+  reference: {method: rk4, dt: 0.025, viscous: exact, tol: 1.0e-10}
+  methods: [rk4, rk2, euler]
+  dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
+  viscous: [exact, lagged]
+  tols: [1.0e-6, 1.0e-8]
+  fastforward: [rk4_dt0.1_lagged, rk4_dt0.1_exact_tol1e-08]
+  window: 48.0
+  warmup: 500.0
+  statistical: [rk4_dt0.1_exact_tol1e-08, rk4_dt0.1_exact_tol1e-08_ff, rk4_dt0.1_lagged, rk4_dt0.1_lagged_ff,
+                rk4_dt0.2_lagged, rk2_dt0.1_lagged, euler_dt0.05_lagged]
+  exits: 300
+  transient_exits: 100
+  clogs: 50
+  max_time: 2.0e+6

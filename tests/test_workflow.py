@@ -41,10 +41,11 @@ def test_lint_is_clean(tmp_path):
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_dry_run_builds_every_target(tmp_path, configfile):
     d = copy_workflow(tmp_path)
-    targets = ["all"] + [f"fig_{f}" for f in FIGURES]
+    targets = ["all"] + [f"fig_{f}" for f in FIGURES] + ["study_accuracy"]
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
-        assert "simulate" in out.stdout or t == "fig_chamber", (t, out.stdout[-2000:])
+        assert ("simulate" in out.stdout or t == "fig_chamber"
+                or (t == "study_accuracy" and "accuracy_run" in out.stdout)), (t, out.stdout[-2000:])
 
 
 def test_bad_config_stops_before_any_job(tmp_path):

@@ -1,6 +1,6 @@
 """Benchmark the wall time per exit against the flux, with and without fast-forward.
 
-    python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4]
+    python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4] [--repeats 3]
 
 The compliance scene of the speed/accuracy study (w/d 1.4, s = 1e-4, RK4
 dt = 0.1, viscous lagged) at each rate, from one settled packing: every run
@@ -8,14 +8,17 @@ starts at g = 0 and goes to ``--exits`` exits (the ramp from g = 0 included,
 since fast-forward must cover it too), once with fixed steps and once with
 fast-forward (``fastforward.enabled``, defaults otherwise).  Fixed-step runs
 at rates below 1e-3 stop at ``--max-time`` instead (their cost per exit is
-flat in time, so a part measures it).  Prints wall seconds per exit and the
-ratios between rates, all measured side by side in this process; the final
-line is ``bench_exits: <rate>:<ff|fixed>=<s per exit> ...``.
+flat in time, so a part measures it).  Each run is repeated ``--repeats``
+times (same seed: the same run, so only the timing varies) and the median
+kept.  Prints wall seconds per exit and the ratios between rates, all
+measured side by side in this process; the final line is
+``bench_exits: <rate>:<ff|fixed>=<s per exit> ...``.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 import numpy as np
@@ -51,6 +54,7 @@ def main(argv=None) -> int:
     ap.add_argument("--exits", type=int, default=40)
     ap.add_argument("--rates", type=float, nargs="+", default=[1e-2, 1e-4])
     ap.add_argument("--max-time", type=float, default=2e5, help="cap of fixed-step runs below r = 1e-3")
+    ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
     pk = make_packing(scene(args.n, args.rates[0], args.exits, False, np.inf))
     # compile everything once, outside the timings
@@ -60,7 +64,10 @@ def main(argv=None) -> int:
     for r in args.rates:
         for ff in (False, True):
             cap = args.max_time if (r < 1e-3 and not ff) else np.inf
-            s, k, t = wall_per_exit(scene(args.n, r, args.exits, ff, cap), pk)
+            p = scene(args.n, r, args.exits, ff, cap)
+            timed = [wall_per_exit(p, pk) for _ in range(args.repeats)]
+            s = statistics.median(x[0] for x in timed)
+            _, k, t = timed[0]
             res[(r, ff)] = s
             print(f"{r:>8g} {'ff' if ff else 'fixed':>6} {k:>6d} {t:>10.4g} {s:>9.4f}")
     hi, lo = max(args.rates), min(args.rates)

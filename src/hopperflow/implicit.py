@@ -207,7 +207,15 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
         for i in range(n):
             det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
             if not det > 0.0 or not pre[i, 0] > 0.0:
-                return BE_INDEFINITE
+                # a droplet squeezed between neighbours has a negative tangential stiffness of its
+                # own; the whole packing may still be stable (CG tells), so precondition it by
+                # its largest diagonal entry instead of giving up
+                big = max(pre[i, 0], pre[i, 3], B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
+                pre[i, 0] = 1.0 / big
+                pre[i, 1] = 0.0
+                pre[i, 2] = 0.0
+                pre[i, 3] = 1.0 / big
+                continue
             a00 = pre[i, 3] / det
             a01 = -pre[i, 1] / det
             a10 = -pre[i, 2] / det
@@ -236,7 +244,8 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
             pmp = apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, p, q)
             evals += 1
             pq = _dot(p, q, n)
-            if not pq > 0.0:
+            if not pq > 0.0:  # h x growth rate >= 1 along p: out[2] says how much shorter to go
+                out[2] = (pmp - pq) / (h * pmp) if pmp > 0.0 else math.inf
                 return BE_INDEFINITE
             # growth rate of the dynamics along p (> 0: an unstable direction, an arch yielding)
             grow = max(grow, (pmp - pq) / (h * pmp)) if pmp > 0.0 else grow

@@ -96,7 +96,7 @@ SPEC: dict[str, dict[str, Key]] = {
     "fastforward": {
         "enabled": Key("bool", False),
         "v_enter": Key("float", 1.0e-2, _gt(0), "> 0 (largest speed at which implicit steps are tried)"),
-        "quiet_time": Key("float", 50.0, _gt(0), "> 0 (simulation time below v_enter, no exit, before trying)"),
+        "quiet_time": Key("float", 20.0, _gt(0), "> 0 (simulation time below v_enter, no exit, before trying)"),
         "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per implicit step)"),
         "max_jump": Key("float", 1.0e4, _gt(0), "> 0 (simulation time units)"),
         "min_jump": Key("float", 10.0, _gt(0), "> 0 (simulation time units; shorter jumps hand back to the dynamics)"),

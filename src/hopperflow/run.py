@@ -518,7 +518,8 @@ class Run:
         self.ff_stats["evaluations"] += int(out[1])
         xtol = ff.xtol * p.droplets.radius_mean
         h = m * dt
-        unstable = code == implicit.BE_CONVERGED and h * out[2] > implicit.GROWTH_LIMIT
+        unstable = (code == implicit.BE_CONVERGED and h * out[2] > implicit.GROWTH_LIMIT
+                    or code == implicit.BE_INDEFINITE and 0.0 < out[2] < math.inf)
         if code != implicit.BE_CONVERGED or err > xtol or unstable:
             self.ff_stats["rejected"] += 1
             # too inaccurate: the step the error estimate allows; a growing mode: the step that
@@ -530,7 +531,9 @@ class Run:
             else:
                 shrink = 0.25
             self.ff_scale = shrink * m * dt
-            if self.ff_scale < ff.min_jump:
+            # hand back below min_jump, or below one chunk (steps are whole chunks: a shorter
+            # try is not possible, and the same rejection would repeat for ever)
+            if self.ff_scale < max(ff.min_jump, self.chunk * dt):
                 self.ff_active = False
                 self.ff_stats["handbacks"] += 1
                 # the dynamics gets quiet_time (doubling while tries keep failing) before the next try
