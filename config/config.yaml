@@ -8,6 +8,7 @@ engine:
   droplets: {n: 150, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 10.0, angle_deg: 56.0, wall_force: linear}
   integrator: {method: rk4, dt: 0.1, viscous: lagged}
+  fastforward: {enabled: true}   # implicit steps through slow stretches (README, "Speed versus accuracy")
   clog: {quiet_time: 100.0, v_max: 1.0e-5}
   packing: {max_time: 1.0e+4}
   run: {sample_dt: 10.0, transient_window: 30, transient_tol: 0.25, checkpoint_every_s: 60}
@@ -41,7 +42,7 @@ accuracy:
   stiffness: 1.0e-4
   g: 0.005            # fixed-g scene, where P_clog changes fastest
   g_start: 0.005      # deterministic window: compliance starts warm, so the hopper flows at once
-  seeds: [1, 2, 3, 4]
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8]
   reference: {method: rk4, dt: 0.05, viscous: exact, tol: 1.0e-10}
   methods: [rk4, rk2, euler]
   dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]   # cut at each method's stability bound
