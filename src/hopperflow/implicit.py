@@ -15,9 +15,10 @@ R(x) = M0 (x - x0) - h F(x): each correction solves
     (M0 - h dF/dx) d = -R
 by conjugate gradients with a 2x2 block-Jacobi preconditioner, dF/dx
 assembled analytically per contact (linearize) and, for the walls, by
-central differences of the wall force.  M0 - h dF/dx is symmetric, and positive
-definite except near a mechanical instability (an arch about to yield),
-where CG or Newton fail and the step is rejected.
+central differences of the wall force.  M0 - h dF/dx is symmetric (up to
+the differencing of the wall blocks), and positive definite unless the
+packing has a mode growing faster than 1/h (an arch about to yield), where
+CG meets negative curvature and the step is rejected.
 
 Instability: near its yield point an arch has a mode growing at a small
 rate lambda, which backward Euler would damp for h lambda > 2; the growth
@@ -47,7 +48,9 @@ from .viscous import B_DROPLET, B_PLATE, apply_matrix
 BE_CONVERGED, BE_NONEWTON, BE_INDEFINITE, BE_CONTACTS, BE_EXIT, BE_SKIN = range(6)
 CG_RTOL = 1e-2  # inexact Newton: each linear solve to this relative residual
 NEWTON_RTOL = 1e-2  # Newton stops when its largest correction is below this fraction of xtol
-GROWTH_LIMIT = 0.2  # largest h x growth rate accepted: BE then amplifies an unstable mode by >= 1.2
+# largest h x growth rate accepted; below 1, BE amplifies a growing mode by 1/(1 - h lambda) >=
+# exp(h lambda), never less than the dynamics does; 0.2 keeps that within 3% of it
+GROWTH_LIMIT = 0.2
 
 
 @njit(cache=True)
