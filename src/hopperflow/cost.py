@@ -7,7 +7,9 @@ estimated from its stop rules:
 - compliance: (exits + transient_exits) / r / dt  (outflow at the imposed rate);
 - fixed g: max_time / dt  (an upper bound: clogs or exits may stop it sooner).
 Measured c comes from runs with one viscous scheme; ``viscous_factor``
-rescales it for the other (the benchmark's exact/lagged ratio).
+rescales it for the other (the benchmark's exact/lagged ratio).  Runs that
+took implicit (fast-forward) steps are left out of c, and planned runs with
+fast-forward are costed at fixed step: an upper bound.
 """
 
 from __future__ import annotations
@@ -37,7 +39,10 @@ def measured_cost_per_droplet_step(bench_dir, runs_dir) -> tuple[float, int, str
         with xr.open_dataset(nc, engine="netcdf4") as ds:
             p = load_params(yaml.safe_load(ds.attrs["config"]))
             steps = int(ds.n_steps)
-        if steps > 1000:  # short runs are dominated by start-up
+            jumped = float(ds.attrs.get("fastforward_jumped_time", 0.0))
+        # short runs are dominated by start-up; fast-forwarded ones spent CPU on implicit steps,
+        # which n_steps (explicit steps) does not count
+        if steps > 1000 and jumped == 0.0:
             vals.append(cpu / (steps * p.droplets.n))
             schemes.add(p.integrator.viscous)
     if not vals:
