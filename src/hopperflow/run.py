@@ -247,6 +247,10 @@ class Engine:
         self.step += nsteps
         self.buf.k[:, :n] = self.vel[:n]  # the exact solver's first guesses
         self.info[I_VMAX] = float(np.sqrt((self.vel[:n] ** 2).sum(axis=1)).max()) if n else 0.0
+        # a droplet that exited before the stretch may now be wholly past the exit: it leaves
+        # (and is replaced) as after an explicit step, rather than drift away for the whole stretch
+        if n and bool(np.any(self.pos[:n, 0] - self.rad[:n] > 0.0)):
+            self._remove_exited()
 
     def _remove_exited(self):
         """Droplets wholly past the exit leave; replaced at the back unless draining."""
