@@ -81,7 +81,8 @@ def test_window_error_of_euler_is_first_order_in_dt(study):
         ratio = float(e.sel(candidate="euler_dt0.2_exact_tol1e-06") / e.sel(candidate="euler_dt0.1_exact_tol1e-06"))
         assert 1.6 < ratio < 2.5, (scene, ratio)
         # and RK4 at the same dt is far closer to the reference than Euler
-        assert float(e.sel(candidate="rk4_dt0.1_exact_tol1e-06")) < 0.1 * float(e.sel(candidate="euler_dt0.1_exact_tol1e-06"))
+        rk4, euler = (float(e.sel(candidate=f"{m}_dt0.1_exact_tol1e-06")) for m in ("rk4", "euler"))
+        assert rk4 < 0.1 * euler
 
 
 def test_run_permutation_test_is_uniform_under_the_null_and_detects_a_shift():
