@@ -58,6 +58,16 @@ CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side 
 BE_SKIN_FACTORS = (4.0, 12.0)
 
 
+def fresh_list(pos, rad, n, skin, geom, start, idx, inv, ref, wall):
+    """build_neighbours, growing the pair arrays until the list fits; (pairs, wall candidates, idx, inv)."""
+    while True:
+        m, nw = build_neighbours(pos, rad, n, skin, geom, start, idx, inv, ref, wall)
+        if m >= 0:
+            return m, nw, idx, inv
+        idx = np.zeros(2 * (-m) + 64, np.int64)
+        inv = np.zeros(2 * (-m) + 64)
+
+
 class SimulationError(RuntimeError):
     """The run cannot go on (blow-up, solver failure, log of a non-positive number)."""
 
@@ -215,13 +225,8 @@ class Engine:
         # it was, so a rejected step changes nothing
         for factor in BE_SKIN_FACTORS:
             skin = factor * self.ctrl[C_SKIN]
-            while True:
-                m, nw = build_neighbours(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"], be["inv"],
-                                         be["ref"], be["wall"])
-                if m >= 0:
-                    break
-                be["idx"] = np.zeros(2 * (-m) + 64, np.int64)
-                be["inv"] = np.zeros(2 * (-m) + 64)
+            m, nw, be["idx"], be["inv"] = fresh_list(self.pos, self.rad, n, skin, self.geom, be["start"], be["idx"],
+                                                     be["inv"], be["ref"], be["wall"])
             while True:
                 code = implicit.be_step(self.pos, self.vel, be["x1"], be["ref"], 0.5 * skin, self.rad, n, g, h,
                                         self.geom, (be["start"], be["idx"], be["inv"]), be["wall"], nw, b.F, b.nc,
@@ -363,13 +368,8 @@ class Engine:
         self.ctrl[C_SKIN] = st["skin"]
         if int(st["nb_valid"]):
             # rebuild exactly the list the interrupted run had: same reference positions
-            while True:
-                m, nw = build_neighbours(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom,
-                                         b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos, b.wall_cand)
-                if m >= 0:
-                    break
-                b.nb_idx = np.zeros(2 * (-m) + 64, np.int64)
-                b.nb_inv = np.zeros(2 * (-m) + 64)
+            m, nw, b.nb_idx, b.nb_inv = fresh_list(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom,
+                                                   b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos, b.wall_cand)
             b.nb_meta[:] = (m, nw, 1)
         else:
             b.nb_meta[2] = 0
@@ -598,33 +598,28 @@ class Run:
                 self._snapshot()
         while not self._check_stop():
             if self.ff_active:
-                self._jump()
-                if progress:
-                    progress(self)
-                if checkpoint:
-                    self.wall_seconds += time.perf_counter() - t0
-                    t0 = time.perf_counter()
-                    checkpoint(self)
-                continue
-            target = self._next_boundary()
-            for t, did, R in sorted(e.advance(target - e.step)):
-                self._on_exit(t, did, R)
-            s = e.step
-            if s % self.sample_every == 0:
-                self._sample()
-            if s in self.snap_steps:
-                self._snapshot()
-            if s % self.chunk == 0:
+                self._jump()  # ends on a chunk boundary (or a snapshot / max_time step)
+            else:
+                target = self._next_boundary()
+                for t, did, R in sorted(e.advance(target - e.step)):
+                    self._on_exit(t, did, R)
+                s = e.step
+                if s % self.sample_every == 0:
+                    self._sample()
+                if s in self.snap_steps:
+                    self._snapshot()
+                if s % self.chunk:
+                    continue
                 if self.fixed and e.n:
                     self._check_clog()
                 elif self.ff_on:
                     self._check_quiescent()
-                if progress:
-                    progress(self)
-                if checkpoint:
-                    self.wall_seconds += time.perf_counter() - t0
-                    t0 = time.perf_counter()
-                    checkpoint(self)
+            if progress:
+                progress(self)
+            if checkpoint:
+                self.wall_seconds += time.perf_counter() - t0
+                t0 = time.perf_counter()
+                checkpoint(self)
         self.wall_seconds += time.perf_counter() - t0
         return self
 

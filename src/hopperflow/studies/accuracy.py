@@ -152,10 +152,9 @@ def sample_spacing(cands) -> float:
 def _window(eng: dict, state, c: dict, window: float, spacing: float):
     """Run one candidate over the window from ``state``; (positions by id, g samples, seconds)."""
     pos, rad, ids, a_removed, g0, a_exc0, next_id = state
-    over = overrides(c)
-    drive = {"g_start": math.log1p(load_params(eng).driving.stiffness * a_exc0)} \
-        if load_params(eng).driving.mode == "compliance" else {}
-    p = load_params(_merge(eng, {**over, "driving": drive}))
+    base = load_params(eng)
+    drive = {"g_start": math.log1p(base.driving.stiffness * a_exc0)} if base.driving.mode == "compliance" else {}
+    p = load_params(_merge(eng, {**overrides(c), "driving": drive}))
     e = Engine(p, pos, rad, ids, np.random.default_rng(0))
     e.a_removed = a_removed
     e.next_id = next_id
@@ -178,6 +177,7 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
     spacing = sample_spacing(cands)
     window = spacing * max(1, round(acc["window"] / spacing))  # a whole number of samples
     ref_pos, ref_g, _ = _window(eng, state, cands[0], window, spacing)
+    r_mean = load_params(eng).droplets.radius_mean
     rows = []
     for c in cands:
         try:
@@ -187,7 +187,6 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
             continue
         common = sorted(set(pos) & set(ref_pos))
         d2 = [float(np.sum((pos[i] - ref_pos[i]) ** 2)) for i in common]
-        r_mean = load_params(eng).droplets.radius_mean
         pos_err = math.sqrt(np.mean(d2)) / r_mean if d2 else math.inf
         g_err = float(np.max(np.abs(g - ref_g)) / np.mean(np.abs(ref_g)))
         rows.append((pos_err, g_err, cost / window, 1))
@@ -219,14 +218,12 @@ def _candidate_vars(cands):
 
 
 # ---- statistical errors -------------------------------------------------------
-def run_observables(path) -> dict:
+def run_observables(ds: xr.Dataset) -> dict:
     """The statistical observables of one finished run."""
     from ..analysis.clogging import clog_probability, flowing_flux
     from ..analysis.tails import fit_power_law
     from ..summaries import steady_exit_times, steady_intervals
 
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        ds = ds.load()
     t_end = float(ds.final_time)
     t0 = float(ds.attrs["transient_end_time"])
     t0 = 0.0 if not math.isfinite(t0) else t0
@@ -242,10 +239,7 @@ def run_observables(path) -> dict:
             "flux": flowing_flux(ds.exit_time.values, ds.clog_time.values, ds.unclog_time.values, 0.0, t_end)}
 
 
-OBSERVABLES = {"compliance": ("mean_g", "flux", "alpha"), "fixed": ("p_clog", "flux")}
-
-
-def run_samples(path, clog_time: float) -> dict:
+def run_samples(ds: xr.Dataset, clog_time: float) -> dict:
     """Samples for two-sample tests: steady exit intervals, and g when a clog breaks.
 
     A compliance run's clog is an exit interval longer than ``clog_time``
@@ -254,8 +248,6 @@ def run_samples(path, clog_time: float) -> dict:
     """
     from ..summaries import steady_intervals
 
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        ds = ds.load()
     iv = steady_intervals(ds)
     out = {"intervals": iv, "g_break": np.array([])}
     if ds.attrs["driving_mode"] == "compliance":
@@ -311,8 +303,8 @@ def _bench_cpu(tsv) -> float:
 def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     """Per scene and statistical candidate: each observable's mean, standard error, error and noise."""
     acc = cfg["accuracy"]
-    names = [candidate_name(candidates(cfg)[0])] + [n for n in acc["statistical"]
-                                                     if n != candidate_name(candidates(cfg)[0])]
+    ref = candidate_name(candidates(cfg)[0])
+    names = [ref] + [n for n in acc["statistical"] if n != ref]
     obs_all = ("mean_g", "flux", "alpha", "p_clog")
     sc = scenes(cfg)
     shape = (len(sc), len(names))
@@ -324,9 +316,11 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     clog_time = load_params(cfg["engine"]).clog.quiet_time
     by = by_name(cfg)
     for a, s in enumerate(sc):
+        runs = {name: [xr.load_dataset(f"{results_dir}/{stat_stem(s, name, k)}.nc", engine="netcdf4")
+                       for k in acc["seeds"]] for name in names}
         per_run = {}
         for name in names:
-            smp = [run_samples(f"{results_dir}/{stat_stem(s, name, k)}.nc", clog_time) for k in acc["seeds"]]
+            smp = [run_samples(ds, clog_time) for ds in runs[name]]
             per_run[name] = {q: [x[q] for x in smp] for q in ("intervals", "g_break")}
         for b, name in enumerate(names):
             base = candidate_name({**by[name], "fastforward": False}) if by[name].get("fastforward") else None
@@ -336,7 +330,7 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
                 if base in per_run:
                     tests[f"ks_{q}_p_base"][a, b] = two_sample_p(per_run[name][q], per_run[base][q])
         for b, name in enumerate(names):
-            vals = [run_observables(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
+            vals = [run_observables(ds) for ds in runs[name]]
             cpu = [_bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
             cost[a, b] = float(np.mean(cpu))
             for o in vals[0]:
