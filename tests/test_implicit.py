@@ -131,3 +131,50 @@ def test_bench_exits_runs_and_reports_every_rate_and_mode(capsys):
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("bench_exits: ")
     assert {kv.split("=")[0] for kv in last.split()[1:]} == {"0.03:fixed", "0.03:ff", "0.01:fixed", "0.01:ff"}
+
+
+def test_fixed_g_fast_forward_finds_the_same_clog_in_fewer_steps(small_packing):
+    """At fixed g implicit steps cover the creep between a clog's last exit and its detection.
+
+    Entered only in the deep creep (every speed below 0.1 g, which here comes after the last exit),
+    the implicit steps end at rest under the same arch, so the recorded clog (its last exit, the
+    exits before it, the arch) is the plain run's; only the detection takes fewer explicit steps.
+    (With the default v_enter_g = 0.5 the steps begin while the last droplets still squeeze out,
+    and the last exit moves by the steps' error: that is for the statistical study to judge.)
+    """
+    base = {**SMALL, "driving": {"mode": "fixed", "g": 0.003},
+            "run": {"exits": 500, "clogs": 1, "transient_exits": 0, "max_time": 6e4}}
+    ref = make_run(params(base), small_packing).execute()
+    run = make_run(params(base, fastforward__enabled=True, fastforward__v_enter_g=0.1), small_packing).execute()
+    assert ref.stop_reason == run.stop_reason == "clogs"
+    assert run.ff_stats["jumps"] > 0 and run.ff_stats["jumped_time"] > 0
+    assert run.rec.clog_time == ref.rec.clog_time and run.rec.clog_exits == ref.rec.clog_exits
+    assert run.rec.arch_ids == ref.rec.arch_ids
+    assert run.e.stats[0] < ref.e.stats[0]  # explicit steps
+    # detection: every speed below v_max, quiet_time after the last exit (the step's mean speeds)
+    assert run.rec.unclog_time[0] - run.rec.clog_time[0] >= run.p.clog.quiet_time
+    # samples inside jumps record the fixed g, no excess, a continuous A_out
+    t = np.asarray(run.rec.sample_time)
+    assert np.allclose(t, np.arange(len(t)) * run.p.run.sample_dt, rtol=1e-13, atol=0)
+    assert np.all(np.asarray(run.rec.sample_g) == 0.003) and not np.any(run.rec.sample_excess)
+
+
+def test_fixed_g_fast_forward_waits_for_speeds_well_below_g():
+    """Entry at fixed g: below v_enter and below v_enter_g x g (a contact-free droplet moves at g)."""
+    from hopperflow.run import Run
+
+    class E:  # the two attributes the rule reads
+        time, n = 100.0, 10
+
+        def __init__(self, v):
+            self.v = v
+
+        def max_speed(self):
+            return self.v
+
+    for v, start in ((2e-3, False), (1e-3, True)):  # threshold 0.5 x 0.003
+        r = Run.__new__(Run)
+        r.p = params({"driving": {"mode": "fixed", "g": 0.003}, "fastforward": {"enabled": True}})
+        r.fixed, r.e, r.quiet_start, r.last_event, r.ff_backoff, r.ff_active = True, E(v), 0.0, 0.0, 1, False
+        r._check_quiescent()
+        assert r.ff_active == start, v

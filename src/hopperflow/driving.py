@@ -95,6 +95,19 @@ def outflow_area(pos, rad, n, drive):
 
 
 @njit(cache=True)
+def driving_g(pos, rad, n, t, drive):
+    """g alone at time t (with A_excess, for the error message when g is NaN).
+
+    The stage velocities need only g: at fixed g this skips the pass over
+    the droplets that A_out takes.
+    """
+    if drive[D_MODE] == MODE_FIXED:
+        return drive[D_GFIX], 0.0
+    g, a_exc, _ = driving_state(pos, rad, n, t, drive)
+    return g, a_exc
+
+
+@njit(cache=True)
 def driving_state(pos, rad, n, t, drive):
     """(g, A_excess, A_out) at time t for these positions.
 

@@ -318,17 +318,23 @@ def jump_time(ff, rate: float, stiffness: float, a0: float, a_excess: float) -> 
     return min(ff.dg / dgdt, ff.max_jump)
 
 
-def interpolate_samples(t0, t1, a_out0, a_out1, phi0, phi1, times, rate, stiffness, a0, a_excess0=0.0):
+def interpolate_samples(t0, t1, a_out0, a_out1, phi0, phi1, times, rate, stiffness, a0, a_excess0=0.0,
+                        fixed_g=None):
     """g, A_excess, A_out and phi at ``times`` inside an implicit step (linear in its end states).
 
     Backward Euler moves every droplet on a straight line at the step's mean
     velocity, so A_out and phi are interpolated linearly too; A_excess and g
-    then follow exactly from the clock.
+    then follow exactly from the clock (at fixed g: g = ``fixed_g``, A_excess
+    recorded as 0, as the explicit samples do).
     """
     times = np.asarray(times, float)
     w = (times - t0) / (t1 - t0) if t1 > t0 else np.ones_like(times)
     a_out = a_out0 + w * (a_out1 - a_out0)
-    a_exc = rate * a0 * times + a_excess0 - a_out
-    g = np.log1p(stiffness * a_exc)
+    if fixed_g is not None:
+        a_exc = np.zeros_like(times)
+        g = np.full_like(times, fixed_g)
+    else:
+        a_exc = rate * a0 * times + a_excess0 - a_out
+        g = np.log1p(stiffness * a_exc)
     phi = phi0 + w * (phi1 - phi0)
     return g, a_exc, a_out, phi

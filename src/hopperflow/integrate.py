@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .driving import D_BLOCKED, driving_state
+from .driving import D_BLOCKED, driving_g
 from .forces import contact_and_driving_forces
 from .neighbours import build_neighbours, max_displacement2
 from .viscous import exact_velocities, lagged_velocities
@@ -30,7 +30,8 @@ VISCOUS = {"exact": 0, "lagged": 1}
 MAX_CONTACTS = 24  # contacts one droplet may have (2D disks: about 6 at most)
 
 # return codes of advance()
-RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP, RET_CONTACTS = range(9)
+(RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP,
+ RET_CONTACTS) = range(9)
 # ctrl array layout
 C_DT, C_METHOD, C_VISCOUS, C_TOL, C_MAXIT, C_SKIN = range(6)
 # stats (int64) layout
@@ -69,7 +70,7 @@ def velocity(pos, rad, n, t, geom, drive, ctrl, nb, wall_cand, n_wall, F, nc, el
     ``nb`` = (start, idx, inv_s) is the neighbour list.  Lagged: one Jacobi
     sweep over ``v_prev``.  Exact: ``v`` must hold the solve's initial guess.
     """
-    g, a_exc, a_out = driving_state(pos, rad, n, t, drive)
+    g, a_exc = driving_g(pos, rad, n, t, drive)
     if math.isnan(g):
         info[I_ERR_VALUE] = a_exc
         return RET_LOGDOMAIN
@@ -100,6 +101,23 @@ def _lincomb(n, out, a, ca, b, cb):
     for i in range(n):
         out[i, 0] = ca * a[i, 0] + cb * b[i, 0]
         out[i, 1] = ca * a[i, 1] + cb * b[i, 1]
+
+
+@njit(cache=True)
+def _stage_positions(n, xs, pos, k, h, ref_pos):
+    """xs = pos + h k, and the largest squared displacement of xs since the list was built (one pass)."""
+    best = 0.0
+    for i in range(n):
+        x = pos[i, 0] + h * k[i, 0]
+        y = pos[i, 1] + h * k[i, 1]
+        xs[i, 0] = x
+        xs[i, 1] = y
+        dx = x - ref_pos[i, 0]
+        dy = y - ref_pos[i, 1]
+        d2 = dx * dx + dy * dy
+        if d2 > best:
+            best = d2
+    return best
 
 
 @njit(cache=True)
@@ -134,8 +152,7 @@ def take_step(pos, rad, n, step, geom, drive, ctrl, nb, wall_cand, n_wall, ref_p
     n_more = 1 if method == 1 else 3
     for s in range(n_more):
         c = 0.5 if s < 2 else 1.0  # rk2: (1/2); rk4: (1/2, 1/2, 1)
-        _lincomb(n, xs, pos, 1.0, k[s], c * dt)
-        if max_displacement2(xs, ref_pos, n) >= half_skin2:
+        if _stage_positions(n, xs, pos, k[s], c * dt, ref_pos) >= half_skin2:
             return -1
         if exact:
             if s == 0:
@@ -176,6 +193,7 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
     nstage = 4 if int(ctrl[C_METHOD]) == 2 else int(ctrl[C_METHOD]) + 1
     last = nstage - 1
     blocked = drive[D_BLOCKED] != 0.0
+    disp2 = -1.0  # squared displacement since the build, carried from the previous step's update
     for s in range(max_steps):
         step = step0 + s
         if exit_count[0] > exit_t.shape[0] - n:  # room for every droplet exiting at once
@@ -183,7 +201,7 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
         # rebuild before a step that could carry a droplet out of the safe region
         need = nb_meta[2] == 0
         if not need:
-            d = math.sqrt(max_displacement2(pos, ref_pos, n))
+            d = math.sqrt(disp2 if disp2 >= 0.0 else max_displacement2(pos, ref_pos, n))
             need = d + 2.0 * dt * info[I_VMAX] >= half_skin
         redo = 0
         while True:
@@ -230,10 +248,13 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
                 vmax = d2
         info[I_VMAX] = math.sqrt(vmax) / dt
         # exits: centre crossing x = 0, interpolated
+        # one pass: exits, the update, the velocities and the next step's displacement
         remove = False
+        disp2 = 0.0
         for i in range(n):
             x0 = pos[i, 0]
             x1 = xnew[i, 0]
+            y1 = xnew[i, 1]
             if exited[i] == 0 and x0 < 0.0 and x1 >= 0.0 and not blocked:
                 c = exit_count[0]
                 exit_t[c] = (step + (-x0) / (x1 - x0)) * dt
@@ -241,12 +262,16 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
                 exit_count[0] = c + 1
                 exited[i] = 1
             pos[i, 0] = x1
-            pos[i, 1] = xnew[i, 1]
+            pos[i, 1] = y1
             if x1 - rad[i] > 0.0:
                 remove = True
-        for i in range(n):
             vel[i, 0] = k[last, i, 0]
             vel[i, 1] = k[last, i, 1]
+            dx = x1 - ref_pos[i, 0]
+            dy = y1 - ref_pos[i, 1]
+            d2 = dx * dx + dy * dy
+            if d2 > disp2:
+                disp2 = d2
         stats[S_STEPS] += 1
         if remove:
             return RET_REMOVE, s + 1

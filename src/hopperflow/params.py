@@ -91,11 +91,13 @@ SPEC: dict[str, dict[str, Key]] = {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
         "v_max": Key("float", 1.0e-5, _gt(0), "> 0 (simulation speed units)"),
     },
-    # implicit steps through slow stretches (implicit.py); compliance runs only: at
-    # fixed g a clog never breaks and the clog rule ends it instead
+    # implicit steps through slow stretches (implicit.py): compliance clogs and ramps;
+    # at fixed g the creep between a clog's last exit and its detection by the clog rule
     "fastforward": {
         "enabled": Key("bool", False),
         "v_enter": Key("float", 1.0e-2, _gt(0), "> 0 (largest speed at which implicit steps are tried)"),
+        "v_enter_g": Key("float", 0.5, _between(0, 1, True),
+                         "in (0, 1] (fixed g: implicit steps also need every speed below this fraction of g)"),
         "quiet_time": Key("float", 20.0, _gt(0), "> 0 (simulation time below v_enter, no exit, before trying)"),
         "dg": Key("float", 1.0e-4, _between(0, 1e-2, True), "in (0, 1e-2] (largest rise of g per implicit step)"),
         "max_jump": Key("float", 1.0e4, _gt(0), "> 0 (simulation time units)"),

@@ -401,8 +401,9 @@ class Run:
         self.steady_exits = 0
         self.stop_reason = None
         self.wall_seconds = 0.0
-        # fast-forward (implicit.py): compliance runs only
-        self.ff_on = p.fastforward.enabled and not self.fixed
+        # fast-forward (implicit.py): through compliance clogs and ramps, and at fixed g
+        # through the creep that precedes a clog's detection
+        self.ff_on = p.fastforward.enabled
         self.ff_active = False
         self.ff_scale = math.inf  # longest jump allowed now (halved on each rejection)
         self.quiet_start = 0.0  # since when the hopper has been quiescent (at chunk boundaries)
@@ -494,9 +495,14 @@ class Run:
 
     # ---- fast-forward ---------------------------------------------------------
     def _check_quiescent(self):
-        """Start jumping once no droplet has moved faster than v_enter, nor exited, for quiet_time."""
+        """Start jumping once no droplet has moved faster than v_enter, nor exited, for quiet_time.
+
+        At fixed g also slower than v_enter_g x g: a droplet with no contact moves at g, so a
+        hopper whose fastest droplet is near g is flowing slowly, not creeping to a clog.
+        """
         e, ff = self.e, self.p.fastforward
-        if e.max_speed() >= ff.v_enter:
+        v_enter = min(ff.v_enter, ff.v_enter_g * self.p.driving.g) if self.fixed else ff.v_enter
+        if e.max_speed() >= v_enter:
             self.quiet_start = e.time
         elif e.n and e.time - max(self.quiet_start, self.last_event) >= ff.quiet_time * self.ff_backoff:
             self.ff_active = True
@@ -508,7 +514,9 @@ class Run:
         s0, dt = e.step, e.dt
         t0 = e.time
         _, a_exc0, a_out0 = e.driving()
-        T = min(implicit.jump_time(ff, p.driving.rate, p.driving.stiffness, p.a0, a_exc0), self.ff_scale)
+        # at fixed g nothing rises while the hopper is stuck: only max_jump and the error control cap a step
+        cap = ff.max_jump if self.fixed else implicit.jump_time(ff, p.driving.rate, p.driving.stiffness, p.a0, a_exc0)
+        T = min(cap, self.ff_scale)
         # whole chunks, so the run's chunk, sample and clog grid stays aligned
         m = max(1, int(T / dt) // self.chunk) * self.chunk
         later = [k for k in self.snap_steps if k > s0]
@@ -557,7 +565,7 @@ class Run:
             times = [k * dt for k in ks]
             g, a_exc, a_out, phi = implicit.interpolate_samples(
                 t0, e.time, a_out0, a_out1, phi0, phi1, times, p.driving.rate, p.driving.stiffness, p.a0,
-                e.drive[D_AEX0])
+                e.drive[D_AEX0], fixed_g=p.driving.g if self.fixed else None)
             r = self.rec
             r.sample_time.extend(times)
             r.sample_g.extend(g.tolist())
@@ -566,6 +574,14 @@ class Run:
             r.sample_phi.extend(phi.tolist())
         if e.step in self.snap_steps:
             self._snapshot()
+        if self.fixed and e.n:
+            # the clog rule on the jump's end state (speeds: the step's mean velocities, which bound
+            # a decaying creep's final speed from above); a clog's arch goes back to the dynamics
+            clogs = len(self.rec.clog_time)
+            self._check_clog()
+            if len(self.rec.clog_time) > clogs:
+                self.ff_active = False
+                self.quiet_start = e.time
 
     def _check_stop(self):
         if self.stop_reason:
@@ -612,7 +628,7 @@ class Run:
                     continue
                 if self.fixed and e.n:
                     self._check_clog()
-                elif self.ff_on:
+                if self.ff_on and not self.stop_reason:
                     self._check_quiescent()
             if progress:
                 progress(self)
