@@ -2,6 +2,7 @@
 
 import csv
 import io
+import math
 
 import numpy as np
 import pytest
@@ -106,6 +107,20 @@ def test_run_permutation_test_is_uniform_under_the_null_and_detects_a_shift():
         ours.append(accuracy.two_sample_p(a, b))
     assert np.mean(np.array(naive) < 0.05) > 0.8
     assert np.mean(np.array(ours) < 0.05) <= 0.3
+
+
+def test_permutation_test_samples_splits_when_there_are_too_many():
+    """Many seeds: a fixed-seed sample of the splits estimates the exact p (binomial error) reproducibly."""
+    rng = np.random.default_rng(5)
+    a = [rng.normal(0.0, 1.0, 30) for _ in range(5)]
+    b = [rng.normal(0.4, 1.0, 30) for _ in range(5)]
+    exact = accuracy.two_sample_p(a, b)  # C(10, 5) = 252 splits, enumerated
+    est = accuracy.two_sample_p(a, b, max_splits=200)  # fewer than 252: sampled
+    assert est != exact and abs(est - exact) <= 4 * math.sqrt(exact * (1 - exact) / 200) + 1 / 200
+    assert est == accuracy.two_sample_p(a, b, max_splits=200)  # reproducible
+    # 16 + 16 runs (6e8 splits) finish: the default draws 20000
+    many = [rng.normal(0.0, 1.0, 10) for _ in range(32)]
+    assert 0.0 < accuracy.two_sample_p(many[:16], many[16:], max_splits=300) <= 1.0
 
 
 def test_window_samples_fall_on_whole_steps_of_every_candidate():

@@ -266,7 +266,7 @@ def _ks_distance(a, b) -> float:
     return float(stats.ks_2samp(a, b).statistic)
 
 
-def two_sample_p(runs_a, runs_b) -> float:
+def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
     """p-value that two candidates' samples (one array per seed) come from one distribution.
 
     The statistic is the Kolmogorov-Smirnov distance between the pooled
@@ -275,8 +275,11 @@ def two_sample_p(runs_a, runs_b) -> float:
     original sizes).  Samples within a run are correlated (g drifts slowly,
     avalanches cluster), which makes the textbook KS p-value far too small;
     runs with different seeds are independent, so permuting runs is exact.
-    With k + k runs the smallest p possible is 1/C(2k, k).  NaN when either
-    side has fewer than 5 samples.
+    With k + k runs the smallest p possible is 1/C(2k, k).  Beyond
+    ``max_splits`` splits (C(16, 8) = 12870 is enumerated; C(32, 16) is 6e8)
+    a fixed-seed random sample of ``max_splits`` splits stands in for them,
+    with p = (hits + 1)/(draws + 1), so the result stays reproducible and
+    never 0.  NaN when either side has fewer than 5 samples.
     """
     runs_a = [np.asarray(x, float) for x in runs_a]
     runs_b = [np.asarray(x, float) for x in runs_b]
@@ -284,14 +287,22 @@ def two_sample_p(runs_a, runs_b) -> float:
         return math.nan
     every = runs_a + runs_b
     obs = _ks_distance(np.concatenate(runs_a), np.concatenate(runs_b))
+    n, k = len(every), len(runs_a)
+    sampled = math.comb(n, k) > max_splits
+    if sampled:
+        rng = np.random.default_rng(0)
+        splits = (rng.permutation(n)[:k] for _ in range(max_splits))
+    else:
+        splits = itertools.combinations(range(n), k)
     hits = total = 0
-    for left in itertools.combinations(range(len(every)), len(runs_a)):
-        a = np.concatenate([every[i] for i in left])
-        b = np.concatenate([every[i] for i in range(len(every)) if i not in left])
+    for left in splits:
+        inside = set(int(i) for i in left)
+        a = np.concatenate([every[i] for i in sorted(inside)])
+        b = np.concatenate([every[i] for i in range(n) if i not in inside])
         if a.size and b.size:
             total += 1
             hits += _ks_distance(a, b) >= obs - 1e-12
-    return hits / total
+    return (hits + 1) / (total + 1) if sampled else hits / total
 
 
 def _bench_cpu(tsv) -> float:
