@@ -146,3 +146,12 @@ def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
     """A figure rule depends on its summary only: forcing it reruns just the figure."""
     jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/smoke.yaml", "--forcerun", "fig_simpdf").stdout)
     assert sorted(r for r, _ in jobs) == ["all", "fig_simpdf"]
+
+
+def test_study_overlay_narrows_the_accuracy_study(tmp_path):
+    """config/studies/ff_fixed_g.yaml on top of config.yaml: 2 scenes x 2 candidates x 16 seeds, no other runs."""
+    d = copy_workflow(tmp_path)
+    out = snakemake(d, "study_accuracy", "-n", "--configfile", "config/config.yaml",
+                    "config/studies/ff_fixed_g.yaml", "--quiet", "rules")
+    counts = dict(re.findall(r"^(\w+)\s+(\d+)$", out.stdout, re.M))
+    assert counts.get("accuracy_run") == "64" and "simulate" not in counts, out.stdout[-2000:]
