@@ -109,6 +109,15 @@ def test_run_permutation_test_is_uniform_under_the_null_and_detects_a_shift():
     assert np.mean(np.array(ours) < 0.05) <= 0.3
 
 
+def test_ks_distance_is_scipys_statistic():
+    from scipy import stats
+
+    rng = np.random.default_rng(2)
+    for n, m in ((3, 4), (40, 25), (600, 900)):
+        a, b = rng.normal(size=n), np.round(rng.normal(0.3, size=m), 1)  # ties included
+        assert accuracy._ks_distance(a, b) == pytest.approx(stats.ks_2samp(a, b).statistic, abs=1e-12)
+
+
 def test_permutation_test_samples_splits_when_there_are_too_many():
     """Many seeds: a fixed-seed sample of the splits estimates the exact p (binomial error) reproducibly."""
     rng = np.random.default_rng(5)

@@ -5,4 +5,11 @@ compliant chamber g(t) = ln(1 + s A_excess(t)).  See MODEL.md in the study's
 shared folder and README.md.
 """
 
+from pathlib import Path
+
+from .kernel_cache import use_source_keyed_cache
+
 __version__ = "0.2.0"
+
+# before any kernel module is imported (kernel_cache.py: why)
+use_source_keyed_cache(Path(__file__).parent)

@@ -261,9 +261,14 @@ def run_samples(ds: xr.Dataset, clog_time: float) -> dict:
 
 
 def _ks_distance(a, b) -> float:
-    from scipy import stats
-
-    return float(stats.ks_2samp(a, b).statistic)
+    """The two-sample Kolmogorov-Smirnov statistic sup |F_a - F_b| (scipy's ks_2samp statistic,
+    without its p-value: for samples under 10^4 that is an exact computation far costlier than
+    the statistic, and the permutation test needs thousands of statistics)."""
+    a = np.sort(np.asarray(a, float))
+    b = np.sort(np.asarray(b, float))
+    x = np.concatenate([a, b])
+    return float(np.abs(np.searchsorted(a, x, side="right") / a.size
+                        - np.searchsorted(b, x, side="right") / b.size).max())
 
 
 def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
