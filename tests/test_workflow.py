@@ -148,10 +148,11 @@ def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
     assert sorted(r for r, _ in jobs) == ["all", "fig_simpdf"]
 
 
-def test_study_overlay_narrows_the_accuracy_study(tmp_path):
-    """config/studies/ff_fixed_g.yaml on top of config.yaml: 2 scenes x 2 candidates x 16 seeds, no other runs."""
+@pytest.mark.parametrize("base, overlay, runs", [("config/config.yaml", "config/studies/ff_fixed_g.yaml", 64),
+                                                 ("config/paper.yaml", "config/studies/paper_ff.yaml", 24)])
+def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs):
+    """An overlay on top of its base config: 2 scenes x 2 candidates x its seeds, no other simulations."""
     d = copy_workflow(tmp_path)
-    out = snakemake(d, "study_accuracy", "-n", "--configfile", "config/config.yaml",
-                    "config/studies/ff_fixed_g.yaml", "--quiet", "rules")
+    out = snakemake(d, "study_accuracy", "-n", "--configfile", base, overlay, "--quiet", "rules")
     counts = dict(re.findall(r"^(\w+)\s+(\d+)$", out.stdout, re.M))
-    assert counts.get("accuracy_run") == "64" and "simulate" not in counts, out.stdout[-2000:]
+    assert counts.get("accuracy_run") == str(runs) and "simulate" not in counts, out.stdout[-2000:]
