@@ -247,8 +247,8 @@ def advance(pos, rad, exited, ids, n, step0, max_steps, geom, drive, ctrl,
             if d2 > vmax:
                 vmax = d2
         info[I_VMAX] = math.sqrt(vmax) / dt
-        # exits: centre crossing x = 0, interpolated
-        # one pass: exits, the update, the velocities and the next step's displacement
+        # one pass: exits (centre crossing x = 0, interpolated), the update, the velocities
+        # and the next step's displacement
         remove = False
         disp2 = 0.0
         for i in range(n):

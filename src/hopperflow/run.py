@@ -471,11 +471,11 @@ class Run:
         r.snap_r.append(e.rad[: e.n].copy())
         r.snap_id.append(e.ids[: e.n].copy())
 
-    def _check_clog(self):
-        """Fixed g: no exit for quiet_time and every droplet slower than v_max."""
+    def _check_clog(self) -> bool:
+        """Fixed g: no exit for quiet_time and every droplet slower than v_max; True if a clog was recorded."""
         e, c = self.e, self.p.clog
         if e.time - self.last_event < c.quiet_time or e.max_speed() >= c.v_max:
-            return
+            return False
         arch = arches.find_arch(e.pos[: e.n], e.rad[: e.n], e.geom)
         r = self.rec
         r.clog_time.append(self.last_event)
@@ -492,6 +492,7 @@ class Run:
             self.last_event = e.time
             if len(r.clog_time) >= self.p.run.clogs:
                 self.stop_reason = "clogs"
+        return True
 
     # ---- fast-forward ---------------------------------------------------------
     def _check_quiescent(self):
@@ -577,9 +578,7 @@ class Run:
         if self.fixed and e.n:
             # the clog rule on the jump's end state (speeds: the step's mean velocities, which bound
             # a decaying creep's final speed from above); a clog's arch goes back to the dynamics
-            clogs = len(self.rec.clog_time)
-            self._check_clog()
-            if len(self.rec.clog_time) > clogs:
+            if self._check_clog():
                 self.ff_active = False
                 self.quiet_start = e.time
 

@@ -302,7 +302,7 @@ def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
     hits = total = 0
     for left in splits:
         inside = set(int(i) for i in left)
-        a = np.concatenate([every[i] for i in sorted(inside)])
+        a = np.concatenate([every[i] for i in inside])  # order is irrelevant: the distance sorts
         b = np.concatenate([every[i] for i in range(n) if i not in inside])
         if a.size and b.size:
             total += 1
