@@ -6,14 +6,14 @@
 # dominate the cost (10-15 core-minutes each at r = 1e-3: 1e4 steps per exit at 240 us, plus the ramp).
 accuracy:
   rates: [1.0e-3]
-  seeds: [1, 2, 3, 4]
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8]
   reference: {method: rk4, dt: 0.1, viscous: exact, tol: 1.0e-8}
   methods: [rk4]
   dts: [0.1]
   viscous: [lagged]
   tols: [1.0e-8]
-  fastforward: [rk4_dt0.1_lagged]
-  statistical: [rk4_dt0.1_lagged_ff]
+  fastforward: [rk4_dt0.1_lagged, rk4_dt0.1_exact_tol1e-08]
+  statistical: [rk4_dt0.1_lagged_ff, rk4_dt0.1_lagged, rk4_dt0.1_exact_tol1e-08_ff]
   exits: 60
   transient_exits: 100
   clogs: 20

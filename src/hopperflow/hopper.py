@@ -5,7 +5,12 @@ walls rise from the exit corners (0, +-w/2) into x < 0 at angle theta to the
 flow axis (+x) until they meet the channel walls |y| = W/2 at x = x_meet; the
 channel is open at the back (x -> -inf).  There are no walls beyond the exit.
 The exit corners are point obstacles for droplets not already touching the
-funnel wall on their side.  With ``exit_blocked`` a plate closes the exit.
+funnel wall on their side.  With ``exit_blocked`` a gate closes the exit: the
+whole line x = 0 pushes back every droplet reaching past it.  (Beyond the
+corners that line lies inside the walls, so only the exit is closed; a gate
+cut at |y| = w/2 would switch its force on and off under a droplet wedged
+in a corner pocket, which then chatters there at ~g for ever and a
+packing never settles.)
 
 Walls push a droplet of radius R whose centre is at distance h < R, along the
 wall's inward normal, with magnitude
@@ -142,7 +147,7 @@ def wall_force(x, y, R, geom):
                 else:
                     fx -= f
                 side |= 1 if sgn > 0 else 2
-    if geom[G_BLOCKED] != 0.0 and x > -R and abs(y) <= hw:
+    if geom[G_BLOCKED] != 0.0 and x > -R:
         fx -= _push(-x, R, law)
     return fx, fy, side
 
@@ -187,7 +192,5 @@ def wall_distance(x, y, geom):
         if d < best:
             best = d
     if geom[G_BLOCKED] != 0.0:
-        d = _seg_dist(x, y, 0.0, -hw, 0.0, hw)
-        if d < best:
-            best = d
+        best = min(best, abs(x))  # the gate: the whole line x = 0
     return best

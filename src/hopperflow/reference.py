@@ -48,8 +48,7 @@ def wall_forces(pos, rad, hop: Hopper):
         F[:, 0] += np.where(corner & (dist > 0), fc * dx / safe, np.where(corner, -fc, 0.0))
         F[:, 1] += np.where(corner & (dist > 0), fc * dy / safe * sgn, 0.0)
     if hop.blocked:
-        plate = (x > -rad) & (np.abs(y) <= hw)
-        F[:, 0] -= np.where(plate, _push(-x, rad, hop.wall_law), 0.0)
+        F[:, 0] -= np.where(x > -rad, _push(-x, rad, hop.wall_law), 0.0)  # the gate: the line x = 0
     return F
 
 
