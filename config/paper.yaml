@@ -1,16 +1,20 @@
 # Paper fidelity: 500 droplets, RK4 with dt = 0.1, 1000 exits after the
-# transient, the paper's sweeps (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4 and 2.0).
-# Expensive: see README ("Fidelity and cost") for the estimate in core-hours.
+# transient, one run per parameter point as in the paper, the paper's sweeps
+# (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4 and 2.0).  Viscous `lagged` (the
+# classic codes' scheme) with fast-forward: checked against exact at fixed step
+# at this size by config/studies/paper_ff.yaml (README, "Fidelity and cost").
+# config/studies/paper_exact.yaml switches to the exact solve; more seeds: seeds: [1, 2, 3].
 results_dir: results
 figures_dir: figures
 engine:
   droplets: {n: 500, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 20.0, angle_deg: 56.0, wall_force: linear}
-  integrator: {method: rk4, dt: 0.1, viscous: exact, tol: 1.0e-8}
+  integrator: {method: rk4, dt: 0.1, viscous: lagged, tol: 1.0e-8}
+  fastforward: {enabled: true}
   clog: {quiet_time: 100.0, v_max: 1.0e-5}
   packing: {max_time: 2.0e+5}
   run: {sample_dt: 10.0, transient_window: 50, transient_tol: 0.1, checkpoint_every_s: 300}
-seeds: [1, 2, 3]
+seeds: [1]
 compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
 fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
