@@ -149,10 +149,28 @@ def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
 
 
 @pytest.mark.parametrize("base, overlay, runs", [("config/config.yaml", "config/studies/ff_fixed_g.yaml", 64),
-                                                 ("config/paper.yaml", "config/studies/paper_ff.yaml", 16)])
+                                                 ("config/paper.yaml", "config/studies/paper_ff.yaml", 64)])
 def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs):
-    """An overlay on top of its base config: 2 scenes x 2 candidates x its seeds, no other simulations."""
+    """An overlay on top of its base config: 2 scenes x its candidates x its seeds, no other simulations."""
     d = copy_workflow(tmp_path)
     out = snakemake(d, "study_accuracy", "-n", "--configfile", base, overlay, "--quiet", "rules")
     counts = dict(re.findall(r"^(\w+)\s+(\d+)$", out.stdout, re.M))
     assert counts.get("accuracy_run") == str(runs) and "simulate" not in counts, out.stdout[-2000:]
+
+
+def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
+    """config/studies/paper_exact.yaml: the paper's 40 simulations, planned under results_exact/
+    with the exact solve and fast-forward in their point configs."""
+    import yaml
+
+    from hopperflow.sweeps import all_points, engine_config
+
+    d = copy_workflow(tmp_path)
+    out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
+    sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
+    assert len(sim) == 40 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
+    base = yaml.safe_load(open(d / "config/paper.yaml"))
+    over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
+    base["engine"]["integrator"].update(over["engine"]["integrator"])
+    eng = engine_config(base, all_points(base)[0])
+    assert eng["integrator"]["viscous"] == "exact" and eng["fastforward"]["enabled"] is True

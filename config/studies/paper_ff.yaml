@@ -1,9 +1,11 @@
-# Lagged with fast-forward against the paper's own settings (rk4, dt 0.1, exact, tol 1e-8, fixed step)
-# at 500 droplets: the check config/paper.yaml needs before it can use the faster settings
-# (README, "Known limitations").  An overlay on the paper config:
+# The check behind config/paper.yaml's integrator, at the paper's size (500 droplets): lagged and
+# exact, each with and without fast-forward, against exact at fixed step (rk4, dt 0.1, tol 1e-8).
+# An overlay on the paper config:
 #   snakemake --cores all --configfile config/paper.yaml config/studies/paper_ff.yaml study_accuracy
-# Scenes: compliance at r = 1e-3 and fixed g = 0.005 (accuracy.g of paper.yaml); the exact runs
-# dominate the cost (10-15 core-minutes each at r = 1e-3: 1e4 steps per exit at 240 us, plus the ramp).
+# Scenes: compliance at r = 1e-3 and fixed g = 0.005 (accuracy.g of paper.yaml); the exact runs at
+# fixed step dominate the cost (about 4.5 core-minutes each at r = 1e-3: 1e4 steps per exit, plus the
+# ramp).  The compliance scene alone (32 runs, packings included) took 33 min wall here (README,
+# "Fidelity and cost"); the fixed-g scene was checked with 4 seeds and lagged + fast-forward only.
 accuracy:
   rates: [1.0e-3]
   seeds: [1, 2, 3, 4, 5, 6, 7, 8]

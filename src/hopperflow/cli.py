@@ -215,23 +215,30 @@ def _study(args) -> int:
 def _estimate_cost(args) -> int:
     import yaml
 
-    from .cost import estimate, measured_cost_per_droplet_step
+    from .cost import estimate, measured_cost_per_droplet_exit, measured_cost_per_droplet_step, measured_runs
 
     cfg = yaml.safe_load(open(args.workflow_config))
-    c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs)
+    runs = measured_runs(args.benchmarks, args.runs)
+    c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs, runs)
     want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")
     factor = args.viscous_factor
     if factor is None:
         factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
-    est = estimate(cfg, c, factor)
+    per_exit = measured_cost_per_droplet_exit(runs)
+    est = estimate(cfg, c, factor, per_exit)
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
+    if per_exit:
+        print("measured, fast-forward compliance runs: core-microseconds per droplet-exit "
+              + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in per_exit.items()))
     print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours "
           f"(viscous {want}, factor {factor:g}); largest runs:")
     for name, s in est["largest"]:
         print(f"  {name}: {s / 3600:.3g} core-hours")
     if cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
-        print("  fastforward.enabled: compliance runs are costed at fixed step, an upper bound (README, "
-              "'Fast-forward through slow stretches', has measured speed-ups)")
+        print("  fastforward.enabled: compliance runs costed per exit" if per_exit else
+              "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
+              "fixed step, an upper bound")
+        print("  fixed-g runs are costed at fixed step up to max_time, an upper bound")
     return 0
 
 

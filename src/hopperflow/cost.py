@@ -8,8 +8,15 @@ estimated from its stop rules:
 - fixed g: max_time / dt  (an upper bound: clogs or exits may stop it sooner).
 Measured c comes from runs with one viscous scheme; ``viscous_factor``
 rescales it for the other (the benchmark's exact/lagged ratio).  Runs that
-took implicit (fast-forward) steps are left out of c, and planned runs with
-fast-forward are costed at fixed step: an upper bound.
+took implicit (fast-forward) steps are left out of c.
+
+With fast-forward a compliance run's cost follows its exits, not its
+simulated time, so a planned one is costed per exit instead: e(r) x N x
+(exits + transient_exits), e(r) the median core-seconds per droplet-exit of
+the measured fast-forward compliance runs at rate r (linear in log r between
+measured rates, the nearest one beyond them), never more than its
+fixed-step cost.  Fixed-g runs stay at fixed step up to max_time, an upper
+bound: their flowing stretches get no fast-forward.
 """
 
 from __future__ import annotations
@@ -25,30 +32,64 @@ from .params import load_params
 from .sweeps import all_points, engine_config
 
 
-def measured_cost_per_droplet_step(bench_dir, runs_dir) -> tuple[float, int, str]:
-    """Median core-seconds per droplet-step over finished runs, the count, and the scheme used."""
-    vals, schemes = [], set()
-    for tsv in Path(bench_dir).rglob("*.tsv"):
-        rel = tsv.relative_to(bench_dir).with_suffix(".nc")
-        nc = Path(runs_dir) / rel
+def measured_runs(bench_dir, runs_dir) -> list[dict]:
+    """Every finished run with a benchmark file: CPU seconds, parameters, steps, exits, jumped time."""
+    out = []
+    for tsv in sorted(Path(bench_dir).rglob("*.tsv")):
+        nc = Path(runs_dir) / tsv.relative_to(bench_dir).with_suffix(".nc")
         if not nc.exists():
             continue
         with open(tsv) as f:
             row = next(csv.DictReader(f, delimiter="\t"))
-        cpu = float(row.get("cpu_time") or 0.0) or float(row["s"])
         with xr.open_dataset(nc, engine="netcdf4") as ds:
-            p = load_params(yaml.safe_load(ds.attrs["config"]))
-            steps = int(ds.n_steps)
-            jumped = float(ds.attrs.get("fastforward_jumped_time", 0.0))
+            out.append({"cpu": float(row.get("cpu_time") or 0.0) or float(row["s"]),
+                        "p": load_params(yaml.safe_load(ds.attrs["config"])), "steps": int(ds.n_steps),
+                        "exits": int(ds.exit_time.size),
+                        "jumped": float(ds.attrs.get("fastforward_jumped_time", 0.0))})
+    return out
+
+
+def _median(vals):
+    vals = sorted(vals)
+    return vals[len(vals) // 2]
+
+
+def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[float, int, str]:
+    """Median core-seconds per droplet-step over finished runs, the count, and the scheme used."""
+    vals, schemes = [], set()
+    for r in measured_runs(bench_dir, runs_dir) if runs is None else runs:
         # short runs are dominated by start-up; fast-forwarded ones spent CPU on implicit steps,
         # which n_steps (explicit steps) does not count
-        if steps > 1000 and jumped == 0.0:
-            vals.append(cpu / (steps * p.droplets.n))
-            schemes.add(p.integrator.viscous)
+        if r["steps"] > 1000 and r["jumped"] == 0.0:
+            vals.append(r["cpu"] / (r["steps"] * r["p"].droplets.n))
+            schemes.add(r["p"].integrator.viscous)
     if not vals:
         raise ValueError(f"no finished runs with benchmark files under {bench_dir} and {runs_dir}")
-    vals.sort()
-    return vals[len(vals) // 2], len(vals), ",".join(sorted(schemes))
+    return _median(vals), len(vals), ",".join(sorted(schemes))
+
+
+def measured_cost_per_droplet_exit(runs) -> dict[float, float]:
+    """Fast-forward compliance runs: median core-seconds per droplet-exit, by rate."""
+    by = {}
+    for r in runs:
+        p = r["p"]
+        if p.driving.mode == "compliance" and p.fastforward.enabled and r["exits"] > 0:
+            by.setdefault(float(p.driving.rate), []).append(r["cpu"] / (r["exits"] * p.droplets.n))
+    return {rate: _median(v) for rate, v in sorted(by.items())}
+
+
+def per_exit_at(per_exit: dict[float, float], rate: float) -> float:
+    """e(r): linear in log r between the measured rates, the nearest measured value beyond them."""
+    rates = sorted(per_exit)
+    if rate <= rates[0]:
+        return per_exit[rates[0]]
+    if rate >= rates[-1]:
+        return per_exit[rates[-1]]
+    for lo, hi in zip(rates, rates[1:]):
+        if lo <= rate <= hi:
+            w = (math.log(rate) - math.log(lo)) / (math.log(hi) - math.log(lo))
+            return (1 - w) * per_exit[lo] + w * per_exit[hi]
+    raise AssertionError("unreachable")
 
 
 def planned_steps(p) -> float:
@@ -58,12 +99,17 @@ def planned_steps(p) -> float:
     return run.max_time / dt if math.isfinite(run.max_time) else math.inf
 
 
-def estimate(cfg: dict, c: float, viscous_factor: float = 1.0) -> dict:
+def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None) -> dict:
+    """Core-hours of every simulation of ``cfg``; ``per_exit`` (rate -> core-s per droplet-exit)
+    costs its fast-forward compliance runs by their exits."""
     total = 0.0
     rows = []
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
         s = c * viscous_factor * p.droplets.n * planned_steps(p)
+        if per_exit and p.driving.mode == "compliance" and p.fastforward.enabled:
+            exits = p.run.exits + p.run.transient_exits
+            s = min(s, per_exit_at(per_exit, p.driving.rate) * viscous_factor * p.droplets.n * exits)
         rows.append((pt.name, s))
         total += s
     return {"core_hours": total / 3600.0, "runs": len(rows), "largest": sorted(rows, key=lambda r: -r[1])[:5]}

@@ -1,0 +1,57 @@
+"""The cost model behind ``hopperflow estimate-cost`` (cost.py)."""
+
+import math
+
+import pytest
+import yaml
+from conftest import ROOT
+
+from hopperflow.cost import estimate, per_exit_at, planned_steps
+from hopperflow.params import load_params
+from hopperflow.sweeps import all_points, engine_config
+
+
+def test_per_exit_cost_is_log_linear_between_measured_rates_and_clamped_beyond():
+    e = {1e-3: 4.0, 1e-1: 1.0}
+    assert per_exit_at(e, 1e-3) == 4.0 and per_exit_at(e, 1e-1) == 1.0
+    assert per_exit_at(e, 1e-2) == pytest.approx(2.5, rel=1e-12)  # halfway in log r
+    assert per_exit_at(e, 1e-5) == 4.0 and per_exit_at(e, 1.0) == 1.0
+
+
+def _cfg(ff: bool) -> dict:
+    cfg = yaml.safe_load(open(ROOT / "config/smoke.yaml"))
+    cfg["engine"]["fastforward"] = {"enabled": ff}
+    return cfg
+
+
+def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step():
+    c = 1e-7
+    fixed_step = estimate(_cfg(True), c)["core_hours"]
+    assert estimate(_cfg(False), c, per_exit={1e-2: 1e-9})["core_hours"] == fixed_step  # no fast-forward: per step
+    assert estimate(_cfg(True), c, per_exit={1e-2: 1e3})["core_hours"] == pytest.approx(fixed_step, rel=1e-12)
+    e = 1e-9
+    cfg = _cfg(True)
+    expect = 0.0
+    for pt in all_points(cfg):
+        p = load_params(engine_config(cfg, pt))
+        s = c * p.droplets.n * planned_steps(p)
+        if p.driving.mode == "compliance":
+            s = min(s, e * p.droplets.n * (p.run.exits + p.run.transient_exits))
+        expect += s
+    got = estimate(cfg, c, per_exit={1e-2: e})["core_hours"]
+    assert got == pytest.approx(expect / 3600, rel=1e-12) and got < fixed_step
+    assert math.isfinite(got)
+
+
+def test_per_exit_costs_come_from_fast_forward_compliance_runs_only():
+    from hopperflow.cost import measured_cost_per_droplet_exit
+
+    def run(mode, ff, rate, cpu, exits):
+        drv = {"mode": mode, "rate": rate} if mode == "compliance" else {"mode": mode, "g": 0.01}
+        p = load_params({"droplets": {"n": 100}, "driving": drv, "fastforward": {"enabled": ff}})
+        return {"cpu": cpu, "p": p, "steps": 10**5, "exits": exits, "jumped": 1.0}
+
+    runs = [run("compliance", True, 1e-3, 10.0, 100), run("compliance", True, 1e-3, 30.0, 100),
+            run("compliance", True, 1e-3, 20.0, 100), run("compliance", False, 1e-3, 1e3, 100),
+            run("fixed", True, 1e-3, 1e3, 100), run("compliance", True, 1e-2, 5.0, 50)]
+    assert measured_cost_per_droplet_exit(runs) == {1e-3: pytest.approx(20.0 / 1e4), 1e-2: pytest.approx(1e-3)}
