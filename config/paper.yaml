@@ -18,7 +18,7 @@ seeds: [1]
 compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
 fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
-resources: {simulate_runtime_min: 10080, pack_runtime_min: 120, mem_mb: 2000}
+resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s (README, "Fidelity and cost")
 scenes:
   chamber: {exit_width: 1.4}
   simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}

@@ -55,3 +55,28 @@ def test_per_exit_costs_come_from_fast_forward_compliance_runs_only():
             run("compliance", True, 1e-3, 20.0, 100), run("compliance", False, 1e-3, 1e3, 100),
             run("fixed", True, 1e-3, 1e3, 100), run("compliance", True, 1e-2, 5.0, 50)]
     assert measured_cost_per_droplet_exit(runs) == {1e-3: pytest.approx(20.0 / 1e4), 1e-2: pytest.approx(1e-3)}
+
+
+def test_points_measured_with_another_seed_are_costed_at_their_measured_cpu():
+    from hopperflow.cost import measured_cost_by_point, point_key
+
+    cfg = _cfg(True)
+    cfg["seeds"] = [1, 2, 3]
+    pts = [load_params(engine_config(cfg, pt)) for pt in all_points(cfg)]
+    seed1 = [p for p in pts if p.run.seed == 1]
+    first = seed1[0]
+    # two seeds of the first point measured, with another checkpoint interval: the median is used
+    runs = [{"cpu": cpu, "p": first.replace({"run.seed": seed, "run.checkpoint_every_s": 5.0})}
+            for cpu, seed in ((100.0, 7), (300.0, 8), (200.0, 9))]
+    by_point = measured_cost_by_point(runs)
+    assert by_point == {point_key(first): 200.0}
+    c = 1e-7
+    est = estimate(cfg, c, by_point=by_point)
+    same = [p for p in pts if point_key(p) == point_key(first)]
+    assert est["measured_points"] == len(same) == 3  # one per seed
+    rest = sum(c * p.droplets.n * planned_steps(p) for p in pts if point_key(p) != point_key(first))
+    assert est["core_hours"] == pytest.approx((3 * 200.0 + rest) / 3600, rel=1e-12)
+    # another scheme is another point
+    other = {"cpu": 1.0, "p": first.replace({"integrator.viscous": "exact" if first.integrator.viscous == "lagged"
+                                                                   else "lagged"})}
+    assert estimate(cfg, c, by_point=measured_cost_by_point([other]))["measured_points"] == 0

@@ -215,7 +215,8 @@ def _study(args) -> int:
 def _estimate_cost(args) -> int:
     import yaml
 
-    from .cost import estimate, measured_cost_per_droplet_exit, measured_cost_per_droplet_step, measured_runs
+    from .cost import (estimate, measured_cost_by_point, measured_cost_per_droplet_exit,
+                       measured_cost_per_droplet_step, measured_runs)
 
     cfg = yaml.safe_load(open(args.workflow_config))
     runs = measured_runs(args.benchmarks, args.runs)
@@ -225,7 +226,7 @@ def _estimate_cost(args) -> int:
     if factor is None:
         factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
     per_exit = measured_cost_per_droplet_exit(runs)
-    est = estimate(cfg, c, factor, per_exit)
+    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs))
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
     if per_exit:
         print("measured, fast-forward compliance runs: core-microseconds per droplet-exit "
@@ -234,7 +235,10 @@ def _estimate_cost(args) -> int:
           f"(viscous {want}, factor {factor:g}); largest runs:")
     for name, s in est["largest"]:
         print(f"  {name}: {s / 3600:.3g} core-hours")
-    if cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
+    if est["measured_points"]:
+        print(f"  {est['measured_points']} of {est['runs']} runs costed at the measured CPU of the same point "
+              "(any seed)")
+    if est["measured_points"] < est["runs"] and cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
         print("  fastforward.enabled: compliance runs costed per exit" if per_exit else
               "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
               "fixed step, an upper bound")

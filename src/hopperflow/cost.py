@@ -17,6 +17,14 @@ the measured fast-forward compliance runs at rate r (linear in log r between
 measured rates, the nearest one beyond them), never more than its
 fixed-step cost.  Fixed-g runs stay at fixed step up to max_time, an upper
 bound: their flowing stretches get no fast-forward.
+
+A planned run whose parameters equal a measured run's but for the seed (and
+the checkpoint interval) is costed at the median measured CPU of those runs
+instead: the estimate for more seeds of a finished config is then its own
+measurement, which no per-step or per-exit model matches (fixed-g runs stop
+at their clog or exit counts long before max_time; flux at fixed g depends
+on the column above the exit, so it does not carry over between
+geometries).
 """
 
 from __future__ import annotations
@@ -47,6 +55,23 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
                         "exits": int(ds.exit_time.size),
                         "jumped": float(ds.attrs.get("fastforward_jumped_time", 0.0))})
     return out
+
+
+# parameters that leave the expected cost of a run unchanged
+SAME_POINT_EXCLUDE = ("run.seed", "run.checkpoint_every_s")
+
+
+def point_key(p) -> str:
+    """Identity of a parameter point for costing: its digest without the seed."""
+    return p.digest(exclude=SAME_POINT_EXCLUDE)
+
+
+def measured_cost_by_point(runs) -> dict[str, float]:
+    """Median CPU seconds of the measured runs of each parameter point (all seeds together)."""
+    by = {}
+    for r in runs:
+        by.setdefault(point_key(r["p"]), []).append(r["cpu"])
+    return {k: _median(v) for k, v in by.items()}
 
 
 def _median(vals):
@@ -99,17 +124,25 @@ def planned_steps(p) -> float:
     return run.max_time / dt if math.isfinite(run.max_time) else math.inf
 
 
-def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None) -> dict:
+def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None,
+             by_point: dict | None = None) -> dict:
     """Core-hours of every simulation of ``cfg``; ``per_exit`` (rate -> core-s per droplet-exit)
-    costs its fast-forward compliance runs by their exits."""
+    costs its fast-forward compliance runs by their exits; ``by_point`` (point_key -> CPU s, from
+    measured_cost_by_point) costs the points already measured with another seed."""
     total = 0.0
     rows = []
+    n_measured = 0
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
-        s = c * viscous_factor * p.droplets.n * planned_steps(p)
-        if per_exit and p.driving.mode == "compliance" and p.fastforward.enabled:
-            exits = p.run.exits + p.run.transient_exits
-            s = min(s, per_exit_at(per_exit, p.driving.rate) * viscous_factor * p.droplets.n * exits)
+        if by_point and point_key(p) in by_point:
+            s = by_point[point_key(p)]
+            n_measured += 1
+        else:
+            s = c * viscous_factor * p.droplets.n * planned_steps(p)
+            if per_exit and p.driving.mode == "compliance" and p.fastforward.enabled:
+                exits = p.run.exits + p.run.transient_exits
+                s = min(s, per_exit_at(per_exit, p.driving.rate) * viscous_factor * p.droplets.n * exits)
         rows.append((pt.name, s))
         total += s
-    return {"core_hours": total / 3600.0, "runs": len(rows), "largest": sorted(rows, key=lambda r: -r[1])[:5]}
+    return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured,
+            "largest": sorted(rows, key=lambda r: -r[1])[:5]}
