@@ -19,7 +19,8 @@ def test_per_exit_cost_is_log_linear_between_measured_rates_and_clamped_beyond()
 
 
 def _cfg(ff: bool) -> dict:
-    cfg = yaml.safe_load(open(ROOT / "config/smoke.yaml"))
+    with open(ROOT / "config/smoke.yaml") as f:
+        cfg = yaml.safe_load(f)
     cfg["engine"]["fastforward"] = {"enabled": ff}
     return cfg
 

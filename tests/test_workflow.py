@@ -149,7 +149,8 @@ def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
 
 
 @pytest.mark.parametrize("base, overlay, runs", [("config/config.yaml", "config/studies/ff_fixed_g.yaml", 64),
-                                                 ("config/paper.yaml", "config/studies/paper_ff.yaml", 64)])
+                                                 ("config/paper.yaml", "config/studies/paper_ff.yaml", 64),
+                                                 ("config/config.yaml", "config/studies/ff_low_rate.yaml", 32)])
 def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs):
     """An overlay on top of its base config: 2 scenes x its candidates x its seeds, no other simulations."""
     d = copy_workflow(tmp_path)

@@ -215,10 +215,16 @@ def _study(args) -> int:
 def _estimate_cost(args) -> int:
     import yaml
 
-    from .cost import (estimate, measured_cost_by_point, measured_cost_per_droplet_exit,
-                       measured_cost_per_droplet_step, measured_runs)
+    from .cost import (
+        estimate,
+        measured_cost_by_point,
+        measured_cost_per_droplet_exit,
+        measured_cost_per_droplet_step,
+        measured_runs,
+    )
 
-    cfg = yaml.safe_load(open(args.workflow_config))
+    with open(args.workflow_config) as f:
+        cfg = yaml.safe_load(f)
     runs = measured_runs(args.benchmarks, args.runs)
     c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs, runs)
     want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")

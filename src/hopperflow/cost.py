@@ -30,6 +30,7 @@ geometries).
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 from pathlib import Path
 
@@ -110,7 +111,7 @@ def per_exit_at(per_exit: dict[float, float], rate: float) -> float:
         return per_exit[rates[0]]
     if rate >= rates[-1]:
         return per_exit[rates[-1]]
-    for lo, hi in zip(rates, rates[1:]):
+    for lo, hi in itertools.pairwise(rates):
         if lo <= rate <= hi:
             w = (math.log(rate) - math.log(lo)) / (math.log(hi) - math.log(lo))
             return (1 - w) * per_exit[lo] + w * per_exit[hi]
