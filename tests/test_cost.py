@@ -66,7 +66,7 @@ def test_points_measured_with_another_seed_are_costed_at_their_measured_cpu():
     pts = [load_params(engine_config(cfg, pt)) for pt in all_points(cfg)]
     seed1 = [p for p in pts if p.run.seed == 1]
     first = seed1[0]
-    # two seeds of the first point measured, with another checkpoint interval: the median is used
+    # three other seeds of the first point measured, with another checkpoint interval: the median is used
     runs = [{"cpu": cpu, "p": first.replace({"run.seed": seed, "run.checkpoint_every_s": 5.0})}
             for cpu, seed in ((100.0, 7), (300.0, 8), (200.0, 9))]
     by_point = measured_cost_by_point(runs)

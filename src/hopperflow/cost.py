@@ -135,8 +135,9 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
     n_measured = 0
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
-        if by_point and point_key(p) in by_point:
-            s = by_point[point_key(p)]
+        measured = by_point.get(point_key(p)) if by_point else None
+        if measured is not None:
+            s = measured
             n_measured += 1
         else:
             s = c * viscous_factor * p.droplets.n * planned_steps(p)
