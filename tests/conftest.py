@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 
 from hopperflow.params import load_params
-from hopperflow.run import Engine
+from hopperflow.engine import Engine
 
 # A hopper so wide that droplets placed at FREE_X are hundreds of radii from any wall
 FREE = {"hopper": {"channel_width": 400.0}, "driving": {"mode": "fixed", "g": 0.0}}

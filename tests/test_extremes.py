@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 from conftest import params
 
-from hopperflow.driving import cap_area, driving_state
+from hopperflow.driving import D_A0, D_AREMOVED, D_RATE, D_SIZE, D_STIFF, cap_area, driving_state
 from hopperflow.params import ConfigError
-from hopperflow.run import SimulationError, make_run, neumaier_add
+from hopperflow.engine import SimulationError, neumaier_add
+from hopperflow.run import make_run
 
 BASE = {
     "droplets": {"n": 30},
@@ -146,7 +147,8 @@ def test_outflow_bookkeeping_is_exact_over_ten_million_time_units():
     for _ in range(10**6):  # accumulating t += dt drifts; step x dt does not
         drift_t += dt
     assert abs(drift_t - 10**6 * dt) > 1e-9
-    drive = np.array([0.0, r, 1e-4, a0, 0.0, total[0] + total[1], 0.0])
+    drive = np.zeros(D_SIZE)  # compliance, exit open, no warm start
+    drive[D_RATE], drive[D_STIFF], drive[D_A0], drive[D_AREMOVED] = r, 1e-4, a0, total[0] + total[1]
     g, a_exc, a_out = driving_state(np.zeros((0, 2)), np.zeros(0), 0, t, drive)
     exact = Fraction(r) * Fraction(a0) * Fraction(t) - sum(Fraction(math.pi * R * R) for R in radii)
     # A_excess is O(10) while r a0 t is O(3e4): its error stays at the rounding of r a0 t
@@ -170,7 +172,7 @@ def test_above_the_limit_a_droplet_parks_wrongly_without_blowing_up():
     from hopperflow.stability import dt_limit
     from hopperflow.studies.stability import lone_droplet_ok
 
-    from hopperflow.run import Engine
+    from hopperflow.engine import Engine
 
     R, g = 0.7, 0.05
     bound = dt_limit("rk4", R, "linear")

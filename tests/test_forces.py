@@ -11,23 +11,23 @@ from hopperflow.driving import cap_area
 from hopperflow.forces import contact_and_driving_forces, contact_pairs
 from hopperflow.hopper import Hopper, wall_distance, wall_force
 from hopperflow.neighbours import all_pairs_overlaps, build_neighbours, listed_pairs
+from hopperflow.state import C_SKIN, M_WALL, S_REBUILDS
 from hopperflow.viscous import exact_velocities, lagged_velocities, residual_norm
 
 
 def _build(e):
-    b = e.buf
-    m, nw = build_neighbours(e.pos, e.rad, e.n, e.ctrl[5], e.geom, b.nb_start, b.nb_idx, b.nb_inv, b.ref_pos,
-                             b.wall_cand)
+    nb = e.nb
+    m, nw = build_neighbours(e.pos, e.rad, e.n, e.ctrl[C_SKIN], e.geom, nb.start, nb.idx, nb.inv, nb.ref, nb.wall)
     assert m >= 0
     return m, nw
 
 
 def _contacts(e, g=0.0, nw=None, lag=False, v_prev=None):
     """Forces and contacts with the engine's current neighbour list: (m, width)."""
-    b = e.buf
-    nw = b.nb_meta[1] if nw is None else nw
+    nb, b = e.nb, e.work
+    nw = nb.meta[M_WALL] if nw is None else nw
     v_prev = e.vel if v_prev is None else v_prev
-    return contact_and_driving_forces(e.pos, e.rad, e.n, g, b.nb_start, b.nb_idx, b.nb_inv, b.wall_cand, nw,
+    return contact_and_driving_forces(e.pos, e.rad, e.n, g, nb.start, nb.idx, nb.inv, nb.wall, nw,
                                       e.geom, b.F, b.nc, b.ell, lag, v_prev, b.S)
 
 
@@ -38,7 +38,7 @@ def _forces(e, g=0.0):
 
 
 def _pairs(e):
-    return set(contact_pairs(e.n, e.buf.nc, e.buf.ell))
+    return set(contact_pairs(e.n, e.work.nc, e.work.ell))
 
 
 @pytest.mark.parametrize("x", [-1.3, -1.0, -0.6, -0.2, 0.0, 0.35, 0.9, 1.0, 1.4])
@@ -57,17 +57,17 @@ def test_contact_forces_sum_to_zero_without_walls():
     e = free_engine(pos, rad)
     m, _ = _forces(e)
     assert m > 300  # dense: many contacts
-    F = e.buf.F[: e.n]
+    F = e.work.F[: e.n]
     scale = np.abs(F).max()
     assert np.abs(F.sum(0)).max() < 1e-12 * scale * e.n
     # and every force is bounded by F0 per contact
-    assert (np.hypot(*F.T) <= e.buf.nc[: e.n] + 1e-12).all()
+    assert (np.hypot(*F.T) <= e.work.nc[: e.n] + 1e-12).all()
 
 
 def test_contact_force_law_is_repulsive_and_linear_in_overlap():
     e = free_engine([[0.0, 0.0], [1.5, 0.0]], [1.0, 0.8])
     _forces(e)
-    F = e.buf.F[:2]
+    F = e.work.F[:2]
     expect = 1.0 - 1.5 / 1.8  # F0 (1 - d/(R1+R2))
     assert F[0, 0] == pytest.approx(-expect, rel=1e-14) and F[1, 0] == pytest.approx(expect, rel=1e-14)
 
@@ -77,20 +77,20 @@ def test_neighbour_list_matches_all_pairs_on_dense_configurations(n, phi):
     rng = np.random.default_rng(n)
     pos, rad = random_dense(rng, n, phi=phi)
     e = free_engine(pos, rad)
-    b = e.buf
-    skin = e.ctrl[5]
+    b = e.nb
+    skin = e.ctrl[C_SKIN]
     _build(e)
-    listed = listed_pairs(b.nb_start, b.nb_idx, n)
+    listed = listed_pairs(b.start, b.idx, n)
     # exactly the pairs within R_i + R_j + skin, each once, sorted
     d = np.hypot(*(e.pos[:n, None, :] - e.pos[None, :n, :]).transpose(2, 0, 1))
     within = {(i, j) for i, j in zip(*np.nonzero(np.triu(d < rad[:, None] + rad[None, :] + skin, 1)))}
     assert listed == {(int(i), int(j)) for i, j in within}
     for i in range(n):
-        row = b.nb_idx[b.nb_start[i] : b.nb_start[i + 1]]
+        row = b.idx[b.start[i] : b.start[i + 1]]
         assert (np.diff(row) > 0).all()
     assert all_pairs_overlaps(e.pos[:n], rad) <= listed
-    q = b.nb_start[n]
-    assert np.allclose(b.nb_inv[:q], 1 / (rad[np.repeat(np.arange(n), np.diff(b.nb_start[: n + 1]))] + rad[b.nb_idx[:q]]))
+    q = b.start[n]
+    assert np.allclose(b.inv[:q], 1 / (rad[np.repeat(np.arange(n), np.diff(b.start[: n + 1]))] + rad[b.idx[:q]]))
 
 
 def test_neighbour_list_never_misses_an_overlap_during_a_run():
@@ -106,7 +106,7 @@ def test_neighbour_list_never_misses_an_overlap_during_a_run():
         # contacts found by the kernel with the list as it stands (no rebuild)
         _contacts(e, 0.05)
         assert _pairs(e) == all_pairs_overlaps(e.pos[: e.n], e.rad[: e.n])
-    assert e.stats[1] > 1  # the list was rebuilt along the way
+    assert e.stats[S_REBUILDS] > 1  # the list was rebuilt along the way
 
 
 def test_pair_separation_follows_the_analytic_solution():
@@ -160,7 +160,7 @@ def test_convergence_order_with_time_dependent_compliance_drive(method, order):
     def err(dt):
         p = params({"hopper": {"channel_width": 400.0}, "driving": {"rate": 1.0, "stiffness": 0.1},
                     "integrator": {"dt": dt, "method": method}})
-        from hopperflow.run import Engine
+        from hopperflow.engine import Engine
 
         e = Engine(p, np.array([[-1000.0, 0.0]]), np.array([1.0]), np.arange(1), np.random.default_rng(0))
         T = 8.0
@@ -187,13 +187,13 @@ def jammed():
 
 
 def test_exact_solver_meets_its_tolerance(jammed):
-    from hopperflow.run import Engine
+    from hopperflow.engine import Engine
 
     p, pk = jammed
     for tol in (1e-6, 1e-8, 1e-11):
         e = Engine(p.replace({"integrator.tol": tol}), pk["pos"], pk["rad"], pk["ids"], np.random.default_rng(0))
         m, w = _forces(e, g=0.01)
-        b, n = e.buf, e.n
+        b, n = e.work, e.n
         v = np.zeros((n + 1, 2))
         it = exact_velocities(b.F, e.rad, n, b.nc, b.ell, w, v, tol, 1000, *b.cg, b.dinv)
         assert it > 0
@@ -202,12 +202,12 @@ def test_exact_solver_meets_its_tolerance(jammed):
 
 def test_exact_velocities_match_a_direct_sparse_solve(jammed):
     from hopperflow import reference
-    from hopperflow.run import Engine
+    from hopperflow.engine import Engine
 
     p, pk = jammed
     e = Engine(p.replace({"integrator.tol": 1e-12}), pk["pos"], pk["rad"], pk["ids"], np.random.default_rng(0))
     m, w = _forces(e, g=0.01)
-    b, n = e.buf, e.n
+    b, n = e.work, e.n
     v = np.zeros((n + 1, 2))
     exact_velocities(b.F, e.rad, n, b.nc, b.ell, w, v, 1e-12, 1000, *b.cg, b.dinv)
     ref = reference.velocities(e.pos[:n], e.rad[:n], 0.01, e.hopper)
@@ -216,7 +216,7 @@ def test_exact_velocities_match_a_direct_sparse_solve(jammed):
 
 def test_numba_rk4_step_matches_numpy_reference(jammed):
     from hopperflow import reference
-    from hopperflow.run import Engine
+    from hopperflow.engine import Engine
 
     p, pk = jammed
     e = Engine(p.replace({"integrator.tol": 1e-13}), pk["pos"], pk["rad"], pk["ids"], np.random.default_rng(0))
@@ -229,7 +229,7 @@ def test_numba_rk4_step_matches_numpy_reference(jammed):
 def test_lagged_agrees_with_exact_on_a_jammed_packing(jammed):
     """Stated bound: over 200 time units of compaction under g = 0.01 the
     lagged scheme's positions stay within 2% of the distance droplets moved."""
-    from hopperflow.run import Engine
+    from hopperflow.engine import Engine
 
     p, pk = jammed
     runs = {}
@@ -249,7 +249,7 @@ def test_lagged_is_one_jacobi_sweep():
     _, nw = _build(e)
     pairs = (_contacts(e, 0.02, nw), _pairs(e))[1]
     _contacts(e, 0.02, nw, lag=True, v_prev=prev)
-    b = e.buf
+    b = e.work
     v = np.zeros((3, 2))
     lagged_velocities(b.F, b.S, e.rad, 3, b.nc, v)
     assert pairs == {(0, 1), (0, 2)}

@@ -7,9 +7,11 @@ import pytest
 from conftest import SMALL, assert_same_data, params
 
 from hopperflow import implicit
-from hopperflow.driving import initial_excess
+from hopperflow.driving import excess_for_g
 from hopperflow.output import run_dataset
-from hopperflow.run import Engine, make_run
+from hopperflow.engine import Engine
+from hopperflow.run import make_run
+from hopperflow.state import S_STEPS
 
 # a low-rate compliance run on the 60-droplet packing: long stretches with no exit
 SLOW = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-3, "stiffness": 1e-4},
@@ -32,7 +34,7 @@ def test_implicit_step_of_a_lone_droplet_is_the_exact_backward_euler_map():
     h = nsteps * e.dt
     code, err, _ = e.implicit_step(nsteps, p.fastforward)
     assert code == implicit.BE_CONVERGED
-    x1 = e._be["x1"][0]
+    x1 = e.iwork.x1[0]
     assert x1[0] - x_eq == pytest.approx((-R - x_eq) / (1.0 + lam * h), rel=1e-6)
     assert x1[1] == pytest.approx(0.3, abs=1e-12)  # no force across
     e.accept_implicit(nsteps)
@@ -57,7 +59,7 @@ def test_fast_forward_that_never_succeeds_changes_nothing(small_packing):
     """Every step rejected (an error tolerance no step can meet): the run is the plain run."""
     ref = make_run(params(SLOW), small_packing).execute()
     run = make_run(params(SLOW, fastforward__enabled=True, fastforward__xtol=1e-14), small_packing).execute()
-    assert run.ff_stats["rejected"] > 0 and run.ff_stats["jumps"] == 0
+    assert run.ff.stats["rejected"] > 0 and run.ff.stats["jumps"] == 0
     for r in (ref, run):
         r.packing_source = "test"
     assert_same_data(run_dataset(ref), run_dataset(run))
@@ -71,7 +73,7 @@ def ff_run(small_packing):
 def test_fast_forward_jumps_and_keeps_the_bookkeeping_exact(ff_run):
     run = ff_run
     p, r = run.p, run.rec
-    assert run.ff_stats["jumps"] > 0 and run.ff_stats["jumped_time"] > 0
+    assert run.ff.stats["jumps"] > 0 and run.ff.stats["jumped_time"] > 0
     t = np.asarray(r.sample_time)
     # samples on the regular grid, jumps included
     assert np.allclose(t, np.arange(len(t)) * p.run.sample_dt, rtol=1e-13, atol=0)
@@ -92,16 +94,16 @@ def test_fast_forward_resumes_bit_for_bit(small_packing, ff_run, tmp_path):
     ck = tmp_path / "x.ckpt"
 
     def save_once(run):  # a checkpoint in the middle of a fast-forward stretch
-        if run.ff_active and run.ff_stats["jumps"] >= 5 and not ck.exists():
+        if run.ff.active and run.ff.stats["jumps"] >= 5 and not ck.exists():
             ckpt.save(run, ck, "k")
 
     make_run(p, small_packing).execute(checkpoint=save_once)
     assert ck.exists()
     resumed = make_run(p, small_packing)
     ckpt.restore(resumed, ckpt.load(ck, "k"))
-    assert resumed.ff_active
+    assert resumed.ff.active
     resumed.execute()
-    assert resumed.ff_stats == ff_run.ff_stats
+    assert resumed.ff.stats == ff_run.ff.stats
     for r in (resumed, ff_run):
         r.packing_source = "test"
     assert_same_data(run_dataset(ff_run), run_dataset(resumed))
@@ -120,7 +122,7 @@ def test_warm_start_begins_at_g_start(small_packing):
     p = params(SLOW, driving__g_start=0.004)
     run = make_run(p, small_packing)
     g, a_exc, a_out = run.e.driving()
-    assert a_exc == pytest.approx(initial_excess(0.004, 1e-4) - a_out)
+    assert a_exc == pytest.approx(excess_for_g(0.004, 1e-4) - a_out)
     assert g == pytest.approx(0.004, abs=1e-4 * a_out + 1e-12)
 
 
@@ -147,10 +149,10 @@ def test_fixed_g_fast_forward_finds_the_same_clog_in_fewer_steps(small_packing):
     ref = make_run(params(base), small_packing).execute()
     run = make_run(params(base, fastforward__enabled=True, fastforward__v_enter_g=0.1), small_packing).execute()
     assert ref.stop_reason == run.stop_reason == "clogs"
-    assert run.ff_stats["jumps"] > 0 and run.ff_stats["jumped_time"] > 0
+    assert run.ff.stats["jumps"] > 0 and run.ff.stats["jumped_time"] > 0
     assert run.rec.clog_time == ref.rec.clog_time and run.rec.clog_exits == ref.rec.clog_exits
     assert run.rec.arch_ids == ref.rec.arch_ids
-    assert run.e.stats[0] < ref.e.stats[0]  # explicit steps
+    assert run.e.stats[S_STEPS] < ref.e.stats[S_STEPS]  # explicit steps
     # detection: every speed below v_max, quiet_time after the last exit (the step's mean speeds)
     assert run.rec.unclog_time[0] - run.rec.clog_time[0] >= run.p.clog.quiet_time
     # samples inside jumps record the fixed g, no excess, a continuous A_out
@@ -161,7 +163,9 @@ def test_fixed_g_fast_forward_finds_the_same_clog_in_fewer_steps(small_packing):
 
 def test_fixed_g_fast_forward_waits_for_speeds_well_below_g():
     """Entry at fixed g: below v_enter and below v_enter_g x g (a contact-free droplet moves at g)."""
-    from hopperflow.run import Run
+    from types import SimpleNamespace
+
+    from hopperflow.fastforward import FastForward
 
     class E:  # the two attributes the rule reads
         time, n = 100.0, 10
@@ -172,9 +176,8 @@ def test_fixed_g_fast_forward_waits_for_speeds_well_below_g():
         def max_speed(self):
             return self.v
 
+    p = params({"driving": {"mode": "fixed", "g": 0.003}, "fastforward": {"enabled": True}})
     for v, start in ((2e-3, False), (1e-3, True)):  # threshold 0.5 x 0.003
-        r = Run.__new__(Run)
-        r.p = params({"driving": {"mode": "fixed", "g": 0.003}, "fastforward": {"enabled": True}})
-        r.fixed, r.e, r.quiet_start, r.last_event, r.ff_backoff, r.ff_active = True, E(v), 0.0, 0.0, 1, False
-        r._check_quiescent()
-        assert r.ff_active == start, v
+        ff = FastForward(p)
+        ff.check_quiescent(SimpleNamespace(fixed=True, e=E(v), last_event=0.0))
+        assert ff.active == start, v

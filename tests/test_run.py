@@ -16,7 +16,8 @@ from conftest import SMALL, assert_same_data, params
 from hopperflow.driving import cap_area
 from hopperflow.output import run_dataset
 from hopperflow.placement import wall_limit_x
-from hopperflow.run import Engine, SimulationError, make_run, simulate
+from hopperflow.engine import Engine, SimulationError
+from hopperflow.run import make_run, simulate
 
 COMPLIANCE = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-2, "stiffness": 1e-3},
               "run": {"exits": 40, "transient_exits": 10, "sample_dt": 10.0}}

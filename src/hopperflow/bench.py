@@ -24,7 +24,7 @@ import numpy as np
 from . import reference
 from .packing import make_packing
 from .params import load_params
-from .run import Engine
+from .engine import Engine
 
 FLOW_TIME = 1000.0  # time units of flow before timing, from the settled start
 

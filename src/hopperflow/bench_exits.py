@@ -25,7 +25,8 @@ import numpy as np
 
 from .packing import make_packing
 from .params import load_params
-from .run import Engine, Run
+from .engine import Engine
+from .run import Run
 
 
 def scene(n: int, rate: float, exits: int, ff: bool, max_time: float):

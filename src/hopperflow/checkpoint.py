@@ -14,7 +14,12 @@ import pickle
 import tempfile
 from pathlib import Path
 
-FORMAT = 1
+FORMAT = 2  # 2: the fast-forward control saved as its own state
+
+
+# the run's rule state (run.py) that a resumed run needs
+RULE_FIELDS = ("transient_end", "transient_end_exit", "last_event", "exits_since_clog", "steady_exits",
+               "stop_reason", "wall_seconds", "snap_steps")
 
 
 def checkpoint_path(output: str | os.PathLike) -> Path:
@@ -25,10 +30,8 @@ def checkpoint_path(output: str | os.PathLike) -> Path:
 def save(run, path: Path, key: str) -> None:
     blob = {
         "format": FORMAT, "key": key, "engine": run.e.state(), "records": run.rec.__dict__,
-        "rules": {k: getattr(run, k) for k in ("transient_end", "transient_end_exit", "last_event",
-                                               "exits_since_clog", "steady_exits", "stop_reason", "wall_seconds",
-                                               "snap_steps", "ff_active", "ff_scale", "quiet_start", "ff_backoff",
-                                               "ff_stats")},
+        "rules": {k: getattr(run, k) for k in RULE_FIELDS},
+        "fastforward": run.ff.state(),
     }
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -60,3 +63,4 @@ def restore(run, blob) -> None:
         setattr(run.rec, k, v)
     for k, v in blob["rules"].items():
         setattr(run, k, v)
+    run.ff.restore(blob["fastforward"])

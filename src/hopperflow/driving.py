@@ -14,8 +14,13 @@ outflow settles at r.
 
 Fixed g (the paper's no-compliance runs, s -> infinity): g is a constant.
 
-``drive`` is the small float array the kernels read:
-    [mode, r, s, a0, g_fixed, A_removed, blocked, A_excess(0)]
+``drive`` is the small float array the kernels read, laid out by the D_*
+constants (``D_SIZE`` entries): [mode, r, s, a0, g_fixed, A_removed,
+blocked, A_excess(0)].
+
+The law g = ln(1 + s A_excess), its inverse and its time derivative are
+written here only (``chamber_g``, ``excess_for_g``, ``chamber_g_rate``);
+the kernel's ``driving_state`` evaluates the same law inside numba.
 """
 
 from __future__ import annotations
@@ -26,11 +31,12 @@ import numpy as np
 from numba import njit
 
 MODE_COMPLIANCE, MODE_FIXED = 0, 1
-D_MODE, D_RATE, D_STIFF, D_A0, D_GFIX, D_AREMOVED, D_BLOCKED, D_AEX0 = range(8)
+D_MODE, D_RATE, D_STIFF, D_A0, D_GFIX, D_AREMOVED, D_BLOCKED, D_AEX0, D_SIZE = range(9)
 
 
 def drive_array(p, a_removed: float = 0.0, blocked: bool | None = None) -> np.ndarray:
-    d = np.zeros(8)
+    """The kernels' driving array for parameters ``p`` (exit blocked as the hopper says, unless given)."""
+    d = np.zeros(D_SIZE)
     d[D_MODE] = MODE_COMPLIANCE if p.driving.mode == "compliance" else MODE_FIXED
     d[D_RATE] = p.driving.rate
     d[D_STIFF] = p.driving.stiffness
@@ -38,13 +44,30 @@ def drive_array(p, a_removed: float = 0.0, blocked: bool | None = None) -> np.nd
     d[D_GFIX] = p.driving.g
     d[D_AREMOVED] = a_removed
     d[D_BLOCKED] = 1.0 if (p.hopper.exit_blocked if blocked is None else blocked) else 0.0
-    d[D_AEX0] = initial_excess(p.driving.g_start, p.driving.stiffness)
+    d[D_AEX0] = excess_for_g(p.driving.g_start, p.driving.stiffness)
     return d
 
 
-def initial_excess(g_start: float, stiffness: float) -> float:
-    """A_excess(0) that makes g(0) = g_start."""
-    return math.expm1(g_start) / stiffness
+def chamber_g(a_excess, stiffness: float):
+    """g = ln(1 + s A_excess), for a float (math) or an array (numpy); NaN where 1 + s A_excess <= 0."""
+    if np.ndim(a_excess):
+        return np.log1p(stiffness * np.asarray(a_excess, float))
+    return math.log1p(stiffness * a_excess) if stiffness * a_excess > -1.0 else math.nan
+
+
+def excess_for_g(g: float, stiffness: float) -> float:
+    """The inverse law: the A_excess at which g = ln(1 + s A_excess) equals ``g`` (a warm start's A_excess(0))."""
+    return math.expm1(g) / stiffness
+
+
+def chamber_g_rate(rate: float, stiffness: float, a0: float, a_excess: float) -> float:
+    """dg/dt = s r a0 / (1 + s A_excess) while nothing leaves (the pump alone raises A_excess)."""
+    return stiffness * rate * a0 / (1.0 + stiffness * a_excess)
+
+
+def log_argument(a_excess: float, stiffness: float) -> float:
+    """1 + s A_excess, the argument of the law's logarithm (error messages when it is <= 0)."""
+    return 1.0 + stiffness * a_excess
 
 
 @njit(cache=True)

@@ -34,8 +34,8 @@ from numba import njit
 F0 = 1.0  # contact force scale (fixes the force unit)
 H_FLOOR = 0.01  # inverse wall law: distance floor keeping the force finite
 
-# indices into the geom array
-G_HW, G_HCH, G_COS, G_SIN, G_LEN, G_XMEET, G_LAW, G_BLOCKED = range(8)
+# indices into the geom array (G_SIZE entries)
+G_HW, G_HCH, G_COS, G_SIN, G_LEN, G_XMEET, G_LAW, G_BLOCKED, G_SIZE = range(9)
 LAW_LINEAR, LAW_INVERSE = 0, 1
 
 
@@ -70,7 +70,7 @@ class Hopper:
         return -self.funnel_length * math.cos(self.theta)
 
     def as_array(self) -> np.ndarray:
-        g = np.zeros(8)
+        g = np.zeros(G_SIZE)
         g[G_HW] = self.half_exit
         g[G_HCH] = self.half_channel
         g[G_COS] = math.cos(self.theta)

@@ -40,8 +40,10 @@ import math
 import numpy as np
 from numba import njit
 
+from .driving import chamber_g, chamber_g_rate
 from .forces import contact_and_driving_forces
 from .hopper import F0, wall_force
+from .state import M_WALL, O_EVALS, O_GROWTH, O_NEWTON
 from .viscous import B_DROPLET, B_PLATE, apply_matrix
 
 # be_step outcomes
@@ -62,13 +64,7 @@ def _dot(a, b, n):
 
 
 @njit(cache=True)
-def _forces(x, rad, n, g, nb, wall_cand, n_wall, geom, F, nc, ell, S, zero):
-    contact_and_driving_forces(x, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
-                               F, nc, ell, True, zero, S)
-
-
-@njit(cache=True)
-def linearize(x, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk):
+def linearize(x, rad, n, nb, n_wall, geom, pi, pj, pk, wk):
     """The force Jacobian at x as pair blocks and wall blocks; returns the number of contacts.
 
     For a contact, F_i = f(d) u with u = (x_i - x_j)/d and f = F0 (1 - d/(R_i + R_j)), so
@@ -77,7 +73,7 @@ def linearize(x, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk):
     differences (it mixes funnel walls, channel walls and corners), ``wk``[i] per droplet
     (zero away from walls).  Returns -1 if ``pi`` is too short.
     """
-    start, idx = nb[0], nb[1]
+    start, idx, wall_cand = nb.start, nb.idx, nb.wall
     m = 0
     for i in range(n):
         wk[i, 0] = 0.0
@@ -142,32 +138,103 @@ def apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, v, out):
 
 
 @njit(cache=True)
-def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n_wall,
-            F, nc, ell, S, zero, ncm, ellm, work, pi, pj, pk, wk, pre, xtol, max_newton, max_cg, out):
-    """One backward-Euler step of length h from x0 into x1 (driving g held at the step's end).
+def _preconditioner(rad, n, h, ncm, m, pi, pj, pk, wk, pre):
+    """``pre`` = the inverse of each droplet's 2x2 diagonal block of J = M0 - h dF/dx (block Jacobi)."""
+    for i in range(n):
+        dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
+        pre[i, 0] = dg - h * wk[i, 0]
+        pre[i, 1] = -h * wk[i, 1]
+        pre[i, 2] = -h * wk[i, 2]
+        pre[i, 3] = dg - h * wk[i, 3]
+    for c in range(m):
+        for e in (pi[c], pj[c]):
+            pre[e, 0] -= h * pk[c, 0]
+            pre[e, 1] -= h * pk[c, 1]
+            pre[e, 2] -= h * pk[c, 1]
+            pre[e, 3] -= h * pk[c, 2]
+    for i in range(n):
+        det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
+        if not det > 0.0 or not pre[i, 0] > 0.0:
+            # a droplet squeezed between neighbours has a negative tangential stiffness of its
+            # own; the whole packing may still be stable (CG tells), so precondition it by
+            # its largest diagonal entry instead of giving up
+            big = max(pre[i, 0], pre[i, 3], B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
+            pre[i, 0] = 1.0 / big
+            pre[i, 1] = 0.0
+            pre[i, 2] = 0.0
+            pre[i, 3] = 1.0 / big
+            continue
+        a00 = pre[i, 3] / det
+        a01 = -pre[i, 1] / det
+        a10 = -pre[i, 2] / det
+        a11 = pre[i, 0] / det
+        pre[i, 0] = a00
+        pre[i, 1] = a01
+        pre[i, 2] = a10
+        pre[i, 3] = a11
 
-    ``out`` = (Newton iterations, work in force-evaluation units: one per force
-    evaluation and one per Jacobian product, and the largest growth rate
-    lambda = -(v.K v)/(v.M0 v) seen along the CG directions and the step, K =
-    -dF/dx).  Backward Euler damps a mode growing at rate lambda > 0 once
-    h lambda > 2 (its factor 1/(1 - h lambda) has modulus < 1 there): a
-    yielding arch would look stable, so the caller rejects steps with
-    h lambda above GROWTH_LIMIT.
 
-    ``work`` is a stack of seven (n+1, 2) arrays (R, d, r, z, p, q, F1); ``pi``, ``pj``,
-    ``pk`` (contacts, linearize), ``wk`` (n, 4) wall blocks and ``pre`` (n, 4) the
-    block preconditioner.  ``ncm``/``ellm`` receive the contacts at x0 (the matrix M0).  Newton
-    stops when the largest correction is below NEWTON_RTOL x ``xtol``.  Returns a
-    BE_* code.
+@njit(cache=True)
+def _precondition(pre, r, z, i):
+    z[i, 0] = pre[i, 0] * r[i, 0] + pre[i, 1] * r[i, 1]
+    z[i, 1] = pre[i, 2] * r[i, 0] + pre[i, 3] * r[i, 1]
+
+
+@njit(cache=True)
+def _newton_correction(rad, n, h, m, iw, max_cg, grow):
+    """CG on J d = -R (J = M0 - h dF/dx, vectors in ``iw.vec``) to CG_RTOL relative residual.
+
+    Returns (status, work, grow): status 0 converged or out of iterations,
+    1 zero residual (x1 already solves the step), 2 negative curvature
+    (``iw.out[O_GROWTH]`` then says how much shorter to go); work in
+    Jacobian products; grow the largest growth rate seen along the CG
+    directions.
     """
-    R, d, r, z, p, q, F1 = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
-    # the matrix M0: the contacts at the start
-    _, w = contact_and_driving_forces(x0, rad, n, g, nb[0], nb[1], nb[2], wall_cand, n_wall, geom,
-                                      F1, ncm, ellm, False, zero, S)
-    evals = 1
-    if w < 0:
-        return BE_CONTACTS
-    # predictor: on along the entering velocity (creep is smooth), unless that leaves the list
+    R, d, r, z, p, q = iw.vec[0], iw.vec[1], iw.vec[2], iw.vec[3], iw.vec[4], iw.vec[5]
+    pre = iw.pre
+    for i in range(n):
+        d[i, 0] = 0.0
+        d[i, 1] = 0.0
+        r[i, 0] = -R[i, 0]
+        r[i, 1] = -R[i, 1]
+        _precondition(pre, r, z, i)
+        p[i, 0] = z[i, 0]
+        p[i, 1] = z[i, 1]
+    rz = _dot(r, z, n)
+    r0 = math.sqrt(_dot(r, r, n))
+    if r0 == 0.0:
+        return 1, 0, grow
+    work = 0
+    for _ in range(max_cg):
+        pmp = apply_jacobian(rad, n, iw.ncm, iw.ellm, h, m, iw.pi, iw.pj, iw.pk, iw.wk, p, q)
+        work += 1
+        pq = _dot(p, q, n)
+        if not pq > 0.0:  # h x growth rate >= 1 along p: out says how much shorter to go
+            iw.out[O_GROWTH] = (pmp - pq) / (h * pmp) if pmp > 0.0 else math.inf
+            return 2, work, grow
+        # growth rate of the dynamics along p (> 0: an unstable direction, an arch yielding)
+        grow = max(grow, (pmp - pq) / (h * pmp)) if pmp > 0.0 else grow
+        alpha = rz / pq
+        for i in range(n):
+            d[i, 0] += alpha * p[i, 0]
+            d[i, 1] += alpha * p[i, 1]
+            r[i, 0] -= alpha * q[i, 0]
+            r[i, 1] -= alpha * q[i, 1]
+            _precondition(pre, r, z, i)
+        if math.sqrt(_dot(r, r, n)) <= CG_RTOL * r0:
+            break
+        rz_new = _dot(r, z, n)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n):
+            p[i, 0] = z[i, 0] + beta * p[i, 0]
+            p[i, 1] = z[i, 1] + beta * p[i, 1]
+    return 0, work, grow
+
+
+@njit(cache=True)
+def _predict(x0, v0, x1, h, n, half_skin):
+    """x1 = x0 + h v0 (creep is smooth), or x0 if that would leave the neighbour list."""
     reach2 = 0.0
     for i in range(n):
         reach2 = max(reach2, (h * v0[i, 0]) ** 2 + (h * v0[i, 1]) ** 2)
@@ -175,123 +242,97 @@ def be_step(x0, v0, x1, ref_pos, half_skin, rad, n, g, h, geom, nb, wall_cand, n
     for i in range(n):
         x1[i, 0] = x0[i, 0] + lead * v0[i, 0]
         x1[i, 1] = x0[i, 1] + lead * v0[i, 1]
-    for a in range(7):
-        work[a][n, 0] = 0.0
-        work[a][n, 1] = 0.0
+
+
+@njit(cache=True)
+def _apply_correction(x0, x1, d, ref, n, half_skin2):
+    """x1 += d; returns (code, largest |d|^2): BE_SKIN or BE_EXIT if x1 leaves the list or crosses the exit."""
+    dmax2 = 0.0
+    for i in range(n):
+        x1[i, 0] += d[i, 0]
+        x1[i, 1] += d[i, 1]
+        d2 = d[i, 0] * d[i, 0] + d[i, 1] * d[i, 1]
+        if d2 > dmax2:
+            dmax2 = d2
+        ex = x1[i, 0] - ref[i, 0]
+        ey = x1[i, 1] - ref[i, 1]
+        if ex * ex + ey * ey >= half_skin2:
+            return BE_SKIN, dmax2
+        if x0[i, 0] < 0.0 <= x1[i, 0]:
+            return BE_EXIT, dmax2
+    return BE_CONVERGED, dmax2
+
+
+@njit(cache=True)
+def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, max_cg):
+    """One backward-Euler step of length h from x0 into ``iw.x1`` (driving g held at the step's end).
+
+    ``nb`` is the step's own NeighbourList, ``w`` the explicit Work (its
+    force arrays F, nc, ell, S are borrowed) and ``iw`` the ImplicitWork
+    (state.py).  ``iw.out`` = (Newton iterations, work in force-evaluation
+    units: one per force evaluation and one per Jacobian product, and the
+    largest growth rate lambda = -(v.K v)/(v.M0 v) seen along the CG
+    directions and the step, K = -dF/dx).  Backward Euler damps a mode
+    growing at rate lambda > 0 once h lambda > 2 (its factor 1/(1 - h lambda)
+    has modulus < 1 there): a yielding arch would look stable, so the caller
+    rejects steps with h lambda above GROWTH_LIMIT.
+
+    ``iw.ncm``/``iw.ellm`` receive the contacts at x0 (the matrix M0).  Newton
+    stops when the largest correction is below NEWTON_RTOL x ``xtol``.
+    Returns a BE_* code.
+    """
+    x1, R, d, q, F1, out = iw.x1, iw.vec[0], iw.vec[1], iw.vec[5], iw.vec[6], iw.out
+    n_wall = nb.meta[M_WALL]
+    # the matrix M0: the contacts at the start
+    _, width = contact_and_driving_forces(x0, rad, n, g, nb.start, nb.idx, nb.inv, nb.wall, n_wall, geom,
+                                          F1, iw.ncm, iw.ellm, False, iw.zero, w.S)
+    evals = 1
+    if width < 0:
+        return BE_CONTACTS
+    _predict(x0, v0, x1, h, n, half_skin)
+    for a in range(iw.vec.shape[0]):
+        iw.vec[a][n, 0] = 0.0
+        iw.vec[a][n, 1] = 0.0
     newton_tol = NEWTON_RTOL * xtol
-    half_skin2 = half_skin * half_skin
     grow = 0.0
     for it in range(max_newton):
         # residual R = M0 (x1 - x0) - h F(x1), and the Jacobian at x1
-        _forces(x1, rad, n, g, nb, wall_cand, n_wall, geom, F1, nc, ell, S, zero)
+        contact_and_driving_forces(x1, rad, n, g, nb.start, nb.idx, nb.inv, nb.wall, n_wall, geom,
+                                   F1, w.nc, w.ell, True, iw.zero, w.S)
         evals += 1
-        m = linearize(x1, rad, n, nb, wall_cand, n_wall, geom, pi, pj, pk, wk)
+        m = linearize(x1, rad, n, nb, n_wall, geom, iw.pi, iw.pj, iw.pk, iw.wk)
         if m < 0:
             return BE_CONTACTS
         for i in range(n):
             d[i, 0] = x1[i, 0] - x0[i, 0]
             d[i, 1] = x1[i, 1] - x0[i, 1]
-        apply_matrix(rad, n, ncm, ellm, d, R)
-        # block-Jacobi preconditioner: the inverse of each droplet's 2x2 diagonal block of J
+        apply_matrix(rad, n, iw.ncm, iw.ellm, d, R)
         for i in range(n):
-            dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
-            pre[i, 0] = dg - h * wk[i, 0]
-            pre[i, 1] = -h * wk[i, 1]
-            pre[i, 2] = -h * wk[i, 2]
-            pre[i, 3] = dg - h * wk[i, 3]
             R[i, 0] -= h * F1[i, 0]
             R[i, 1] -= h * F1[i, 1]
-        for c in range(m):
-            for e in (pi[c], pj[c]):
-                pre[e, 0] -= h * pk[c, 0]
-                pre[e, 1] -= h * pk[c, 1]
-                pre[e, 2] -= h * pk[c, 1]
-                pre[e, 3] -= h * pk[c, 2]
-        for i in range(n):
-            det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
-            if not det > 0.0 or not pre[i, 0] > 0.0:
-                # a droplet squeezed between neighbours has a negative tangential stiffness of its
-                # own; the whole packing may still be stable (CG tells), so precondition it by
-                # its largest diagonal entry instead of giving up
-                big = max(pre[i, 0], pre[i, 3], B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
-                pre[i, 0] = 1.0 / big
-                pre[i, 1] = 0.0
-                pre[i, 2] = 0.0
-                pre[i, 3] = 1.0 / big
-                continue
-            a00 = pre[i, 3] / det
-            a01 = -pre[i, 1] / det
-            a10 = -pre[i, 2] / det
-            a11 = pre[i, 0] / det
-            pre[i, 0] = a00
-            pre[i, 1] = a01
-            pre[i, 2] = a10
-            pre[i, 3] = a11
-        # CG on J s = -R
-        for i in range(n):
-            d[i, 0] = 0.0
-            d[i, 1] = 0.0
-            r[i, 0] = -R[i, 0]
-            r[i, 1] = -R[i, 1]
-            z[i, 0] = pre[i, 0] * r[i, 0] + pre[i, 1] * r[i, 1]
-            z[i, 1] = pre[i, 2] * r[i, 0] + pre[i, 3] * r[i, 1]
-            p[i, 0] = z[i, 0]
-            p[i, 1] = z[i, 1]
-        rz = _dot(r, z, n)
-        r0 = math.sqrt(_dot(r, r, n))
-        if r0 == 0.0:
-            out[0] = it
-            out[1] = evals
+        _preconditioner(rad, n, h, iw.ncm, m, iw.pi, iw.pj, iw.pk, iw.wk, iw.pre)
+        status, work, grow = _newton_correction(rad, n, h, m, iw, max_cg, grow)
+        evals += work
+        if status == 1:
+            out[O_NEWTON] = it
+            out[O_EVALS] = evals
             return BE_CONVERGED
-        for _ in range(max_cg):
-            pmp = apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, p, q)
-            evals += 1
-            pq = _dot(p, q, n)
-            if not pq > 0.0:  # h x growth rate >= 1 along p: out[2] says how much shorter to go
-                out[2] = (pmp - pq) / (h * pmp) if pmp > 0.0 else math.inf
-                return BE_INDEFINITE
-            # growth rate of the dynamics along p (> 0: an unstable direction, an arch yielding)
-            grow = max(grow, (pmp - pq) / (h * pmp)) if pmp > 0.0 else grow
-            alpha = rz / pq
-            for i in range(n):
-                d[i, 0] += alpha * p[i, 0]
-                d[i, 1] += alpha * p[i, 1]
-                r[i, 0] -= alpha * q[i, 0]
-                r[i, 1] -= alpha * q[i, 1]
-                z[i, 0] = pre[i, 0] * r[i, 0] + pre[i, 1] * r[i, 1]
-                z[i, 1] = pre[i, 2] * r[i, 0] + pre[i, 3] * r[i, 1]
-            if math.sqrt(_dot(r, r, n)) <= CG_RTOL * r0:
-                break
-            rz_new = _dot(r, z, n)
-            beta = rz_new / rz
-            rz = rz_new
-            for i in range(n):
-                p[i, 0] = z[i, 0] + beta * p[i, 0]
-                p[i, 1] = z[i, 1] + beta * p[i, 1]
-        dmax2 = 0.0
-        for i in range(n):
-            x1[i, 0] += d[i, 0]
-            x1[i, 1] += d[i, 1]
-            d2 = d[i, 0] * d[i, 0] + d[i, 1] * d[i, 1]
-            if d2 > dmax2:
-                dmax2 = d2
-            ex = x1[i, 0] - ref_pos[i, 0]
-            ey = x1[i, 1] - ref_pos[i, 1]
-            if ex * ex + ey * ey >= half_skin2:
-                return BE_SKIN
-            if x0[i, 0] < 0.0 <= x1[i, 0]:
-                return BE_EXIT
+        if status == 2:
+            return BE_INDEFINITE
+        code, dmax2 = _apply_correction(x0, x1, d, nb.ref, n, half_skin * half_skin)
+        if code != BE_CONVERGED:
+            return code
         if math.sqrt(dmax2) <= newton_tol:
             # and along the step itself, which follows an unstable mode once it dominates
             for i in range(n):
                 d[i, 0] = x1[i, 0] - x0[i, 0]
                 d[i, 1] = x1[i, 1] - x0[i, 1]
-            dmd = apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, d, q)
+            dmd = apply_jacobian(rad, n, iw.ncm, iw.ellm, h, m, iw.pi, iw.pj, iw.pk, iw.wk, d, q)
             if dmd > 0.0:
                 grow = max(grow, (dmd - _dot(d, q, n)) / (h * dmd))
-            out[0] = it + 1
-            out[1] = evals + 1
-            out[2] = grow
+            out[O_NEWTON] = it + 1
+            out[O_EVALS] = evals + 1
+            out[O_GROWTH] = grow
             return BE_CONVERGED
     return BE_NONEWTON
 
@@ -312,10 +353,9 @@ def step_error(x0, x1, v0, h, n):
 def jump_time(ff, rate: float, stiffness: float, a0: float, a_excess: float) -> float:
     """The stretch over which g = ln(1 + s A_excess) rises by ``ff.dg`` if nothing leaves (a step's cap).
 
-    dg/dt = s r a0 / (1 + s A_excess) while nothing leaves.
+    dg/dt is driving.chamber_g_rate.
     """
-    dgdt = stiffness * rate * a0 / (1.0 + stiffness * a_excess)
-    return min(ff.dg / dgdt, ff.max_jump)
+    return min(ff.dg / chamber_g_rate(rate, stiffness, a0, a_excess), ff.max_jump)
 
 
 def interpolate_samples(t0, t1, a_out0, a_out1, phi0, phi1, times, rate, stiffness, a0, a_excess0=0.0,
@@ -335,6 +375,6 @@ def interpolate_samples(t0, t1, a_out0, a_out1, phi0, phi1, times, rate, stiffne
         g = np.full_like(times, fixed_g)
     else:
         a_exc = rate * a0 * times + a_excess0 - a_out
-        g = np.log1p(stiffness * a_exc)
+        g = chamber_g(a_exc, stiffness)
     phi = phi0 + w * (phi1 - phi0)
     return g, a_exc, a_out, phi

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .integrate import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
+from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
 from .provenance import provenance
 
 T_UNITS = "b_droplet <R> / F0 (simulation time)"
@@ -95,7 +95,7 @@ def run_dataset(run) -> xr.Dataset:
         "transient_exits_count": run.transient_end_exit if run.transient_end_exit is not None else len(et),
         "wall_seconds": run.wall_seconds,
         "packing": run.packing_source,
-        **{f"fastforward_{k}": v for k, v in run.ff_stats.items()},
+        **{f"fastforward_{k}": v for k, v in run.ff.stats.items()},
         **provenance(),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .engine import Engine
 from .hopper import Hopper
 from .params import ConfigError, load_params
 from .placement import deposit
@@ -39,8 +40,6 @@ def settle_params(p):
 
 
 def make_packing(p) -> dict:
-    from .run import Engine
-
     rng = np.random.default_rng([p.run.seed, 0])
     hop = Hopper.from_params(p, blocked=True)
     rad = initial_radii(rng, p.droplets.n, p.droplets.radius_mean, p.droplets.polydispersity)

@@ -40,7 +40,8 @@ import xarray as xr
 
 from ..params import load_params
 from ..radii import CUT_SIGMAS
-from ..run import Engine, SimulationError
+from ..driving import chamber_g
+from ..engine import Engine, SimulationError
 from ..stability import dt_limit
 from ..sweeps import Point, _merge, engine_config
 
@@ -153,7 +154,7 @@ def _window(eng: dict, state, c: dict, window: float, spacing: float):
     """Run one candidate over the window from ``state``; (positions by id, g samples, seconds)."""
     pos, rad, ids, a_removed, g0, a_exc0, next_id = state
     base = load_params(eng)
-    drive = {"g_start": math.log1p(base.driving.stiffness * a_exc0)} if base.driving.mode == "compliance" else {}
+    drive = {"g_start": chamber_g(a_exc0, base.driving.stiffness)} if base.driving.mode == "compliance" else {}
     p = load_params(_merge(eng, {**overrides(c), "driving": drive}))
     e = Engine(p, pos, rad, ids, np.random.default_rng(0))
     e.a_removed = a_removed

@@ -29,7 +29,7 @@ import xarray as xr
 
 from ..hopper import F0
 from ..params import load_params
-from ..run import Engine, SimulationError
+from ..engine import Engine, SimulationError
 from ..stability import STABILITY_INTERVAL, dt_limit
 
 LONE_G = 0.05  # driving of the lone-droplet test
