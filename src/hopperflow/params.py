@@ -24,11 +24,12 @@ from typing import Any, Callable
 
 import yaml
 
+from . import yamlio
+from .errors import ConfigError
+
+__all__ = ["SPEC", "ConfigError", "Params", "load_params", "parse_override"]
+
 INF = math.inf
-
-
-class ConfigError(ValueError):
-    """A configuration that cannot be run; the message lists every problem."""
 
 
 @dataclass(frozen=True)
@@ -241,13 +242,7 @@ def load_params(source: dict | str | Path | None = None, overrides: dict | None 
     if source is None:
         raw: dict = {}
     elif isinstance(source, (str, Path)):
-        path = Path(source)
-        try:
-            raw = yaml.safe_load(path.read_text()) or {}
-        except FileNotFoundError:
-            raise ConfigError(f"config file {path} does not exist") from None
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+        raw = yamlio.load_file(source)
     else:
         raw = copy.deepcopy(source)
     if not isinstance(raw, dict):
@@ -325,4 +320,4 @@ def parse_override(text: str) -> tuple[str, Any]:
     if "=" not in text:
         raise ConfigError(f"override {text!r} must look like section.key=value")
     k, v = text.split("=", 1)
-    return k.strip(), yaml.safe_load(v)
+    return k.strip(), yamlio.loads(v, f"override {text!r}")
