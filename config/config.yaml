@@ -8,7 +8,7 @@ engine:
   droplets: {n: 150, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 10.0, angle_deg: 56.0, wall_force: linear}
   integrator: {method: rk4, dt: 0.1, viscous: lagged}
-  fastforward: {enabled: true}   # implicit steps through slow stretches (README, "Speed versus accuracy")
+  fastforward: {enabled: true}   # implicit steps through slow stretches (docs/numerics.md, "Speed versus accuracy")
   clog: {quiet_time: 100.0, v_max: 1.0e-5}
   packing: {max_time: 1.0e+4}
   run: {sample_dt: 10.0, transient_window: 30, transient_tol: 0.25, checkpoint_every_s: 60}
@@ -34,7 +34,7 @@ scenes:
     rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [3.0e-5, 1.0e-4, 1.0e-3]
-# Speed versus accuracy (snakemake study_accuracy; README "Speed versus accuracy").
+# Speed versus accuracy (snakemake study_accuracy; docs/numerics.md, "Speed versus accuracy").
 # The reference scene at this config's size (150 droplets); config/paper.yaml runs it at 500.
 accuracy:
   exit_width: 1.4

@@ -2,7 +2,7 @@
 # transient, one run per parameter point as in the paper, the paper's sweeps
 # (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4 and 2.0).  Viscous `lagged` (the
 # classic codes' scheme) with fast-forward: checked against exact at fixed step
-# at this size by config/studies/paper_ff.yaml (README, "Fidelity and cost").
+# at this size by config/studies/paper_ff.yaml (docs/performance.md, "Fidelity and cost").
 # config/studies/paper_exact.yaml switches to the exact solve; more seeds: seeds: [1, 2, 3].
 results_dir: results
 figures_dir: figures
@@ -18,7 +18,7 @@ seeds: [1]
 compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
 fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
-resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s (README, "Fidelity and cost")
+resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s wall (docs/performance.md)
 scenes:
   chamber: {exit_width: 1.4}
   simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}

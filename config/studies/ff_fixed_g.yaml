@@ -1,7 +1,7 @@
-# Fast-forward against fixed step at fixed g (README, "Fast-forward through slow stretches"):
+# Fast-forward against fixed step at fixed g (docs/numerics.md, "Fast-forward through slow stretches"):
 # the accuracy study narrowed to rk4 dt 0.1 lagged, with and without fast-forward, 16 seeds,
 # 400 steady exits per run.  An overlay: Snakemake merges it into the config given before it,
-#   snakemake --cores all --configfile config/config.yaml config/studies/ff_fixed_g.yaml study_accuracy
+#   snakemake --cores all study_accuracy --configfile config/config.yaml config/studies/ff_fixed_g.yaml
 # The fixed-g scene (accuracy.g, 0.005) is the point; r = 0.1 is the cheapest compliance scene
 # the study needs.
 accuracy:

@@ -1,7 +1,7 @@
-# Fast-forward against fixed step at the lowest rate of the paper's sweeps, r = 1e-4 (README,
+# Fast-forward against fixed step at the lowest rate of the paper's sweeps, r = 1e-4 (docs/numerics.md,
 # "Fast-forward through slow stretches"): the accuracy study narrowed to rk4 dt 0.1 lagged, with
 # and without fast-forward, 8 seeds, 60 steady exits per run, 150 droplets.  An overlay:
-#   snakemake --cores all --configfile config/config.yaml config/studies/ff_low_rate.yaml study_accuracy
+#   snakemake --cores all study_accuracy --configfile config/config.yaml config/studies/ff_low_rate.yaml
 # The fixed-g scene (accuracy.g) always runs; its clog count is cut to keep it cheap.
 accuracy:
   rates: [1.0e-4]

@@ -1,8 +1,9 @@
 """hopperflow: soft droplets flowing, clogging and avalanching through a 2D hopper.
 
 The Durian bubble model in a hopper, driven by a fixed force g or through a
-compliant chamber g(t) = ln(1 + s A_excess(t)).  See MODEL.md in the study's
-shared folder and README.md.
+compliant chamber g(t) = ln(1 + s A_excess(t)), after Hong, Desmond, Chen &
+Weeks, "Clogging and avalanches in quasi-2D emulsion hopper flow".  The model
+as implemented: docs/model.md.
 """
 
 from pathlib import Path
