@@ -1,7 +1,9 @@
-"""Shared helpers: engines in free space, small hoppers, settled packings."""
+"""Shared helpers: engines in free space, small hoppers, settled and jammed packings, kernel calls on an
+engine's neighbour list, the bounded runs of the parameter-extreme and dt-limit tests."""
 
 from __future__ import annotations
 
+import math
 import shutil
 from pathlib import Path
 
@@ -9,8 +11,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from hopperflow.params import load_params
+from hopperflow.driving import cap_area
 from hopperflow.engine import Engine
+from hopperflow.forces import contact_and_driving_forces, contact_pairs
+from hopperflow.neighbours import build_neighbours
+from hopperflow.params import load_params
+from hopperflow.run import make_run
+from hopperflow.state import C_SKIN, M_WALL
 
 # A hopper so wide that droplets placed at FREE_X are hundreds of radii from any wall
 FREE = {"hopper": {"channel_width": 400.0}, "driving": {"mode": "fixed", "g": 0.0}}
@@ -57,6 +64,96 @@ def small_packing(tmp_path_factory):
     path = tmp_path_factory.mktemp("packing") / "packing.nc"
     write_atomic(packing_dataset(p, make_packing(p)), path)
     return path
+
+
+# the compliance scene of the run tests on the 60-droplet packing
+COMPLIANCE = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-2, "stiffness": 1e-3},
+              "run": {"exits": 40, "transient_exits": 10, "sample_dt": 10.0}}
+
+# a low-rate compliance run on the 60-droplet packing: long stretches with no exit
+SLOW = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-3, "stiffness": 1e-4},
+        "run": {"exits": 15, "transient_exits": 5, "sample_dt": 10.0, "max_time": 4.0e4}}
+
+
+def _build(e):
+    nb = e.nb
+    m, nw = build_neighbours(e.pos, e.rad, e.n, e.ctrl[C_SKIN], e.geom, nb.start, nb.idx, nb.inv, nb.ref, nb.wall)
+    assert m >= 0
+    return m, nw
+
+
+def _contacts(e, g=0.0, nw=None, lag=False, v_prev=None):
+    """Forces and contacts with the engine's current neighbour list: (m, width)."""
+    nb, b = e.nb, e.work
+    nw = nb.meta[M_WALL] if nw is None else nw
+    v_prev = e.vel if v_prev is None else v_prev
+    return contact_and_driving_forces(e.pos, e.rad, e.n, g, nb.start, nb.idx, nb.inv, nb.wall, nw,
+                                      e.geom, b.F, b.nc, b.ell, lag, v_prev, b.S)
+
+
+def _forces(e, g=0.0):
+    """Forces and contacts of an engine's droplets with a fresh neighbour list: (m, width)."""
+    _, nw = _build(e)
+    return _contacts(e, g, nw)
+
+
+def _pairs(e):
+    return set(contact_pairs(e.n, e.work.nc, e.work.ell))
+
+
+def _jammed():
+    from hopperflow.packing import make_packing
+
+    p = params({"droplets": {"n": 200}, "hopper": {"channel_width": 10.0, "exit_blocked": True},
+                "driving": {"mode": "fixed", "g": 0.01}, "packing": {"max_time": 2000.0}})
+    pk = make_packing(p)
+    return p, pk
+
+
+@pytest.fixture(scope="session")
+def jammed():
+    """A 200-droplet packing settled on the closed exit, shared by the viscous and integrate tests: (p, packing)."""
+    return _jammed()
+
+
+# the bounded runs of the parameter-extreme and dt-limit tests
+BASE = {
+    "droplets": {"n": 30},
+    "hopper": {"exit_width": 1.4, "channel_width": 5.0},
+    "integrator": {"viscous": "lagged"},
+    "packing": {"max_time": 300.0},
+    "run": {"max_time": 300.0, "exits": 1000, "transient_exits": 0, "sample_dt": 10.0},
+}
+MAX_OVERLAP = 0.5  # of R_i + R_j: no centre inside another droplet, even under the strongest driving here
+STOPS = {"exits", "clogs", "max_time", "empty", "clogged", "stalled"}
+
+
+def _sane(run):
+    """Sane output: finite g, A_excess and A_out; A_out equal to the removed area plus the straddling
+    segments; no pair overlapping by more than MAX_OVERLAP of their radii sum; a documented stop reason."""
+    e, r = run.e, run.rec
+    assert run.stop_reason in STOPS
+    for name in ("sample_g", "sample_excess", "sample_out"):
+        assert np.isfinite(getattr(r, name)).all(), name
+    # A_out bookkeeping at the end: removed areas + segments
+    _g, _a_exc, a_out = e.driving()
+    segs = math.fsum(cap_area(x, R) for x, R in zip(e.pos[: e.n, 0], e.rad[: e.n]))
+    removed = e.a_removed[0] + e.a_removed[1]
+    if not e.hopper.blocked:
+        assert a_out == pytest.approx(removed + segs, rel=1e-12, abs=1e-12)
+    n = e.n
+    if n > 1:
+        d = np.hypot(*(e.pos[:n, None, :] - e.pos[None, :n, :]).transpose(2, 0, 1))
+        s = e.rad[:n, None] + e.rad[None, :n]
+        iu = np.triu_indices(n, 1)
+        assert ((s - d)[iu] / s[iu]).max() < MAX_OVERLAP
+    assert np.isfinite(e.pos[:n]).all()
+    return run
+
+
+def _run(**dotted):
+    """A run of the BASE scene with dotted overrides, executed and checked by ``_sane``."""
+    return _sane(make_run(params(BASE, **dotted)).execute())
 
 
 ROOT = Path(__file__).resolve().parents[1]

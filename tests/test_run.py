@@ -1,6 +1,5 @@
-"""Whole runs: outflow bookkeeping, blocked exit, replacement, clogs, output, resume."""
+"""Whole runs (run.py): clogs and the arch, draining, seeds, the output file, packing checks, kill and resume, the CLI."""
 
-import math
 import os
 import signal
 import subprocess
@@ -11,75 +10,10 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import SMALL, assert_same_data, params
+from conftest import COMPLIANCE, SMALL, assert_same_data, params
 
-from hopperflow.driving import cap_area
 from hopperflow.output import run_dataset
-from hopperflow.placement import wall_limit_x
-from hopperflow.engine import Engine, SimulationError
 from hopperflow.run import make_run, simulate
-
-COMPLIANCE = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-2, "stiffness": 1e-3},
-              "run": {"exits": 40, "transient_exits": 10, "sample_dt": 10.0}}
-
-
-def test_outflow_area_is_removed_area_plus_straddling_segments(small_packing):
-    """At every check A_out = sum of pi R^2 over removed droplets + segments beyond x = 0."""
-    p = params(COMPLIANCE)
-    run = make_run(p, small_packing)
-    e = run.e
-    present0 = set(e.ids[: e.n].tolist())
-    radius_of = dict(zip(e.ids[: e.n].tolist(), e.rad[: e.n].tolist()))
-    checks = 0
-    while len(run.rec.exit_time) < 30:
-        for t, did, R in e.advance(50):
-            run._on_exit(t, did, R)
-        radius_of.update(zip(e.ids[: e.n].tolist(), e.rad[: e.n].tolist()))
-        present = set(e.ids[: e.n].tolist())
-        removed = (present0 | set(radius_of)) - present
-        a_removed = math.fsum(math.pi * radius_of[i] ** 2 for i in removed)
-        segs = math.fsum(cap_area(x, R) for x, R in zip(e.pos[: e.n, 0], e.rad[: e.n]))
-        g, a_exc, a_out = e.driving()
-        assert a_out == pytest.approx(a_removed + segs, rel=1e-13, abs=1e-12)
-        assert a_exc == pytest.approx(p.driving.rate * p.a0 * e.time - a_out, rel=1e-13, abs=1e-12)
-        assert g == pytest.approx(math.log1p(p.driving.stiffness * a_exc), rel=1e-13, abs=1e-15)
-        checks += 1
-    assert checks > 10 and len(removed) > 20
-
-
-def test_blocked_exit_gives_the_pure_ramp(small_packing, tmp_path):
-    """Nothing leaves a closed hopper: g(t) = ln(1 + s r a0 t) exactly."""
-    p = params({**COMPLIANCE, "hopper": {**SMALL["hopper"], "exit_blocked": True},
-                "run": {"max_time": 3000.0, "sample_dt": 10.0}})
-    ds = simulate(p, tmp_path / "blocked.nc", packing=small_packing)
-    t = ds.time.values
-    s, r, a0 = p.driving.stiffness, p.driving.rate, p.a0
-    assert ds.sizes["exit"] == 0 and (ds.A_out.values == 0).all()
-    # exact up to the last-bit difference between numba's and numpy's log1p
-    np.testing.assert_allclose(ds.g.values, np.log1p(s * (r * a0 * t)), rtol=1e-15, atol=0)
-    assert np.array_equal(ds.A_excess.values, r * a0 * t)
-    assert ds.attrs["stop_reason"] == "max_time" and float(ds.final_time) == 3000.0
-
-
-def test_replacement_never_creates_an_overlap(small_packing, monkeypatch):
-    p = params({**COMPLIANCE, "driving": {"mode": "fixed", "g": 0.05}, "run": {"exits": 80, "transient_exits": 0}})
-    run = make_run(p, small_packing)
-    e = run.e
-    hop = e.hopper
-    original = Engine._put
-    placed = []
-
-    def checked_put(self, i, x, y, R, did):
-        original(self, i, x, y, R, did)
-        others = np.arange(self.n) != i
-        d = np.hypot(self.pos[: self.n][others, 0] - x, self.pos[: self.n][others, 1] - y)
-        assert (d >= self.rad[: self.n][others] + R - 1e-12).all()
-        assert abs(y) <= hop.half_channel - R + 1e-12 and x <= wall_limit_x(hop, R, y) + 1e-12
-        placed.append(did)
-
-    monkeypatch.setattr(Engine, "_put", checked_put)
-    run.execute()
-    assert len(placed) >= 70 and e.n == 60  # the last exits may not be wholly out yet
 
 
 def test_fixed_g_at_small_g_clogs_and_records_the_arch(small_packing, tmp_path):
@@ -130,38 +64,6 @@ def test_output_schema_has_units_names_and_provenance(small_packing, tmp_path):
     # sampled every sample_dt from t = 0
     assert np.allclose(np.diff(ds.time.values), 10.0)
     ds.close()
-
-
-def test_blow_up_stops_with_a_message_and_leaves_no_file(small_packing, tmp_path):
-    p = params({**SMALL, "driving": {"mode": "fixed", "g": 1.0},
-                "integrator": {"dt": 2.5, "viscous": "lagged", "allow_unstable_dt": True},
-                "run": {"max_time": 100.0}})
-    out = tmp_path / "boom.nc"
-    with pytest.raises(SimulationError) as err:
-        simulate(p, out, packing=small_packing)
-    msg = str(err.value)
-    assert "droplet" in msg and "t = " in msg and "step" in msg and "stability limit" in msg
-    assert not out.exists() and not (tmp_path / "boom.nc.ckpt").exists()
-
-
-@pytest.mark.parametrize("method,law", [("rk4", "linear"), ("rk2", "linear"), ("euler", "inverse")])
-def test_dt_above_the_stability_limit_is_refused_with_the_bound(small_packing, method, law):
-    from hopperflow.params import ConfigError
-    from hopperflow.stability import dt_limit
-
-    p = params({**SMALL, "hopper": {**SMALL["hopper"], "wall_force": law}, "integrator": {"method": method}})
-    rmin = 1.0 * (1 - 3 * 0.1)  # the smallest radius the distribution can draw
-    limit = dt_limit(method, rmin, law)
-    ds = xr.load_dataset(small_packing)
-    pos, rad = np.stack([ds.x.values, ds.y.values], 1), ds.radius.values
-
-    def engine(dt):
-        return Engine(p.replace({"integrator.dt": dt}), pos, rad, ds.droplet_id.values, np.random.default_rng(0))
-
-    engine(0.999 * limit)  # just below: accepted
-    with pytest.raises(ConfigError) as err:
-        engine(1.01 * limit)
-    assert f"{limit:.4g}" in str(err.value) and "integrator.dt" in str(err.value)
 
 
 def test_packing_mismatch_is_refused(small_packing):
