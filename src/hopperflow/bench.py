@@ -22,9 +22,9 @@ import time
 import numpy as np
 
 from . import reference
+from .engine import Engine
 from .packing import make_packing
 from .params import load_params
-from .engine import Engine
 
 FLOW_TIME = 1000.0  # time units of flow before timing, from the settled start
 

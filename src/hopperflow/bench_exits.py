@@ -23,9 +23,9 @@ import time
 
 import numpy as np
 
+from .engine import Engine
 from .packing import make_packing
 from .params import load_params
-from .engine import Engine
 from .run import Run
 
 

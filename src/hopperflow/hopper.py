@@ -50,7 +50,7 @@ class Hopper:
     blocked: bool = False
 
     @classmethod
-    def from_params(cls, p, blocked: bool | None = None) -> "Hopper":
+    def from_params(cls, p, blocked: bool | None = None) -> Hopper:
         d = p.diameter
         return cls(
             half_exit=0.5 * p.hopper.exit_width * d,

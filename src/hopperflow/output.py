@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
 from .provenance import provenance
+from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
 
 T_UNITS = "b_droplet <R> / F0 (simulation time)"
 L_UNITS = "simulation length (radius_mean = mean radius)"

@@ -17,10 +17,11 @@ import copy
 import hashlib
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 
@@ -175,7 +176,7 @@ class Params:
             d[sec].pop(key, None)
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
-    def replace(self, overrides: dict[str, Any]) -> "Params":
+    def replace(self, overrides: dict[str, Any]) -> Params:
         """A copy with dotted-key overrides (``{"driving.g": 0.02}``), validated."""
         return load_params(self.as_dict(), overrides)
 
