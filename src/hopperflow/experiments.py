@@ -26,12 +26,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .errors import DataError
+
 TIME_UNITS = ("s", "second", "seconds")
 TRACK_COLUMNS = ("frame", "particle", "x", "y")
-
-
-class DataError(ValueError):
-    """Input data that cannot be analysed; the message names the file."""
 
 
 @dataclass

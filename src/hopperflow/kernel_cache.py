@@ -46,3 +46,9 @@ def use_source_keyed_cache(root: Path) -> None:
     from numba.core import config
 
     config.CACHE_DIR = str(d)
+
+
+def kernels_cached() -> bool:
+    """Whether the step kernel is already compiled in the cache in use (else the first run compiles)."""
+    d = os.environ.get("NUMBA_CACHE_DIR")
+    return bool(d) and any(Path(d).rglob("integrate.advance-*.nbc"))

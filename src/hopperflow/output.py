@@ -11,13 +11,16 @@ run equal an uninterrupted one bit for bit.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from .errors import OutputError
 from .provenance import provenance
 from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
 
@@ -101,16 +104,47 @@ def run_dataset(run) -> xr.Dataset:
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_atomic(ds: xr.Dataset, path: str | os.PathLike) -> None:
-    """Write to a temporary file beside ``path``, then rename over it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
+def _free_space(folder: Path) -> str:
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        return f" ({shutil.disk_usage(folder).free / 2**20:.3g} MiB free there)"
+    except OSError:
+        return ""
+
+
+def file_mode() -> int:
+    """The mode a new file gets under the current umask (0644 under the usual 022)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+@contextlib.contextmanager
+def atomic_file(path: str | os.PathLike, what: str = "output"):
+    """Yield a temporary name beside ``path``; on success it becomes ``path`` (mode as the umask says).
+
+    On any failure the temporary file is removed and ``path`` is left as it
+    was (a previous checkpoint stays intact); a failed write (a full disk,
+    say) is raised as ``OutputError`` with one line naming the file.
+    """
+    path = Path(path)
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        os.close(fd)
+        yield tmp
+        os.chmod(tmp, file_mode())
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+        tmp = None
+    except (OSError, RuntimeError) as exc:  # netCDF4 reports a full disk as RuntimeError("NetCDF: HDF error")
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise OutputError(f"cannot write {what} {path}: {reason}{_free_space(path.parent)}") from None
+    finally:
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
-        raise
+
+
+def write_atomic(ds: xr.Dataset, path: str | os.PathLike, what: str = "output") -> None:
+    """Write to a temporary file beside ``path``, then rename over it."""
+    with atomic_file(path, what) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4")

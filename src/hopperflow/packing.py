@@ -39,7 +39,12 @@ def settle_params(p):
     })
 
 
-def make_packing(p) -> dict:
+def make_packing(p, on_chunk=None) -> dict:
+    """Settle a packing for ``p``; ``on_chunk(engine)`` is called between chunks (progress, stop requests).
+
+    The result says whether it settled (largest speed below packing.v_settle
+    before packing.max_time).
+    """
     rng = np.random.default_rng([p.run.seed, 0])
     hop = Hopper.from_params(p, blocked=True)
     rad = initial_radii(rng, p.droplets.n, p.droplets.radius_mean, p.droplets.polydispersity)
@@ -49,6 +54,8 @@ def make_packing(p) -> dict:
     max_steps = int(p.packing.max_time / p.integrator.dt)
     while eng.step < max_steps:
         eng.advance(min(SETTLE_CHUNK, max_steps - eng.step))
+        if on_chunk is not None:
+            on_chunk(eng)
         if eng.max_speed() < p.packing.v_settle:
             break
     n = eng.n
@@ -59,6 +66,7 @@ def make_packing(p) -> dict:
     return {
         "pos": pos, "rad": eng.rad[:n].copy(), "ids": eng.ids[:n].copy(),
         "settle_time": eng.time, "settle_speed": eng.max_speed(), "shift": max(protrusion, 0.0),
+        "settled": eng.max_speed() < p.packing.v_settle,
     }
 
 
@@ -76,6 +84,7 @@ def packing_dataset(p, pk: dict) -> xr.Dataset:
         attrs={
             "title": "hopperflow settled packing", "config": p.to_yaml(), "seed": p.run.seed,
             "settle_time": pk["settle_time"], "settle_max_speed": pk["settle_speed"],
+            "settled": np.int8(pk["settled"]),
             "shift_back": pk["shift"], **provenance(),
             **{f"packing_{k}": v for k, v in _packing_key_values(p).items()},
         },
@@ -101,4 +110,4 @@ def load_packing(path, p) -> dict:
     if bad:
         raise ConfigError(f"packing {path} was made for other parameters:\n  " + "\n  ".join(bad))
     return {"pos": np.stack([ds.x.values, ds.y.values], 1), "rad": ds.radius.values,
-            "ids": ds.droplet_id.values.astype(np.int64)}
+            "ids": ds.droplet_id.values.astype(np.int64), "settled": bool(ds.attrs.get("settled", 1))}

@@ -40,6 +40,7 @@ class Key:
     check: Callable[[Any], bool] | None = None
     allowed: str = ""
     choices: tuple[str, ...] = ()
+    inf_ok: bool = False  # a float that means something at .inf (a stop rule); every other float is finite
 
 
 def _gt(v: float) -> Callable[[Any], bool]:
@@ -120,7 +121,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "transient_window": Key("int", 50, _ge(2), ">= 2 (exits in the rate window)"),
         "transient_tol": Key("float", 0.1, _between(0, 1, True), "in (0, 1] (relative rate mismatch)"),
         "clogs": Key("count", INF, _ge(1), ">= 1 or .inf"),
-        "max_time": Key("float", INF, _gt(0), "> 0 or .inf"),
+        "max_time": Key("float", INF, _gt(0), "> 0 or .inf", inf_ok=True),
         "replace": Key("bool", True),
         "sample_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time units)"),
         "phi_depth": Key("float", 2.0, _gt(0), "> 0 (units of d: depth of the region behind the exit for phi_exit)"),
@@ -219,6 +220,8 @@ def _coerce(dotted: str, key: Key, value: Any, errors: list[str]):
         value = float(value)
         if math.isnan(value):
             return bad(f"must be a number {key.allowed}")
+        if math.isinf(value) and not key.inf_ok:
+            return bad(f"must be finite: allowed {key.allowed}")
     elif k == "floats":
         if not isinstance(value, (list, tuple)) or any(
             isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v) or math.isinf(v)

@@ -16,20 +16,21 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
-import sys
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
 
-from . import arches
+from . import arches, preflight, progress
 from . import checkpoint as ckpt
 from .engine import Engine, SimulationError
+from .errors import OutputError
 from .fastforward import FastForward
+from .interrupts import StopRequests
 from .output import run_dataset, write_atomic
 from .packing import load_packing, make_packing
+from .progress import PackingProgress, RunProgress, warn
 
 CHUNK_STEPS_MAX = 1000  # longest stretch inside the kernel between Python-side checks
 
@@ -243,38 +244,15 @@ class Run:
         return self
 
 
-def make_run(p, packing=None) -> Run:
-    """A fresh run from a packing (or one settled now from the same seed)."""
-    pk = make_packing(p) if packing is None else load_packing(packing, p)
+def make_run(p, packing=None, on_chunk=None) -> Run:
+    """A fresh run from a packing (or one settled now from the same seed; ``on_chunk`` as make_packing's)."""
+    pk = make_packing(p, on_chunk) if packing is None else load_packing(packing, p)
+    if not pk["settled"]:
+        warn(f"the packing {'settled now' if packing is None else packing} did not settle: largest speed "
+             f"above packing.v_settle = {p.packing.v_settle:g} at packing.max_time = {p.packing.max_time:g}")
     rng = np.random.default_rng([p.run.seed, 1])
     eng = Engine(p, pk["pos"], pk["rad"], pk["ids"], rng)
     return Run(p, eng)
-
-
-def progress_bar(p, quiet: bool):
-    """A tqdm callback on stderr: simulated time, exits, ETA (towards the exit target)."""
-    if quiet:
-        return None, lambda: None
-    from tqdm import tqdm
-
-    target = p.run.exits if math.isfinite(p.run.exits) else None
-    bar = tqdm(total=target, unit="exit", file=sys.stderr, mininterval=1.0, dynamic_ncols=True,
-               disable=not sys.stderr or os.environ.get("HOPPERFLOW_NO_PROGRESS") == "1")
-
-    last = [0.0]
-
-    def update(run: Run):
-        now = time.monotonic()
-        if now - last[0] < 1.0:  # redraw at most once a second
-            return
-        last[0] = now
-        done = run.steady_exits if target else len(run.rec.exit_time)
-        bar.n = min(done, target) if target else done
-        g = run.rec.sample_g[-1] if run.rec.sample_g else float("nan")
-        bar.set_postfix_str(f"t={run.e.time:.4g} exits={len(run.rec.exit_time)} g={g:.3g}", refresh=False)
-        bar.refresh()
-
-    return update, bar.close
 
 
 def _packing_digest(path) -> str:
@@ -285,43 +263,74 @@ def _packing_digest(path) -> str:
     return h.hexdigest()[:16]
 
 
+def _start(p, output, packing, stop: StopRequests, quiet: bool):
+    """The run to execute: resumed from the checkpoint beside ``output`` if it fits, else fresh."""
+    key = p.digest(exclude=("run.checkpoint_every_s",)) + ":" + (_packing_digest(packing) if packing else "generated")
+    ck = ckpt.checkpoint_path(output)
+    blob = ckpt.load(ck, key, warn=warn)
+    if blob is not None:
+        st = blob["engine"]
+        run = Run(p, Engine(p, st["pos"], st["rad"], st["ids"], np.random.default_rng([p.run.seed, 1])))
+        ckpt.restore(run, blob)
+    else:
+        shown = PackingProgress(p, quiet) if packing is None else None
+
+        def on_chunk(eng):
+            shown(eng)
+            stop.check("stopped while settling the packing (no checkpoint: the packing restarts)")
+
+        try:
+            run = make_run(p, packing, on_chunk if shown else None)
+        finally:
+            if shown:
+                shown.close()
+    run.packing_source = str(packing) if packing else f"generated from seed {p.run.seed}"
+    return run, ck, key
+
+
 def simulate(p, output, packing=None, quiet: bool = True):
     """Run to completion and write ``output`` atomically; resume from its checkpoint if one fits.
 
-    Returns the xarray Dataset that was written.  On failure no output file
-    is written and the checkpoint is removed.
+    The output and checkpoint locations and the packing are checked before
+    any work.  Returns the xarray Dataset that was written.  On failure no
+    output file is written and the checkpoint is removed; on SIGINT or
+    SIGTERM a checkpoint is written and ``Interrupted`` raised, so the same
+    call resumes.
     """
-    key = p.digest(exclude=("run.checkpoint_every_s",)) + ":" + (_packing_digest(packing) if packing else "generated")
-    ck = ckpt.checkpoint_path(output)
-    blob = ckpt.load(ck, key)
-    if blob is not None:
-        st = blob["engine"]
-        eng = Engine(p, st["pos"], st["rad"], st["ids"], np.random.default_rng([p.run.seed, 1]))
-        run = Run(p, eng)
-        ckpt.restore(run, blob)
-    else:
-        run = make_run(p, packing)
-    run.packing_source = str(packing) if packing else f"generated from seed {p.run.seed}"
-
+    output = preflight.output_path(output)
+    preflight.output_path(ckpt.checkpoint_path(output), "checkpoint")
+    if packing is not None:
+        preflight.input_file(packing, "packing")
+    progress.announce_compilation(quiet)
     every = p.run.checkpoint_every_s
-    last = [time.monotonic()]
+    with StopRequests() as stop:
+        run, ck, key = _start(p, output, packing, stop, quiet)
+        last = [time.monotonic()]
 
-    def checkpoint(r):
-        if time.monotonic() - last[0] >= every:
-            ckpt.save(r, ck, key)
-            last[0] = time.monotonic()
+        def checkpoint(r):
+            if stop.signum is not None:
+                ckpt.save(r, ck, key)
+                stop.check(f"checkpoint written to {ck} at t = {r.e.time:.6g}: run the same command to resume")
+            if time.monotonic() - last[0] >= every:
+                ckpt.save(r, ck, key)
+                last[0] = time.monotonic()
 
-    update, close = progress_bar(p, quiet)
-    try:
-        run.execute(checkpoint=checkpoint, progress=update)
-    except SimulationError:
-        if ck.exists():
-            ck.unlink()
-        raise
-    finally:
-        close()
+        shown = RunProgress(p, quiet)
+        try:
+            run.execute(checkpoint=checkpoint, progress=shown)
+        except SimulationError:
+            if ck.exists():
+                ck.unlink()
+            raise
+        finally:
+            shown.close(run)
     ds = run_dataset(run)
-    write_atomic(ds, output)
+    try:
+        write_atomic(ds, output)
+    except OutputError as exc:
+        if ck.exists():
+            raise OutputError(f"{exc}; its last checkpoint {ck} is kept: the same command resumes from it") from None
+        raise
     if ck.exists():
         ck.unlink()
     return ds
