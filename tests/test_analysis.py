@@ -11,8 +11,15 @@ import pytest
 from scipy import integrate
 
 from hopperflow.analysis import (
-    classify, clog_probability, fit_intervals, fit_power_law, fit_truncated_power_law, gof_pvalue,
-    power_law_sample, truncated_power_law_sample, windowed_counts,
+    classify,
+    clog_probability,
+    fit_intervals,
+    fit_power_law,
+    fit_truncated_power_law,
+    gof_pvalue,
+    power_law_sample,
+    truncated_power_law_sample,
+    windowed_counts,
 )
 from hopperflow.analysis.gamma import log_upper_gamma
 from hopperflow.experiments import DataError, load_directory, load_experiment

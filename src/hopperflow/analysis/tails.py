@@ -11,12 +11,13 @@ alpha = 1 + n / sum ln(x_i/x_min) (their Eq. 3.1); we use n - 1 in the
 numerator, the small-sample (unbiased) form, with standard error
 (alpha - 1)/sqrt(n).  x_min is the candidate minimising the
 Kolmogorov-Smirnov distance D between the tail and the fit (their Sec. 3.3);
-the scan runs in numba over at most ``max_candidates`` candidates (all
-distinct values when there are fewer, else evenly spaced in rank).
+the scan (``xmin``) runs in numba over at most ``max_candidates``
+candidates (all distinct values when there are fewer, else evenly spaced
+in rank), pruned but with the full scan's result.
 
 Uncertainty: the bootstrap redoes the x_min choice on resampled data
 (their Sec. 3.4).  Goodness of fit: the semi-parametric bootstrap p-value
-(their Sec. 4.1).  Model comparison: Vuong's normalised log-likelihood
+(their Sec. 4.1).  Both are in ``resampling``.  Model comparison: Vuong's normalised log-likelihood
 ratio for non-nested models (power law vs exponential), Wilks' chi^2 with
 one degree of freedom for nested ones (power law inside the truncated power
 law) (their Sec. 5).
@@ -27,57 +28,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from scipy import optimize, special, stats
 
+from ..errors import ConfigError
 from .gamma import log_upper_gamma
+from .resampling import Progress, bootstrap_alpha, full_scan_bootstrap, full_scan_gof, gof_pvalue, power_law_sample
+from .xmin import MAX_CANDIDATES, MIN_TAIL, NO_FIT, distinct, exact_full_scan, scan_weighted
 
-MIN_TAIL = 10  # fewest points a tail may have
-MAX_CANDIDATES = 1000  # x_min candidates scanned
-
-
-# ---- power law -----------------------------------------------------------------
-@njit(cache=True)
-def _scan(x, logx, cand):
-    """For each candidate index k: (alpha, KS distance) of the tail x[k:]."""
-    n = x.size
-    suffix = np.zeros(n + 1)
-    for i in range(n - 1, -1, -1):
-        suffix[i] = suffix[i + 1] + logx[i]
-    alphas = np.full(cand.size, np.nan)
-    ds = np.full(cand.size, np.inf)
-    for c in range(cand.size):
-        k = cand[c]
-        m = n - k
-        lxm = logx[k]
-        S = suffix[k] - m * lxm
-        if S <= 0.0 or m < 2:
-            continue
-        a = 1.0 + (m - 1) / S
-        e = 1.0 - a
-        d = 0.0
-        for i in range(k, n):
-            F = 1.0 - math.exp(e * (logx[i] - lxm))
-            j = i - k
-            hi = (j + 1) / m - F
-            lo = F - j / m
-            if hi > d:
-                d = hi
-            if lo > d:
-                d = lo
-        alphas[c] = a
-        ds[c] = d
-    return alphas, ds
-
-
-def _candidates(x_sorted: np.ndarray, max_candidates: int) -> np.ndarray:
-    """Indices of the first occurrence of each distinct value leaving >= MIN_TAIL points."""
-    n = x_sorted.size
-    first = np.flatnonzero(np.r_[True, x_sorted[1:] != x_sorted[:-1]])
-    first = first[first <= n - MIN_TAIL]
-    if first.size > max_candidates:
-        first = first[np.unique(np.linspace(0, first.size - 1, max_candidates).round().astype(int))]
-    return first.astype(np.int64)
+__all__ = ["MAX_CANDIDATES", "MIN_TAIL", "bootstrap_alpha", "gof_pvalue", "power_law_sample"]  # re-exported
 
 
 def power_law_alpha(x, xmin: float) -> tuple[float, float, int]:
@@ -96,7 +54,7 @@ def fit_power_law(x, xmin: float | None = None, max_candidates: int = MAX_CANDID
     """alpha, alpha_err, xmin, n_tail, ks of the power-law tail (x_min scanned unless given)."""
     x = np.sort(np.asarray(x, float))
     x = x[x > 0]
-    nan = {"alpha": math.nan, "alpha_err": math.nan, "xmin": math.nan, "n_tail": 0, "ks": math.nan}
+    nan = dict(NO_FIT)
     if x.size < MIN_TAIL:
         return nan
     if xmin is not None:
@@ -109,68 +67,8 @@ def fit_power_law(x, xmin: float | None = None, max_candidates: int = MAX_CANDID
         j = np.arange(tail.size)
         d = float(max(((j + 1) / n - F).max(), (F - j / n).max()))
         return {"alpha": a, "alpha_err": err, "xmin": float(xmin), "n_tail": int(n), "ks": d}
-    cand = _candidates(x, max_candidates)
-    if cand.size == 0:
-        return nan
-    alphas, ds = _scan(x, np.log(x), cand)
-    best = int(np.argmin(ds))
-    if not np.isfinite(ds[best]):
-        return nan
-    k = int(cand[best])
-    n = x.size - k
-    a = float(alphas[best])
-    return {"alpha": a, "alpha_err": (a - 1.0) / math.sqrt(n), "xmin": float(x[k]), "n_tail": int(n),
-            "ks": float(ds[best])}
-
-
-def power_law_sample(rng, alpha: float, xmin: float, n: int) -> np.ndarray:
-    """n draws from the continuous power law (inverse transform)."""
-    return xmin * (1.0 - rng.random(n)) ** (-1.0 / (alpha - 1.0))
-
-
-def bootstrap_alpha(x, rng, count: int = 100, max_candidates: int = MAX_CANDIDATES) -> dict:
-    """Spread of alpha (and x_min) over resamples of the data, x_min re-chosen each time."""
-    x = np.asarray(x, float)
-    al, xm = [], []
-    for _ in range(count):
-        f = fit_power_law(rng.choice(x, x.size, replace=True), max_candidates=max_candidates)
-        if np.isfinite(f["alpha"]):
-            al.append(f["alpha"])
-            xm.append(f["xmin"])
-    al, xm = np.array(al), np.array(xm)
-    if al.size < 2:
-        return {"alpha_boot_std": math.nan, "alpha_boot_lo": math.nan, "alpha_boot_hi": math.nan,
-                "xmin_boot_std": math.nan, "boot_count": int(al.size)}
-    lo, hi = np.percentile(al, [16, 84])
-    return {"alpha_boot_std": float(al.std(ddof=1)), "alpha_boot_lo": float(lo), "alpha_boot_hi": float(hi),
-            "xmin_boot_std": float(xm.std(ddof=1)), "boot_count": int(al.size)}
-
-
-def gof_pvalue(x, fit: dict, rng, count: int = 100, max_candidates: int = MAX_CANDIDATES) -> float:
-    """Semi-parametric bootstrap p-value of the power-law fit (Clauset et al. Sec. 4.1).
-
-    Synthetic sets of the same size: each point is, with probability
-    n_tail/n, a draw from the fitted power law, else a draw from the data
-    below x_min; each is refitted (x_min scanned) and p is the fraction whose
-    KS distance is at least the data's.
-    """
-    x = np.asarray(x, float)
-    x = x[x > 0]
-    n, nt = x.size, fit["n_tail"]
-    body = x[x < fit["xmin"]]
-    worse = 0
-    done = 0
-    for _ in range(count):
-        k = rng.binomial(n, nt / n)
-        synth = power_law_sample(rng, fit["alpha"], fit["xmin"], k)
-        if n - k:
-            synth = np.concatenate([synth, rng.choice(body, n - k, replace=True) if body.size else
-                                    power_law_sample(rng, fit["alpha"], fit["xmin"], n - k)])
-        f = fit_power_law(synth, max_candidates=max_candidates)
-        if np.isfinite(f["ks"]):
-            done += 1
-            worse += f["ks"] >= fit["ks"]
-    return worse / done if done else math.nan
+    u, w = distinct(x)
+    return scan_weighted(u, np.log(u), w, max_candidates)
 
 
 # ---- log-likelihoods on a tail ---------------------------------------------------
@@ -236,7 +134,8 @@ def fit_truncated_power_law(x, xmin: float, alpha0: float | None = None) -> dict
         da, dl = h * max(1.0, abs(a)), h * lam
         faa = (f2(a + da, lam) - 2 * f2(a, lam) + f2(a - da, lam)) / da**2
         fll = (f2(a, lam + dl) - 2 * f2(a, lam) + f2(a, lam - dl)) / dl**2
-        fal = (f2(a + da, lam + dl) - f2(a + da, lam - dl) - f2(a - da, lam + dl) + f2(a - da, lam - dl)) / (4 * da * dl)
+        fal = ((f2(a + da, lam + dl) - f2(a + da, lam - dl) - f2(a - da, lam + dl) + f2(a - da, lam - dl))
+               / (4 * da * dl))
         cov = np.linalg.inv(np.array([[faa, fal], [fal, fll]]))
         err_a, err_l = float(math.sqrt(cov[0, 0])), float(math.sqrt(cov[1, 1]))
     except (np.linalg.LinAlgError, ValueError):
@@ -279,7 +178,8 @@ def likelihood_ratio(l1, l2, nested: bool = False) -> dict:
 # ---- classification --------------------------------------------------------------
 CLASS_RULE = {
     "p_lr": 0.1,  # a likelihood-ratio decision needs p below this
-    "alpha_power_max": 3.0,  # a power law steeper than this is not called one (the paper: alpha > 3 signals the crossover)
+    # a power law steeper than this is not called one (the paper: alpha > 3 signals the crossover)
+    "alpha_power_max": 3.0,
     "alpha_exponential_min": 6.0,  # a tail steeper than this is called exponential outright
     "p_gof_min": 0.1,  # with a goodness-of-fit test: a power law needs p at least this
     "body_quantile": 0.1,  # the broad comparison uses the data above this quantile
@@ -287,13 +187,14 @@ CLASS_RULE = {
 
 
 def classify(result: dict, rule: dict | None = None) -> str:
-    """'power law', 'exponential' or 'intermediate' from a ``fit_intervals`` result.
+    """'power law', 'exponential', 'intermediate' or 'unfit' from a ``fit_intervals`` result.
 
     Two Vuong comparisons of power law against exponential: on the
     power-law tail (x >= x_min) and on the broad sample (x above the
     ``body_quantile`` quantile, both models refitted there).  The tail alone
     cannot tell a steep power law from an exponential when x_min sits far
     out; the broad sample can.
+    - unfit: no power-law tail could be fitted (alpha not finite);
     - power law: the tail favours the power law (R > 0, p < p_lr),
       alpha <= alpha_power_max, and (if computed) the goodness-of-fit p-value
       is at least p_gof_min;
@@ -304,12 +205,12 @@ def classify(result: dict, rule: dict | None = None) -> str:
     """
     r = {**CLASS_RULE, **(rule or {})}
     a = result["alpha"]
-    if not np.isfinite(a):
-        return "intermediate"
+    if a is None or not np.isfinite(a):
+        return "unfit"
     tail, broad = result["pl_vs_exp"], result["pl_vs_exp_broad"]
     tail_pl = tail["R"] > 0 and tail["p"] < r["p_lr"]
     gof = result.get("gof_p", math.nan)
-    gof_ok = not np.isfinite(gof) or gof >= r["p_gof_min"]
+    gof_ok = gof is None or not np.isfinite(gof) or gof >= r["p_gof_min"]
     if tail_pl and a <= r["alpha_power_max"] and gof_ok:
         return "power law"
     if a > r["alpha_exponential_min"] or (broad["R"] < 0 and broad["p"] < r["p_lr"] and not tail_pl):
@@ -329,21 +230,53 @@ def _broad_comparison(x, quantile: float) -> dict:
     return {**likelihood_ratio(loglik_power_law(b, a, xb), loglik_exponential(b, ex["rate"], xb)), "xmin": xb}
 
 
+def check_fit_options(bootstrap, gof, max_candidates, seed=0) -> None:
+    """ConfigError (one line, naming the option) unless the counts are whole numbers in range."""
+    for name, flag, v, least in (("bootstrap", "--bootstrap", bootstrap, 0), ("gof", "--gof", gof, 0),
+                                 ("max_candidates", "--max-candidates", max_candidates, 2),
+                                 ("seed", "--seed", seed, 0)):
+        if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < least:
+            raise ConfigError(f"fit option {name} ({flag}) must be an integer >= {least}, not {v!r}")
+
+
+def unfit_reason(x) -> str | None:
+    """Why no power-law tail can be fitted to the positive values of x (None: it can be tried)."""
+    x = np.asarray(x, float)
+    x = x[x > 0]
+    if x.size < MIN_TAIL:
+        return f"{x.size} positive interval{'' if x.size == 1 else 's'}: a tail fit needs at least {MIN_TAIL}"
+    if x.min() == x.max():
+        return f"all {x.size} positive intervals are equal ({x.min():g}): a power-law tail needs spread"
+    return None
+
+
+_NO_LR = {"R": math.nan, "p": math.nan, "normalized": math.nan}
+_NO_TRUNCATED = {"alpha": math.nan, "rate": math.nan, "alpha_err": math.nan, "rate_err": math.nan, "loglik": math.nan}
+
+
 def fit_intervals(x, rng=None, bootstrap: int = 0, gof: int = 0, max_candidates: int = MAX_CANDIDATES,
-                  rule: dict | None = None) -> dict:
-    """Every fit and comparison of one sample, as a JSON-friendly dict."""
+                  rule: dict | None = None, *, progress: Progress | None = None, method: str = "pruned") -> dict:
+    """Every fit and comparison of one sample, as a dict (``report.fit_report`` makes it JSON).
+
+    Without a fit (too few or all-equal positive values) the class is
+    'unfit' with a 'reason'.  method 'full' runs the original full x_min
+    scan instead of the pruned one: same results, slower (tests, benchmark).
+    """
+    check_fit_options(bootstrap, gof, max_candidates)
+    if method not in ("pruned", "full"):
+        raise ValueError(f"method must be 'pruned' or 'full', not {method!r}")
     rng = np.random.default_rng(0) if rng is None else rng
     x = np.asarray(x, float)
     x = x[x > 0]
-    pl = fit_power_law(x, max_candidates=max_candidates)
+    reason = unfit_reason(x)
+    scan = exact_full_scan if method == "full" else fit_power_law
+    pl = dict(NO_FIT) if reason else scan(x, max_candidates=max_candidates)
     out = {"n": int(x.size), **pl}
-    nanlr = {"R": math.nan, "p": math.nan, "normalized": math.nan}
     if not np.isfinite(pl["alpha"]):
-        out.update({"exponential": {"rate": math.nan, "rate_err": math.nan},
-                    "truncated_power_law": {"alpha": math.nan, "rate": math.nan, "alpha_err": math.nan,
-                                            "rate_err": math.nan, "loglik": math.nan},
-                    "pl_vs_exp": nanlr, "pl_vs_exp_broad": nanlr, "pl_vs_truncated": nanlr,
-                    "class": "intermediate"})
+        out.update({"exponential": {"rate": math.nan, "rate_err": math.nan}, "truncated_power_law": _NO_TRUNCATED,
+                    "pl_vs_exp": _NO_LR, "pl_vs_exp_broad": {**_NO_LR, "xmin": math.nan},
+                    "pl_vs_truncated": _NO_LR, "class": "unfit",
+                    "reason": reason or f"no x_min candidate leaves a tail of {MIN_TAIL} or more with spread"})
         return out
     xmin = pl["xmin"]
     tail = x[x >= xmin]
@@ -357,12 +290,14 @@ def fit_intervals(x, rng=None, bootstrap: int = 0, gof: int = 0, max_candidates:
         out["pl_vs_truncated"] = likelihood_ratio(l_pl, loglik_truncated(tail, tp["alpha"], tp["rate"], xmin),
                                                   nested=True)
     else:
-        out["pl_vs_truncated"] = nanlr
+        out["pl_vs_truncated"] = _NO_LR
     out["pl_vs_exp_broad"] = _broad_comparison(x, {**CLASS_RULE, **(rule or {})}["body_quantile"])
     if bootstrap:
-        out.update(bootstrap_alpha(x, rng, bootstrap, max_candidates))
+        out.update(full_scan_bootstrap(x, rng, bootstrap, max_candidates) if method == "full" else
+                   bootstrap_alpha(x, rng, bootstrap, max_candidates, progress, hint=xmin))
     if gof:
-        out["gof_p"] = gof_pvalue(x, pl, rng, gof, max_candidates)
+        out["gof_p"] = (full_scan_gof(x, pl, rng, gof, max_candidates) if method == "full" else
+                        gof_pvalue(x, pl, rng, gof, max_candidates, progress))
         out["gof_count"] = gof
     out["class"] = classify(out, rule)
     return out
