@@ -290,7 +290,7 @@ def load_params(source: dict | str | Path | None = None, overrides: dict | None 
     if not errors:
         errors.extend(_cross_checks(out))
     if errors:
-        raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
+        raise ConfigError("\n".join(errors))  # one line per problem
     # store inf as string for JSON canonical form
     canon = {s: {k: ("inf" if v == INF else v) for k, v in d.items()} for s, d in out.items()}
     p = Params(json.dumps(canon, sort_keys=True))
