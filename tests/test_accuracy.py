@@ -1,4 +1,4 @@
-"""The speed/accuracy study: candidate grid, Pareto front, and the smoke study end to end."""
+"""The speed/accuracy study: candidate grid, Pareto front, comparison tests, and the smoke study end to end."""
 
 import csv
 import io
@@ -11,10 +11,10 @@ import yaml
 from conftest import ROOT, copy_workflow
 from test_workflow import snakemake
 
+from hopperflow.analysis.comparison import ks_distance, pareto_front, two_sample_p
 from hopperflow.params import ConfigError
 from hopperflow.stability import dt_limit
 from hopperflow.studies import accuracy
-from hopperflow.sweeps import validate_points
 
 
 def _cfg(**acc):
@@ -42,13 +42,13 @@ def test_candidates_stop_at_each_methods_stability_bound():
 
 def test_unknown_statistical_candidate_is_refused_with_the_known_ones():
     with pytest.raises(ConfigError, match=r"accuracy.statistical: 'rk5_dt0.1_lagged' is not a candidate .*rk4_dt0.1"):
-        validate_points(_cfg(statistical=["rk5_dt0.1_lagged"]))
+        accuracy.validate(_cfg(statistical=["rk5_dt0.1_lagged"]))
 
 
 def test_pareto_front_keeps_only_undominated_points():
     cost = [1.0, 2.0, 3.0, 4.0, 5.0, np.nan]
     err = [5.0, 6.0, 2.0, 2.0, 1.0, 0.1]
-    assert accuracy.pareto_front(cost, err).tolist() == [0, 2, 4]
+    assert pareto_front(cost, err).tolist() == [0, 2, 4]
 
 
 @pytest.fixture(scope="module")
@@ -97,14 +97,14 @@ def test_run_permutation_test_is_uniform_under_the_null_and_detects_a_shift():
     def runs(mu=0.0, spread=0.0, sd=1.0):
         return [rng.normal(mu + rng.normal(0, spread) if spread else mu, sd, size=40) for _ in range(4)]
 
-    same = [accuracy.two_sample_p(runs(), runs()) for _ in range(20)]
+    same = [two_sample_p(runs(), runs()) for _ in range(20)]
     assert np.mean(np.array(same) <= 0.1) <= 0.3
-    assert accuracy.two_sample_p(runs(), runs(0.5)) <= 4 / 70
+    assert two_sample_p(runs(), runs(0.5)) <= 4 / 70
     naive, ours = [], []
     for _ in range(20):
         a, b = runs(spread=2.0, sd=0.1), runs(spread=2.0, sd=0.1)
         naive.append(stats.ks_2samp(np.concatenate(a), np.concatenate(b)).pvalue)
-        ours.append(accuracy.two_sample_p(a, b))
+        ours.append(two_sample_p(a, b))
     assert np.mean(np.array(naive) < 0.05) > 0.8
     assert np.mean(np.array(ours) < 0.05) <= 0.3
 
@@ -115,7 +115,7 @@ def test_ks_distance_is_scipys_statistic():
     rng = np.random.default_rng(2)
     for n, m in ((3, 4), (40, 25), (600, 900)):
         a, b = rng.normal(size=n), np.round(rng.normal(0.3, size=m), 1)  # ties included
-        assert accuracy._ks_distance(a, b) == pytest.approx(stats.ks_2samp(a, b).statistic, abs=1e-12)
+        assert ks_distance(a, b) == pytest.approx(stats.ks_2samp(a, b).statistic, abs=1e-12)
 
 
 def test_permutation_test_samples_splits_when_there_are_too_many():
@@ -123,13 +123,13 @@ def test_permutation_test_samples_splits_when_there_are_too_many():
     rng = np.random.default_rng(5)
     a = [rng.normal(0.0, 1.0, 30) for _ in range(5)]
     b = [rng.normal(0.4, 1.0, 30) for _ in range(5)]
-    exact = accuracy.two_sample_p(a, b)  # C(10, 5) = 252 splits, enumerated
-    est = accuracy.two_sample_p(a, b, max_splits=200)  # fewer than 252: sampled
+    exact = two_sample_p(a, b)  # C(10, 5) = 252 splits, enumerated
+    est = two_sample_p(a, b, max_splits=200)  # fewer than 252: sampled
     assert est != exact and abs(est - exact) <= 4 * math.sqrt(exact * (1 - exact) / 200) + 1 / 200
-    assert est == accuracy.two_sample_p(a, b, max_splits=200)  # reproducible
+    assert est == two_sample_p(a, b, max_splits=200)  # reproducible
     # 16 + 16 runs (6e8 splits) finish: the default draws 20000
     many = [rng.normal(0.0, 1.0, 10) for _ in range(32)]
-    assert 0.0 < accuracy.two_sample_p(many[:16], many[16:], max_splits=300) <= 1.0
+    assert 0.0 < two_sample_p(many[:16], many[16:], max_splits=300) <= 1.0
 
 
 def test_window_samples_fall_on_whole_steps_of_every_candidate():

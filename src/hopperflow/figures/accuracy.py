@@ -6,7 +6,7 @@ flux, P_clog) with the noise (twice the combined standard error) as a
 grey band per point; filled symbols are within noise of the reference.
 """
 
-from ..studies.accuracy import pareto_front, within_noise
+from ..analysis.comparison import pareto_front, within_noise
 from .common import np, plt
 
 METHOD_MARK = {"rk4": "o", "rk2": "s", "euler": "^"}

@@ -38,7 +38,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..params import load_params
+from ..analysis.comparison import OBSERVABLES, two_sample_p, within_noise
+from ..params import ConfigError, load_params
 from ..radii import CUT_SIGMAS
 from ..driving import chamber_g
 from ..engine import Engine, SimulationError
@@ -117,6 +118,23 @@ def run_config(cfg: dict, scene: str, name: str, seed: int) -> dict:
         stop["clogs"] = acc["clogs"]
     return _merge(base, {**overrides(by_name(cfg)[name]), "run": stop})
 
+
+
+def validate(cfg: dict) -> None:
+    """Refuse a config whose accuracy section names unknown candidates or gives a candidate a bad engine config."""
+    try:
+        names = by_name(cfg)
+    except StopIteration:
+        raise ConfigError("accuracy.fastforward: names a candidate that is not in the grid") from None
+    for name in cfg["accuracy"]["statistical"]:
+        if name not in names:
+            raise ConfigError(f"accuracy.statistical: {name!r} is not a candidate (known: {', '.join(names)})")
+    for scene in scenes(cfg):
+        for name in names:
+            try:
+                load_params(run_config(cfg, scene, name, cfg["accuracy"]["seeds"][0]))
+            except ConfigError as exc:
+                raise ConfigError(f"accuracy candidate {name} ({scene}): {exc}") from None
 
 # ---- deterministic divergence -------------------------------------------------
 def _warm_state(cfg, scene, seed, packing):
@@ -261,56 +279,6 @@ def run_samples(ds: xr.Dataset, clog_time: float) -> dict:
     return out
 
 
-def _ks_distance(a, b) -> float:
-    """The two-sample Kolmogorov-Smirnov statistic sup |F_a - F_b| (scipy's ks_2samp statistic,
-    without its p-value: for samples under 10^4 that is an exact computation far costlier than
-    the statistic, and the permutation test needs thousands of statistics)."""
-    a = np.sort(np.asarray(a, float))
-    b = np.sort(np.asarray(b, float))
-    x = np.concatenate([a, b])
-    return float(np.abs(np.searchsorted(a, x, side="right") / a.size
-                        - np.searchsorted(b, x, side="right") / b.size).max())
-
-
-def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
-    """p-value that two candidates' samples (one array per seed) come from one distribution.
-
-    The statistic is the Kolmogorov-Smirnov distance between the pooled
-    samples; its null distribution comes from permuting whole runs between
-    the two sides (every split of the seeds' runs into two groups of the
-    original sizes).  Samples within a run are correlated (g drifts slowly,
-    avalanches cluster), which makes the textbook KS p-value far too small;
-    runs with different seeds are independent, so permuting runs is exact.
-    With k + k runs the smallest p possible is 1/C(2k, k).  Beyond
-    ``max_splits`` splits (C(16, 8) = 12870 is enumerated; C(32, 16) is 6e8)
-    a fixed-seed random sample of ``max_splits`` splits stands in for them,
-    with p = (hits + 1)/(draws + 1), so the result stays reproducible and
-    never 0.  NaN when either side has fewer than 5 samples.
-    """
-    runs_a = [np.asarray(x, float) for x in runs_a]
-    runs_b = [np.asarray(x, float) for x in runs_b]
-    if sum(x.size for x in runs_a) < 5 or sum(x.size for x in runs_b) < 5:
-        return math.nan
-    every = runs_a + runs_b
-    obs = _ks_distance(np.concatenate(runs_a), np.concatenate(runs_b))
-    n, k = len(every), len(runs_a)
-    sampled = math.comb(n, k) > max_splits
-    if sampled:
-        rng = np.random.default_rng(0)
-        splits = (rng.permutation(n)[:k] for _ in range(max_splits))
-    else:
-        splits = itertools.combinations(range(n), k)
-    hits = total = 0
-    for left in splits:
-        inside = set(int(i) for i in left)
-        a = np.concatenate([every[i] for i in inside])  # order is irrelevant: the distance sorts
-        b = np.concatenate([every[i] for i in range(n) if i not in inside])
-        if a.size and b.size:
-            total += 1
-            hits += _ks_distance(a, b) >= obs - 1e-12
-    return (hits + 1) / (total + 1) if sampled else hits / total
-
-
 def _bench_cpu(tsv) -> float:
     with open(tsv) as f:
         row = next(csv.DictReader(f, delimiter="\t"))
@@ -322,11 +290,10 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     acc = cfg["accuracy"]
     ref = candidate_name(candidates(cfg)[0])
     names = [ref] + [n for n in acc["statistical"] if n != ref]
-    obs_all = ("mean_g", "flux", "alpha", "p_clog")
     sc = scenes(cfg)
     shape = (len(sc), len(names))
-    mean = {o: np.full(shape, np.nan) for o in obs_all}
-    sem = {o: np.full(shape, np.nan) for o in obs_all}
+    mean = {o: np.full(shape, np.nan) for o in OBSERVABLES}
+    sem = {o: np.full(shape, np.nan) for o in OBSERVABLES}
     cost = np.full(shape, np.nan)
     tests = {k: np.full(shape, np.nan) for k in ("ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
                                                     "ks_g_break_p_base", "n_intervals", "n_g_break")}
@@ -357,7 +324,7 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
                     mean[o][a, b] = x.mean()
                     sem[o][a, b] = x.std(ddof=1) / math.sqrt(x.size) if x.size > 1 else np.nan
     data = {"cost": (("scene", "candidate"), cost, {"units": "core-s per run", "long_name": "mean CPU time of a run"})}
-    for o in obs_all:
+    for o in OBSERVABLES:
         err = np.abs(mean[o] - mean[o][:, :1])
         noise = np.sqrt(sem[o] ** 2 + sem[o][:, :1] ** 2)
         data[o] = (("scene", "candidate"), mean[o], {"long_name": f"{o}, mean over seeds"})
@@ -398,16 +365,6 @@ def combine(div: list[xr.Dataset], stat: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def within_noise(ds: xr.Dataset, scene: str, name: str) -> bool:
-    """Every statistical observable of the candidate within twice the combined standard error."""
-    sub = ds.sel({"scene": scene, "stat_candidate": name})
-    for o in ("mean_g", "flux", "alpha", "p_clog"):
-        e, n = float(sub[f"{o}_error"]), float(sub[f"{o}_noise"])
-        if math.isfinite(e) and math.isfinite(n) and e > 2.0 * n:
-            return False
-    return True
-
-
 def to_csv(ds: xr.Dataset) -> str:
     """Two blocks: the deterministic table (one row per scene and candidate), then the statistical one."""
     buf = io.StringIO()
@@ -425,7 +382,7 @@ def to_csv(ds: xr.Dataset) -> str:
         for c in ds.stat_candidate.values:
             x = ds.sel(scene=s, stat_candidate=c)
             vals = []
-            for o in ("mean_g", "flux", "alpha", "p_clog"):
+            for o in OBSERVABLES:
                 vals += [f"{float(x[o]):.5g}", f"{float(x[o + '_sem']):.3g}"]
             tests = [f"{float(x[k]):.3g}" for k in ("ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
                                                     "ks_g_break_p_base")]
@@ -434,19 +391,6 @@ def to_csv(ds: xr.Dataset) -> str:
                         float(x.stat_tol), int(x.stat_fastforward), f"{float(x.cost):.4g}", "", "", *vals,
                         int(within_noise(ds, str(s), str(c))), *tests])
     return buf.getvalue()
-
-
-def pareto_front(cost, err) -> np.ndarray:
-    """Indices of the candidates no other beats in both cost and error, by increasing cost."""
-    cost, err = np.asarray(cost, float), np.asarray(err, float)
-    ok = np.isfinite(cost) & np.isfinite(err)
-    idx = [i for i in np.argsort(cost) if ok[i]]
-    front, best = [], math.inf
-    for i in idx:
-        if err[i] < best:
-            front.append(i)
-            best = err[i]
-    return np.array(front, int)
 
 
 def write_outputs(ds: xr.Dataset, nc, csv_path) -> None:
