@@ -20,4 +20,4 @@ include: "workflow/rules/studies.smk"
 rule all:
     default_target: True
     input:
-        figure_files(FIGURES),
+        figure_files(registry.figures_of("all")),

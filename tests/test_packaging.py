@@ -1,4 +1,4 @@
-"""Environment files agree with pyproject.toml; the CLI is installed."""
+"""Environment files agree with pyproject.toml; the CLI is installed and each command documents its options."""
 
 import re
 import subprocess
@@ -6,6 +6,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,7 +26,36 @@ def test_environment_yml_lists_the_pyproject_dependencies():
     assert _names(d for d in wf["dependencies"] if isinstance(d, str)) - {"python", "pip"} == _names(proj["dependencies"])
 
 
-def test_cli_help_lists_the_commands():
-    out = subprocess.run([sys.executable, "-m", "hopperflow", "--help"], capture_output=True, text=True, check=True)
-    for cmd in ("simulate", "pack", "validate", "summarize", "figure", "estimate-cost"):
-        assert cmd in out.stdout
+# every subcommand and options its own --help must describe
+OPTIONS = {
+    "simulate": ["--output", "--packing", "--set", "--quiet"],
+    "pack": ["--output", "--set"],
+    "validate": ["--set"],
+    "summarize": ["--output", "--rate", "--stiffness", "--bootstrap"],
+    "figure": ["--output"],
+    "estimate-cost": ["--benchmarks", "--runs", "--viscous-factor"],
+    "fit": ["--bootstrap", "--gof", "--max-candidates", "--seed"],
+    "export": ["--output", "--tracks", "--id"],
+    "study": ["--output", "--csv", "--config", "--scene", "--seed", "--candidate", "--packing", "--windows",
+              "--results", "--benchmarks"],
+}
+
+
+def _help(*args) -> str:
+    return subprocess.run([sys.executable, "-m", "hopperflow", *args, "--help"], capture_output=True, text=True,
+                          check=True).stdout
+
+
+def test_cli_help_lists_every_command():
+    out = _help()
+    listed = re.search(r"\{([^}]*)\}", out).group(1).split(",")
+    assert listed == list(OPTIONS)
+
+
+@pytest.mark.parametrize("command", OPTIONS)
+def test_each_command_help_describes_its_options_in_plain_text(command):
+    out = _help(command)
+    assert out.startswith(f"usage: hopperflow {command}")
+    for option in OPTIONS[command]:
+        assert option in out, (command, option)
+    assert "``" not in out and ":func:" not in out and not re.search(r"^\s*\.\. \w", out, re.M)  # no reST markup

@@ -3,6 +3,7 @@
 import re
 import subprocess
 import sys
+import zipfile
 
 import numpy as np
 import pytest
@@ -10,10 +11,14 @@ import xarray as xr
 import yaml
 from conftest import copy_workflow
 
-FIGURES = ["chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
-           "ava", "intervalhist", "phase", "intervalfitting"]
-SUMMARY = {f: ("experiments" if f in ("ava", "intervalhist", "phase", "intervalfitting") else f) for f in FIGURES}
+from hopperflow.figures import registry
+
+FIGURES = registry.figures_of("all")  # the figures of `snakemake all`
+SUMMARY = {f: registry.FIGURES[f].reads.name for f in FIGURES}
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
+# the rule a dry run of each target must plan, where it is not a simulation
+PLANS = {"fig_chamber": "pack", "fig_stability": "stability_table", "study_stability": "stability_table",
+         "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run"}
 
 
 def snakemake(cwd, *args, check=True):
@@ -41,11 +46,33 @@ def test_lint_is_clean(tmp_path):
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_dry_run_builds_every_target(tmp_path, configfile):
     d = copy_workflow(tmp_path)
-    targets = ["all"] + [f"fig_{f}" for f in FIGURES] + ["study_accuracy"]
+    targets = ["all", *(f"fig_{f}" for f in registry.FIGURES), *(f"study_{s}" for s in registry.STUDIES)]
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
-        assert ("simulate" in out.stdout or t == "fig_chamber"
-                or (t == "study_accuracy" and "accuracy_run" in out.stdout)), (t, out.stdout[-2000:])
+        assert PLANS.get(t, "simulate") in out.stdout, (t, out.stdout[-2000:])
+
+
+def _choices(command: str) -> set[str]:
+    """The {a,b,...} choices of a subcommand's one positional with choices, from its --help."""
+    out = subprocess.run([sys.executable, "-m", "hopperflow", command, "--help"], capture_output=True, text=True,
+                         check=True).stdout
+    return set(re.search(r"\{([^}]*)\}", out).group(1).split(","))
+
+
+def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
+    """Every registry figure is a `hopperflow figure` choice and a fig_ rule; studies' only where configured."""
+    d = copy_workflow(tmp_path)
+    rules = set(snakemake(d, "--list-rules").stdout.split())
+    assert {r for r in rules if r.startswith("fig_")} == {f"fig_{f}" for f in registry.FIGURES}
+    assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES}
+    assert _choices("figure") == set(registry.FIGURES)
+    assert _choices("summarize") == set(registry.SUMMARIES)
+    # a config without the accuracy study: no accuracy figure or target
+    cfg = yaml.safe_load((d / "config/config.yaml").read_text())
+    del cfg["accuracy"]
+    (d / "config/config.yaml").write_text(yaml.safe_dump(cfg))
+    rules = set(snakemake(d, "--list-rules").stdout.split())
+    assert "fig_accuracy" not in rules and "study_accuracy" not in rules and "fig_stability" in rules
 
 
 def test_bad_config_stops_before_any_job(tmp_path):
@@ -92,7 +119,7 @@ def test_experimental_figures_from_user_data_run_no_simulation(tmp_path):
     (d / "config/userdata.yaml").write_text("experiments: {data_dir: examples/experiments, bootstrap: 10}\n")
     cfg = ["--configfile", "config/smoke.yaml", "config/userdata.yaml"]
     jobs = _planned(snakemake(d, *targets, "-n", *cfg).stdout)
-    assert sorted(r for r, _ in jobs) == sorted(["summary_experiments", *targets])
+    assert sorted(r for r, _ in jobs) == sorted(["summary", *targets])
     snakemake(d, *targets, "--cores", "2", *cfg)
     s = xr.load_dataset(d / "results/summaries/experiments.nc")
     assert set(s.experiment_id.values) == {"sim_smooth", "sim_intermediate", "sim_avalanche", "sim_tracks"}
@@ -109,9 +136,14 @@ def test_missing_data_dir_stops_before_any_job(tmp_path):
     assert out.returncode != 0 and "no/such/dir" in out.stdout + out.stderr
 
 
-def test_report_has_every_figure(smoke_dir):
+def test_report_has_every_figure_with_its_caption(smoke_dir):
     snakemake(smoke_dir, "--configfile", "config/smoke.yaml", "--report", "report.zip")
-    assert (smoke_dir / "report.zip").stat().st_size > 10000
+    with zipfile.ZipFile(smoke_dir / "report.zip") as z:
+        html = z.read("report/report.html").decode()
+    for f in FIGURES:
+        assert f'"rule": "fig_{f}"' in html
+    alpha = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())["scenes"]["alpha"]
+    assert f"against s at r = {alpha['rate']}, for exit widths {alpha['exit_widths']}" in html  # filled from config
 
 
 def _planned(out: str) -> list[tuple[str, str]]:

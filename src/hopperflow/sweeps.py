@@ -14,14 +14,10 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass
 
-from .params import load_params
+from .params import ConfigError, load_params
 
-# figures that need simulation points, and the keys their scene entry holds
-SIM_FIGURES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
-# the paper's experimental-analysis figures, all drawn from one summary ("experiments")
-EXPERIMENT_FIGURES = ("ava", "intervalhist", "phase", "intervalfitting")
-ALL_FIGURES = ("chamber", *SIM_FIGURES, *EXPERIMENT_FIGURES)
-
+# the scenes whose figures read simulation runs (scene_points); which figures read them is in figures/registry.py
+RUN_SCENES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
 
 
 def experiment_points(cfg: dict) -> list[Point]:
@@ -40,7 +36,7 @@ def experiment_inputs(cfg: dict, results_dir: str) -> list[str]:
         if not files:
             raise ValueError(f"experiments.data_dir = {d!r}: no .csv or .nc files there")
         return files
-    return [f"{results_dir}/runs/{p.name}.nc" for p in experiment_points(cfg)]
+    return [run_file(results_dir, p) for p in experiment_points(cfg)]
 
 
 @dataclass(frozen=True, order=True)
@@ -67,6 +63,14 @@ class Point:
 
 def packing_name(exit_width: float, seed: int) -> str:
     return f"w{exit_width:g}_seed{seed}"
+
+
+def run_file(results_dir: str, point: Point) -> str:
+    return f"{results_dir}/runs/{point.name}.nc"
+
+
+def packing_file(results_dir: str, name: str) -> str:
+    return f"{results_dir}/packings/{name}.nc"
 
 
 def _merge(base: dict, extra: dict) -> dict:
@@ -124,8 +128,8 @@ def scene_points(cfg: dict, figure: str) -> list[Point]:
 
 def all_points(cfg: dict) -> list[Point]:
     pts = set()
-    for f in SIM_FIGURES:
-        pts.update(scene_points(cfg, f))
+    for scene in RUN_SCENES:
+        pts.update(scene_points(cfg, scene))
     return sorted(pts)
 
 
@@ -166,27 +170,9 @@ def packings(cfg: dict) -> list[tuple[float, int]]:
 
 
 def validate_points(cfg: dict) -> None:
-    """Validate every point's engine config now, before any job runs (the accuracy study's too)."""
-    from .params import ConfigError
-
+    """Validate every point's engine config now, before any job runs."""
     for p in all_points(cfg):
         try:
             load_params(engine_config(cfg, p))
         except ConfigError as exc:
             raise ConfigError(f"simulation point {p.name}: {exc}") from None
-    if cfg.get("accuracy"):
-        from .studies import accuracy
-
-        try:
-            names = accuracy.by_name(cfg)
-        except StopIteration:
-            raise ConfigError("accuracy.fastforward: names a candidate that is not in the grid") from None
-        for name in cfg["accuracy"]["statistical"]:
-            if name not in names:
-                raise ConfigError(f"accuracy.statistical: {name!r} is not a candidate (known: {', '.join(names)})")
-        for scene in accuracy.scenes(cfg):
-            for name in names:
-                try:
-                    load_params(accuracy.run_config(cfg, scene, name, cfg["accuracy"]["seeds"][0]))
-                except ConfigError as exc:
-                    raise ConfigError(f"accuracy candidate {name} ({scene}): {exc}") from None

@@ -1,58 +1,20 @@
-# Analysis: each figure's runs reduced to one summary NetCDF (fits live here).
-# Summaries and figures are quick: they run where snakemake runs, not on the cluster.
-localrules:
-    summary_chamber,
-    summary,
-    summary_experiments,
-
-
-rule summary_chamber:
-    input:
-        chamber_packing,
-    output:
-        f"{RESULTS}/summaries/chamber.nc",
-    log:
-        "logs/summaries/chamber.log",
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow summarize chamber {input} -o {output} > {log} 2>&1"
+# Analysis: each summary in hopperflow.figures.registry (runs, a packing or data reduced to one NetCDF;
+# fits live here) from one rule. Summaries are quick: they run where snakemake runs, not on the cluster.
 
 
 rule summary:
     input:
-        lambda wc: run_files(wc.figure),
+        lambda wc: registry.SUMMARIES[wc.summary].inputs(config, RESULTS),
     output:
-        f"{RESULTS}/summaries/{{figure}}.nc",
+        f"{RESULTS}/summaries/{{summary}}.nc",
     params:
-        extra=lambda wc: (
-            f"--rate {config['scenes']['alpha']['rate']} --stiffness {config['scenes']['alpha']['stiffness']}"
-            if wc.figure == "alpha"
-            else ""
-        ),
-        bootstrap=config["experiments"]["bootstrap"],
+        options=lambda wc: registry.SUMMARIES[wc.summary].command_options(config),
+    wildcard_constraints:
+        summary="|".join(registry.SUMMARIES),
     log:
-        "logs/summaries/{figure}.log",
+        "logs/summaries/{summary}.log",
+    localrule: True
     conda:
         "../envs/hopperflow.yaml"
     shell:
-        "hopperflow summarize {wildcards.figure} {input} {params.extra} --bootstrap {params.bootstrap} "
-        "-o {output} > {log} 2>&1"
-
-
-rule summary_experiments:
-    input:
-        experiment_files,
-    output:
-        f"{RESULTS}/summaries/experiments.nc",
-    params:
-        bootstrap=config["experiments"]["bootstrap"],
-    log:
-        "logs/summaries/experiments.log",
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow summarize experiments {input} --bootstrap {params.bootstrap} -o {output} > {log} 2>&1"
-
-
-ruleorder: summary_chamber > summary_experiments > summary
+        "hopperflow summarize {wildcards.summary} {input} {params.options} -o {output} > {log} 2>&1"

@@ -1,16 +1,20 @@
 # Config loading and validation, and the helpers that turn config into file lists.
-# The logic lives in hopperflow.sweeps; this file only wires it to Snakemake.
-import yaml
+# The logic lives in hopperflow.sweeps and hopperflow.figures.registry; this file only wires it to Snakemake.
 from snakemake.utils import validate
 
 from hopperflow import __version__ as ENGINE_VERSION
 from hopperflow import sweeps
+from hopperflow.figures import registry
 from hopperflow.params import ConfigError
 
 
 validate(config, schema="../schemas/config.schema.yaml")
+if config.get("accuracy"):  # imported only when configured: the study module loads the engine
+    from hopperflow.studies import accuracy as ACCURACY
 try:
     sweeps.validate_points(config)
+    if config.get("accuracy"):
+        ACCURACY.validate(config)
 except ConfigError as exc:
     raise ValueError(f"invalid workflow configuration: {exc}") from None
 
@@ -20,7 +24,6 @@ try:  # a configured data directory must exist and hold data before anything run
 except (OSError, ValueError) as exc:
     raise ValueError(f"invalid workflow configuration: {exc}") from None
 FIGDIR = config["figures_dir"]
-FIGURES = list(sweeps.ALL_FIGURES)
 POINTS = {p.name: p for p in sweeps.all_points(config)}
 PACKINGS = {sweeps.packing_name(w, s): (w, s) for w, s in sweeps.packings(config)}
 
@@ -28,19 +31,10 @@ PACKINGS = {sweeps.packing_name(w, s): (w, s) for w, s in sweeps.packings(config
 wildcard_constraints:
     point="(compliance|fixed)/[A-Za-z0-9_.+-]+",
     packing="w[0-9.]+_seed[0-9]+",
-    figure="|".join(sweeps.SIM_FIGURES),
-
-
-def run_file(p):
-    return f"{RESULTS}/runs/{p.name}.nc"
-
-
-def run_files(figure):
-    return [run_file(p) for p in sweeps.scene_points(config, figure)]
 
 
 def packing_file(name):
-    return f"{RESULTS}/packings/{name}.nc"
+    return sweeps.packing_file(RESULTS, name)
 
 
 def figure_files(figures):
@@ -63,11 +57,3 @@ def packing_config(wildcards):
 
 def point_packing(wildcards):
     return packing_file(POINTS[wildcards.point].packing)
-
-
-def experiment_files(wildcards):
-    return sweeps.experiment_inputs(config, RESULTS)
-
-
-def chamber_packing(wildcards):
-    return packing_file(sweeps.packing_name(config["scenes"]["chamber"]["exit_width"], config["seeds"][0]))

@@ -15,32 +15,9 @@ rule stability_table:
         "hopperflow study stability -o {output.nc} --csv {output.csv} > {log} 2>&1"
 
 
-rule fig_stability:
-    input:
-        f"{RESULTS}/studies/stability.nc",
-    output:
-        pdf=report(f"{FIGDIR}/stability.pdf", caption="../report/fig_stability.rst", category="Studies"),
-        png=report(f"{FIGDIR}/stability.png", caption="../report/fig_stability.rst", category="Studies"),
-    log:
-        "logs/figures/stability.log",
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow figure stability {input} -o {output.pdf} > {log} 2>&1"
-
-
-rule study_stability:
-    input:
-        f"{RESULTS}/studies/stability.csv",
-        f"{FIGDIR}/stability.pdf",
-        f"{FIGDIR}/stability.png",
-
-
 # ---- speed versus accuracy (hopperflow.studies.accuracy) ---------------------------
 if config.get("accuracy"):
     import os
-
-    from hopperflow.studies import accuracy as ACCURACY
 
     ACC = config["accuracy"]
     ACC_DIR = f"{RESULTS}/studies/accuracy"
@@ -135,21 +112,13 @@ if config.get("accuracy"):
             "hopperflow study accuracy-table -o {output.nc} --csv {output.csv} --config {input.cfg} "
             "--windows {input.windows} --results {params.results} --benchmarks benchmarks > {log} 2>&1"
 
-    rule fig_accuracy:
-        input:
-            f"{RESULTS}/studies/accuracy.nc",
-        output:
-            pdf=report(f"{FIGDIR}/accuracy.pdf", caption="../report/fig_accuracy.rst", category="Studies"),
-            png=report(f"{FIGDIR}/accuracy.png", caption="../report/fig_accuracy.rst", category="Studies"),
-        log:
-            "logs/figures/accuracy.log",
-        conda:
-            "../envs/hopperflow.yaml"
-        shell:
-            "hopperflow figure accuracy {input} -o {output.pdf} > {log} 2>&1"
 
-    rule study_accuracy:
+# Each configured study's target: its table and its figures (hopperflow.figures.registry).
+for STUDY in registry.configured_studies(config):
+
+    rule:
+        name:
+            f"study_{STUDY.name}"
         input:
-            f"{RESULTS}/studies/accuracy.csv",
-            f"{FIGDIR}/accuracy.pdf",
-            f"{FIGDIR}/accuracy.png",
+            f"{RESULTS}/studies/{STUDY.name}.csv",
+            figure_files(registry.figures_of(f"study_{STUDY.name}")),

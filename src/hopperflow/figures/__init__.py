@@ -1,15 +1,17 @@
 """One module per figure; each has ``draw(summary) -> matplotlib Figure``.
 
-Figures read only summaries (summaries.py) and compute nothing of
-substance: restyling one never reruns a simulation or a fit.
+Figures read only summaries (summaries.py) or study outputs and compute
+nothing of substance: restyling one never reruns a simulation or a fit.
+Which figures there are, and what each reads, is in registry.py.
 """
 
 from __future__ import annotations
 
 import importlib
 
-NAMES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha",
-         "ava", "intervalhist", "phase", "intervalfitting", "stability", "accuracy")
+from .registry import FIGURES
+
+NAMES = tuple(FIGURES)
 
 
 def draw(name: str, summary):

@@ -1,0 +1,66 @@
+"""The figure registry: every entry has its module, summary function, scene and caption; figures need no engine."""
+
+import importlib
+import inspect
+import subprocess
+import sys
+
+import pytest
+import yaml
+from conftest import ROOT
+
+from hopperflow import summaries, sweeps
+from hopperflow.figures import registry
+
+CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
+# modules that run simulations: a figure loading them would need (and compile) the engine to restyle a plot
+ENGINE = ("hopperflow.engine", "hopperflow.run", "hopperflow.integrate", "hopperflow.implicit", "hopperflow.studies",
+          "hopperflow.packing", "hopperflow.forces", "hopperflow.neighbours")
+
+
+@pytest.mark.parametrize("name", registry.FIGURES)
+def test_every_figure_has_a_module_that_draws(name):
+    assert callable(importlib.import_module(f"hopperflow.figures.{name}").draw)
+
+
+@pytest.mark.parametrize("name", registry.SUMMARIES)
+def test_every_summary_has_its_function_and_takes_its_options(name):
+    s = registry.SUMMARIES[name]
+    params = inspect.signature(getattr(summaries, f"summarize_{name}")).parameters
+    assert {o.name for o in s.options} <= set(params)
+
+
+def test_options_of_one_name_are_one_option():
+    """The command line has one --<name> per option name, so summaries sharing a name must share the option."""
+    by_name = {}
+    for s in registry.SUMMARIES.values():
+        for o in s.options:
+            assert by_name.setdefault(o.name, o) is o
+
+
+@pytest.mark.parametrize("configfile", CONFIGS)
+def test_captions_inputs_and_options_resolve_for_every_config(configfile):
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg.update(yaml.safe_load((ROOT / configfile).read_text()))  # as snakemake merges them: section by section
+    for f in registry.configured_figures(cfg):
+        text = f.render_caption(cfg)
+        assert "{" not in text and text.strip(), f.name
+    for s in registry.SUMMARIES.values():
+        assert s.inputs(cfg, "results"), s.name
+        s.command_options(cfg)
+
+
+def test_scene_summaries_read_scenes_with_runs():
+    """A summary built from a scene's runs names a scene sweeps knows (an unknown one would plan no runs)."""
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    for name in sweeps.RUN_SCENES:
+        runs = {sweeps.run_file("results", p) for p in sweeps.scene_points(cfg, name)}
+        assert set(registry.SUMMARIES[name].inputs(cfg, "results")) == runs
+
+
+def test_figures_and_the_registry_import_no_engine():
+    mods = ["hopperflow.figures.registry", *(f"hopperflow.figures.{n}" for n in registry.FIGURES)]
+    code = f"import sys\nfor m in {mods!r}: __import__(m)\nprint([m for m in sys.modules if m.startswith({ENGINE!r})])"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout
+
