@@ -23,7 +23,8 @@ def test_environment_yml_lists_the_pyproject_dependencies():
     have = _names(d for d in env["dependencies"] if isinstance(d, str)) - {"python", "pip"}
     assert have == want
     wf = yaml.safe_load((ROOT / "workflow/envs/hopperflow.yaml").read_text())
-    assert _names(d for d in wf["dependencies"] if isinstance(d, str)) - {"python", "pip"} == _names(proj["dependencies"])
+    wf_names = _names(d for d in wf["dependencies"] if isinstance(d, str)) - {"python", "pip"}
+    assert wf_names == _names(proj["dependencies"])
 
 
 # every subcommand and options its own --help must describe

@@ -139,7 +139,7 @@ def test_missing_data_dir_stops_before_any_job(tmp_path):
 def test_report_has_every_figure_with_its_caption(smoke_dir):
     snakemake(smoke_dir, "--configfile", "config/smoke.yaml", "--report", "report.zip")
     with zipfile.ZipFile(smoke_dir / "report.zip") as z:
-        html = z.read("report/report.html").decode()
+        html = " ".join(z.read("report/report.html").decode().replace("\\n", " ").split())  # captions' line breaks
     for f in FIGURES:
         assert f'"rule": "fig_{f}"' in html
     alpha = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())["scenes"]["alpha"]
