@@ -2,6 +2,7 @@
 #   snakemake --cores all                 # all figures, default (quick) config
 #   snakemake --cores all fig_alpha       # one figure
 #   snakemake --cores all --configfile config/paper.yaml
+#   snakemake --cores all docs            # the studies' tables in docs/generated/
 from snakemake.utils import min_version
 
 min_version("8.0")
@@ -15,6 +16,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyze.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/docs.smk"
 
 
 rule all:

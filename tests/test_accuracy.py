@@ -1,4 +1,4 @@
-"""The speed/accuracy study: candidate grid, Pareto front, comparison tests, and the smoke study end to end."""
+"""The speed/accuracy study: candidate grid, Pareto front, comparison tests, the smoke study and its table."""
 
 import csv
 import io
@@ -72,6 +72,21 @@ def test_smoke_study_writes_table_figure_and_provenance(study):
     ds = xr.load_dataset(study / "results/studies/accuracy.nc")
     assert ds.attrs["git_commit"] and ds.attrs["hopperflow_version"]
     assert (study / "figures/accuracy.pdf").stat().st_size > 0 and (study / "figures/accuracy.png").exists()
+
+
+def test_docs_table_states_its_command_config_and_every_candidate(study):
+    """snakemake's accuracy table in docs/generated/: the command, the study's config, every candidate per scene."""
+    cfg = ["--configfile", "config/smoke.yaml"]
+    snakemake(study, "docs/generated/accuracy.md", "--cores", "1", *cfg)
+    text = (study / "docs/generated/accuracy.md").read_text()
+    assert "`snakemake docs --configfile config/smoke.yaml`" in text
+    assert (study / "results/studies/accuracy/config.yaml").read_text().rstrip() in text
+    smoke = yaml.safe_load((study / "config/smoke.yaml").read_text())
+    names = [accuracy.candidate_name(c) for c in accuracy.candidates(smoke)]
+    for scene in accuracy.scenes(smoke):
+        window = text.split(f"### Scene {scene}: window")[1].split("###")[0]
+        assert all(f"`{n}`" in window for n in names)
+    assert f"`{names[0]}` (reference)" in text
 
 
 def test_window_error_of_euler_is_first_order_in_dt(study):

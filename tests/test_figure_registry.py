@@ -9,7 +9,7 @@ import pytest
 import yaml
 from conftest import ROOT
 
-from hopperflow import summaries, sweeps
+from hopperflow import summaries, sweeps, tables
 from hopperflow.figures import registry
 
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
@@ -58,9 +58,22 @@ def test_scene_summaries_read_scenes_with_runs():
         assert set(registry.SUMMARIES[name].inputs(cfg, "results")) == runs
 
 
+def test_every_study_has_a_table():
+    assert set(tables.WRITERS) == set(registry.STUDIES)
+
+
 def test_figures_and_the_registry_import_no_engine():
-    mods = ["hopperflow.figures.registry", *(f"hopperflow.figures.{n}" for n in registry.FIGURES)]
+    mods = ["hopperflow.figures.registry", *(f"hopperflow.figures.{n}" for n in registry.FIGURES), "hopperflow.tables"]
     code = f"import sys\nfor m in {mods!r}: __import__(m)\nprint([m for m in sys.modules if m.startswith({ENGINE!r})])"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
 
+
+def test_stability_table_from_a_small_study():
+    from hopperflow.studies.stability import run_study
+
+    ds = run_study(radii=(1.0,), methods=("euler",), laws=("linear",), polydispersities=(0.0,), viscous=("lagged",))
+    text = tables.markdown("stability", ds, "results/studies/stability.nc", "snakemake docs --configfile c.yaml")
+    assert "`snakemake docs --configfile c.yaml`" in text and "`results/studies/stability.nc`" in text
+    assert "| euler | 1 | 1.9964 | 2 |" in text  # Euler: measured within 0.2% of the bound 2/rate
+    assert "| linear | lagged | 0 | 1 |" in text

@@ -39,6 +39,7 @@ OPTIONS = {
     "export": ["--output", "--tracks", "--id"],
     "study": ["--output", "--csv", "--config", "--scene", "--seed", "--candidate", "--packing", "--windows",
               "--results", "--benchmarks"],
+    "table": ["--output", "--config", "--command"],
 }
 
 

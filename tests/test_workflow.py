@@ -18,7 +18,7 @@ SUMMARY = {f: registry.FIGURES[f].reads.name for f in FIGURES}
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
 # the rule a dry run of each target must plan, where it is not a simulation
 PLANS = {"fig_chamber": "pack", "fig_stability": "stability_table", "study_stability": "stability_table",
-         "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run"}
+         "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run", "docs": "docs_table"}
 
 
 def snakemake(cwd, *args, check=True):
@@ -46,7 +46,7 @@ def test_lint_is_clean(tmp_path):
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_dry_run_builds_every_target(tmp_path, configfile):
     d = copy_workflow(tmp_path)
-    targets = ["all", *(f"fig_{f}" for f in registry.FIGURES), *(f"study_{s}" for s in registry.STUDIES)]
+    targets = ["all", *(f"fig_{f}" for f in registry.FIGURES), *(f"study_{s}" for s in registry.STUDIES), "docs"]
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
         assert PLANS.get(t, "simulate") in out.stdout, (t, out.stdout[-2000:])
@@ -67,12 +67,14 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
     assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES}
     assert _choices("figure") == set(registry.FIGURES)
     assert _choices("summarize") == set(registry.SUMMARIES)
-    # a config without the accuracy study: no accuracy figure or target
+    # a config without the accuracy study: no accuracy figure, target or table
     cfg = yaml.safe_load((d / "config/config.yaml").read_text())
     del cfg["accuracy"]
     (d / "config/config.yaml").write_text(yaml.safe_dump(cfg))
     rules = set(snakemake(d, "--list-rules").stdout.split())
     assert "fig_accuracy" not in rules and "study_accuracy" not in rules and "fig_stability" in rules
+    jobs = _planned(snakemake(d, "docs", "-n").stdout)
+    assert sorted(o for r, o in jobs if r == "docs_table") == ["docs/generated/stability.md"]
 
 
 def test_bad_config_stops_before_any_job(tmp_path):

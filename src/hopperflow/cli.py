@@ -9,6 +9,7 @@
     hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
     hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
     hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
+    hopperflow table STUDY STUDY.nc -o TABLE.md [--config CONFIG.yaml]  # a study's table as Markdown
 
 Each command's own --help lists its options.
 """
@@ -19,7 +20,7 @@ import argparse
 import functools
 import sys
 
-from .figures.registry import FIGURES, SUMMARIES, summary_options
+from .figures.registry import FIGURES, STUDIES, SUMMARIES, summary_options
 from .params import ConfigError, load_params, parse_override
 
 EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 µs (README)
@@ -262,7 +263,7 @@ def _run_export(args) -> int:
     return 0
 
 
-# ---- study: the numerical studies ------------------------------------------------------
+# ---- study, table: the numerical studies ------------------------------------------------------
 def _add_study(sub):
     s = _command(sub, "study", "numerical studies: stability (largest stable dt, measured); accuracy "
                                "(speed versus accuracy: accuracy-window, accuracy-config, accuracy-table)")
@@ -311,6 +312,23 @@ def _run_study(args) -> int:
     return 0
 
 
+def _add_table(sub):
+    s = _command(sub, "table", "write a study's results as Markdown tables (snakemake docs: docs/generated/)",
+                 "The file states the command and the config that produced it.")
+    s.add_argument("study", choices=list(STUDIES), help="which study")
+    s.add_argument("input", help="the study's output (results/studies/<study>.nc)")
+    s.add_argument("-o", "--output", required=True, help="the Markdown file")
+    s.add_argument("--config", help="the config the study ran with (YAML), quoted in the file")
+    s.add_argument("--command", default="hopperflow table", help="the command that made the file, quoted in it")
+
+
+def _run_table(args) -> int:
+    from . import tables
+
+    tables.write(args.study, args.input, args.output, args.config, args.command)
+    return 0
+
+
 # subcommand -> (add its parser, run it), in the order --help lists them
 COMMANDS = {
     "simulate": (_add_simulate, _run_simulate),
@@ -322,6 +340,7 @@ COMMANDS = {
     "fit": (_add_fit, _run_fit),
     "export": (_add_export, _run_export),
     "study": (_add_study, _run_study),
+    "table": (_add_table, _run_table),
 }
 
 

@@ -1,0 +1,34 @@
+# The configured studies' tables as Markdown in docs/generated/ (snakemake --cores all docs; hopperflow table).
+# Not part of `all`: it runs the studies it needs.
+import os
+
+# how this run was invoked, stated in every generated file
+DOCS_COMMAND = "snakemake docs --configfile " + " ".join(
+    os.path.relpath(f) for f in (workflow.overwrite_configfiles or workflow.configfiles)
+)
+
+
+rule docs_table:
+    input:
+        table=lambda wc: f"{RESULTS}/{registry.STUDIES[wc.study].path}",
+        config=lambda wc: [f"{RESULTS}/{c}" for c in [registry.STUDIES[wc.study].config_file] if c],
+    output:
+        "docs/generated/{study}.md",
+    params:
+        config=lambda wc, input: f"--config {input.config}" if input.config else "",
+        command=DOCS_COMMAND,
+    wildcard_constraints:
+        study="|".join(registry.STUDIES),
+    log:
+        "logs/docs/{study}.log",
+    localrule: True
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow table {wildcards.study} {input.table} {params.config} --command {params.command:q} "
+        "-o {output} > {log} 2>&1"
+
+
+rule docs:
+    input:
+        [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
