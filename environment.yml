@@ -19,4 +19,8 @@ dependencies:
   - snakemake-executor-plugin-slurm>=1.0
   - pytest>=8
   - powerlaw>=1.5
+  - import-linter>=2.1
+  - compliance-checker>=5
+  - jsonschema>=4
+  - hypothesis>=6
   - pip

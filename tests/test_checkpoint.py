@@ -120,7 +120,8 @@ def test_a_signal_writes_a_checkpoint_and_the_same_command_resumes_bit_for_bit(s
     proc.send_signal(sig)
     err = proc.communicate(timeout=120)[1]
     assert proc.returncode == code, err
-    assert err.count("\n") == 1 and "Traceback" not in err and "checkpoint written" in err
+    lines = [ln for ln in err.splitlines() if not ln.startswith("hopperflow: warning:")]  # the test packing's
+    assert len(lines) == 1 and "Traceback" not in err and "checkpoint written" in lines[0]
     assert ck.exists() and not out.exists()
     assert subprocess.run(command(out), capture_output=True, timeout=300).returncode == 0
     assert not ck.exists()

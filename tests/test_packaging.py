@@ -30,7 +30,7 @@ def test_environment_yml_lists_the_pyproject_dependencies():
 # every subcommand and options its own --help must describe
 OPTIONS = {
     "simulate": ["--output", "--packing", "--set", "--quiet"],
-    "pack": ["--output", "--set"],
+    "pack": ["--output", "--set", "--quiet"],
     "validate": ["--set"],
     "summarize": ["--output", "--rate", "--stiffness", "--bootstrap"],
     "figure": ["--output"],
@@ -48,10 +48,18 @@ def _help(*args) -> str:
                           check=True).stdout
 
 
-def test_cli_help_lists_every_command():
+def test_cli_help_lists_every_command_and_the_global_options():
     out = _help()
-    listed = re.search(r"\{([^}]*)\}", out).group(1).split(",")
+    listed = re.findall(r"^    (\S+)\s{2,}\S", out, re.M)
     assert listed == list(OPTIONS)
+    assert "--version" in out and "--debug" in out
+
+
+def test_version_is_the_package_version():
+    from hopperflow import __version__
+
+    out = subprocess.run([sys.executable, "-m", "hopperflow", "--version"], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == f"hopperflow {__version__}"
 
 
 @pytest.mark.parametrize("command", OPTIONS)

@@ -11,19 +11,34 @@
     hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
     hopperflow table STUDY STUDY.nc -o TABLE.md [--config CONFIG.yaml]  # a study's table as Markdown
 
-Each command's own --help lists its options.
+Each command's own --help lists its options.  Exit status: 0 done, 2 bad
+input (one line per problem, before any work), 1 a failed run or write,
+130 interrupted by Ctrl-C, 143 by SIGTERM (a checkpoint is written first:
+the same command resumes).  --debug shows the traceback of an unexpected
+error.
 """
 
 from __future__ import annotations
 
 import argparse
-import functools
+import os
 import sys
 
-from .figures.registry import FIGURES, STUDIES, SUMMARIES, summary_options
-from .params import ConfigError, load_params, parse_override
+from . import __version__, preflight
+from .errors import ConfigError, DataError, Interrupted, OutputError
+from .figures.registry import FIGURES, STUDIES, SUMMARIES, Summary, summary_options
+from .params import load_params, parse_override
 
-EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 µs (README)
+EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 us (docs/performance.md)
+EXIT_BAD_INPUT, EXIT_FAILED, EXIT_SIGNAL_BASE = 2, 1, 128
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors in one line (exit status 2)."""
+
+    def error(self, message):
+        print(f"{self.prog}: {message} (see {self.prog} --help)", file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
 
 
 def _command(sub, name: str, help: str, description: str = ""):
@@ -31,20 +46,17 @@ def _command(sub, name: str, help: str, description: str = ""):
     return sub.add_parser(name, help=help, description=f"{help[0].upper()}{help[1:]}. {description}".strip())
 
 
-def _fail(message: str, code: int = 2) -> int:
-    print(f"hopperflow: {message}", file=sys.stderr)
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> int:
+    for line in str(message).splitlines() or [""]:
+        print(f"hopperflow: {line}", file=sys.stderr)
     return code
 
 
-def _config_errors(run):
-    """A bad config is reported in one line (exit status 2), not as a traceback."""
-    @functools.wraps(run)
-    def wrapped(args) -> int:
-        try:
-            return run(args)
-        except ConfigError as exc:
-            return _fail(str(exc))
-    return wrapped
+def _warn_all(warnings):
+    from .progress import warn
+
+    for w in warnings:
+        warn(w)
 
 
 def _engine_config_args(s):
@@ -67,15 +79,15 @@ def _add_simulate(sub):
     s.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-@_config_errors
 def _run_simulate(args) -> int:
-    from .run import SimulationError, simulate
+    from .run import simulate
 
     p = _params(args)
-    try:
-        ds = simulate(p, args.output, packing=args.packing, quiet=args.quiet)
-    except SimulationError as exc:
-        return _fail(f"simulation failed: {exc}", 1)
+    preflight.output_path(args.output)
+    if args.packing:
+        preflight.input_file(args.packing, "packing")
+    _warn_all(preflight.size_check(p))
+    ds = simulate(p, args.output, packing=args.packing, quiet=args.quiet)
     if not args.quiet:
         print(f"{args.output}: {ds.sizes['exit']} exits, stopped by {ds.attrs['stop_reason']} "
               f"at t = {float(ds.final_time):.6g}", file=sys.stderr)
@@ -86,15 +98,36 @@ def _add_pack(sub):
     s = _command(sub, "pack", "settle N droplets with the exit blocked and write the packing")
     _engine_config_args(s)
     s.add_argument("-o", "--output", required=True, help="the packing's NetCDF")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-@_config_errors
 def _run_pack(args) -> int:
+    from .interrupts import StopRequests
     from .output import write_atomic
     from .packing import make_packing, packing_dataset
+    from .progress import PackingProgress, announce_compilation, warn
 
     p = _params(args)
-    write_atomic(packing_dataset(p, make_packing(p)), args.output)
+    preflight.output_path(args.output)
+    _warn_all(preflight.size_check(p))
+    announce_compilation(args.quiet)
+    shown = PackingProgress(p, args.quiet)
+    with StopRequests() as stop:
+        def on_chunk(eng):
+            shown(eng)
+            stop.check("stopped while settling: no packing written")
+
+        try:
+            pk = make_packing(p, on_chunk)
+        finally:
+            shown.close()
+    write_atomic(packing_dataset(p, pk), args.output, "packing")
+    if not pk["settled"]:
+        warn(f"{args.output}: the packing did NOT settle: largest speed {pk['settle_speed']:.3g} > packing.v_settle "
+             f"= {p.packing.v_settle:g} at packing.max_time = {p.packing.max_time:g} (the file says settled = 0; "
+             "raise packing.max_time)")
+    elif not args.quiet:
+        print(f"{args.output}: {p.droplets.n} droplets settled at t = {pk['settle_time']:.6g}", file=sys.stderr)
     return 0
 
 
@@ -103,9 +136,10 @@ def _add_validate(sub):
                                  "Every key is printed, defaults included."))
 
 
-@_config_errors
 def _run_validate(args) -> int:
-    sys.stdout.write(_params(args).to_yaml())
+    p = _params(args)
+    _warn_all(preflight.size_check(p))
+    sys.stdout.write(p.to_yaml())
     return 0
 
 
@@ -130,7 +164,13 @@ def _run_summarize(args) -> int:
     options = {o.name: getattr(args, o.name) for o in s.options}
     if any(v is None for v in options.values()):
         return _fail(f"{s.name} needs " + " and ".join(f"--{o.name}" for o in s.options if o.required))
-    write_atomic(s.summarize(args.inputs, **options), args.output)
+    for f in args.inputs:
+        if s.input_kind:
+            preflight.input_file(f, s.input_kind, f"{s.name} input")
+        elif not os.path.isfile(f):
+            return _fail(f"{s.name} input {f} does not exist or is not a file")
+    preflight.output_path(args.output)
+    write_atomic(s.summarize(args.inputs, **options), args.output, "summary")
     return 0
 
 
@@ -148,7 +188,19 @@ def _run_figure(args) -> int:
     from .figures import draw
     from .figures.common import save
 
-    save(draw(args.figure, xr.load_dataset(args.summary, engine="netcdf4")), args.output)
+    fig = FIGURES[args.figure]
+    if isinstance(fig.reads, Summary):
+        preflight.input_file(args.summary, "summary", f"figure {fig.name}: its summary")
+    elif preflight.netcdf_title(preflight.existing_file(args.summary, f"figure {fig.name}: study output")) is None:
+        return _fail(f"figure {fig.name}: {args.summary} is not a NetCDF file (expected the study's output)")
+    preflight.output_path(args.output)
+    ds = xr.load_dataset(args.summary, engine="netcdf4")
+    try:
+        figure = draw(args.figure, ds)
+    except (KeyError, AttributeError, IndexError) as exc:
+        raise DataError(f"figure {fig.name} cannot be drawn from {args.summary} ({type(exc).__name__}: {exc}): "
+                        f"it reads {fig.reads.path} (hopperflow summarize {fig.reads.name} ...)") from None
+    save(figure, args.output)
     return 0
 
 
@@ -164,8 +216,7 @@ def _add_estimate_cost(sub):
 
 
 def _run_estimate_cost(args) -> int:
-    import yaml
-
+    from . import yamlio
     from .cost import (
         estimate,
         measured_cost_by_point,
@@ -174,9 +225,13 @@ def _run_estimate_cost(args) -> int:
         measured_runs,
     )
 
-    with open(args.workflow_config) as f:
-        cfg = yaml.safe_load(f)
+    cfg = yamlio.load_file(args.workflow_config, "workflow config")
+    if not isinstance(cfg, dict) or "engine" not in cfg:
+        return _fail(f"workflow config {args.workflow_config} has no engine: section (give config/*.yaml)")
     runs = measured_runs(args.benchmarks, args.runs)
+    if not runs:
+        return _fail(f"no finished runs with benchmark files under {args.benchmarks} and {args.runs}: the cost "
+                     "model is measured, so run the workflow (or a smaller config) first")
     c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs, runs)
     want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")
     factor = args.viscous_factor
@@ -213,35 +268,22 @@ def _add_fit(sub):
     s.add_argument("--seed", type=int, default=0, help="seed of the resampling")
 
 
-def _jsonable(v):
-    import math
-
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if hasattr(v, "item"):
-        return _jsonable(v.item())
-    return v
-
-
 def _run_fit(args) -> int:
     import json
 
-    import numpy as np
+    from .analysis import fit_report, progress_bars
+    from .experiments import load_experiment
 
-    from .analysis import fit_intervals, intervals
-    from .experiments import DataError, load_experiment
-
-    try:
-        ex = load_experiment(args.file)
-    except DataError as exc:
-        return _fail(str(exc))
-    res = fit_intervals(intervals(ex.exit_times), rng=np.random.default_rng(args.seed), bootstrap=args.bootstrap,
-                        gof=args.gof, max_candidates=args.max_candidates)
-    out = {"file": str(args.file), "id": ex.id, "source": ex.source, "n_exits": int(ex.exit_times.size),
-           "flux": ex.flux, "phi": ex.phi, **res}
-    print(json.dumps(_jsonable(out), indent=2))
+    path = preflight.existing_file(args.file, "fit input")
+    if path.suffix == ".nc":
+        preflight.input_file(path, "run", "fit input")
+    ex = load_experiment(path)
+    about = {"file": str(args.file), "id": ex.id, "source": ex.source, "time_units": ex.time_units,
+             "flux": ex.flux, "phi": ex.phi}
+    with progress_bars(disable=not sys.stderr.isatty()) as progress:
+        out = fit_report(ex.exit_times, bootstrap=args.bootstrap, gof=args.gof, max_candidates=args.max_candidates,
+                         seed=args.seed, progress=progress, about=about)
+    print(json.dumps(out, indent=2, allow_nan=False))
     return 0
 
 
@@ -254,12 +296,11 @@ def _add_export(sub):
 
 
 def _run_export(args) -> int:
-    from .experiments import DataError, export_exit_times, export_tracks
+    from .experiments import export_exit_times, export_tracks
 
-    try:
-        (export_tracks if args.tracks else export_exit_times)(args.run, args.output, args.id)
-    except DataError as exc:
-        return _fail(str(exc))
+    preflight.input_file(args.run, "run", "export input")
+    preflight.output_path(args.output)
+    (export_tracks if args.tracks else export_exit_times)(args.run, args.output, args.id)
     return 0
 
 
@@ -285,8 +326,12 @@ def _run_study(args) -> int:
 
     import yaml
 
+    from . import yamlio
     from .output import write_atomic
 
+    preflight.output_path(args.output)
+    if args.csv:
+        preflight.output_path(args.csv)
     if args.name == "stability":
         from .studies import stability
 
@@ -297,7 +342,13 @@ def _run_study(args) -> int:
         return 0
     from .studies import accuracy
 
-    cfg = yaml.safe_load(Path(args.config).read_text())
+    need = {"accuracy-window": ("config", "scene", "seed", "packing"), "accuracy-config": ("config", "scene", "seed",
+                                                                                        "candidate"),
+            "accuracy-table": ("config", "results", "benchmarks")}[args.name]
+    missing = [f"--{k}" for k in need if getattr(args, k) is None]
+    if missing:
+        return _fail(f"study {args.name} needs {', '.join(missing)}")
+    cfg = yamlio.load_file(args.config, "workflow config")
     if args.name == "accuracy-window":
         write_atomic(accuracy.divergence(cfg, args.scene, args.seed, args.packing), args.output)
     elif args.name == "accuracy-config":
@@ -325,6 +376,8 @@ def _add_table(sub):
 def _run_table(args) -> int:
     from . import tables
 
+    preflight.existing_file(args.input, f"{args.study} study output")
+    preflight.output_path(args.output)
     tables.write(args.study, args.input, args.output, args.config, args.command)
     return 0
 
@@ -345,17 +398,40 @@ COMMANDS = {
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="hopperflow", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = ap.add_subparsers(dest="cmd", required=True)
+    ap = _Parser(prog="hopperflow", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action="version", version=f"hopperflow {__version__}")
+    ap.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
+    sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
     for add, _ in COMMANDS.values():
         add(sub)
     return ap
 
 
 def main(argv=None) -> int:
+    """Run one command; every way it can end is an exit status and, on failure, one line per problem."""
     args = parser().parse_args(argv)
-    return COMMANDS[args.cmd][1](args)
+    try:
+        return COMMANDS[args.cmd][1](args)
+    except (ConfigError, DataError) as exc:
+        return _fail(exc, EXIT_BAD_INPUT)
+    except Interrupted as exc:
+        return _fail(exc, EXIT_SIGNAL_BASE + exc.signum)
+    except KeyboardInterrupt:  # outside a run (its signals are handled there): nothing to save
+        return _fail("interrupted", EXIT_SIGNAL_BASE + 2)
+    except BrokenPipeError:  # `hopperflow fit ... | head`: the reader has gone, so has the rest of the output
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OutputError as exc:
+        return _fail(exc, EXIT_FAILED)
+    except Exception as exc:
+        from .engine import SimulationError
+
+        if isinstance(exc, SimulationError):
+            return _fail(f"simulation failed: {exc}", EXIT_FAILED)
+        if args.debug:
+            raise
+        return _fail(f"unexpected error: {type(exc).__name__}: {exc} (rerun with --debug for the traceback)",
+                     EXIT_FAILED)
 
 
 if __name__ == "__main__":

@@ -251,6 +251,10 @@ def load_params(source: dict | str | Path | None = None, overrides: dict | None 
         raw = copy.deepcopy(source)
     if not isinstance(raw, dict):
         raise ConfigError("config must be a mapping of sections (droplets, hopper, driving, ...)")
+    if "engine" in raw and "engine" not in SPEC:
+        raise ConfigError(f"{source if isinstance(source, (str, Path)) else 'config'} is a workflow config (it has an "
+                          "engine: section); this command takes an engine config: one point's, as the workflow "
+                          "writes them to results/configs/, or the engine: section alone")
     raw = copy.deepcopy(raw)
     for dotted, value in (overrides or {}).items():
         if "." not in dotted:

@@ -61,14 +61,20 @@ def output_path(path, what: str = "output") -> Path:
     return path
 
 
-def input_file(path, kind: str, what: str | None = None) -> Path:
-    """``path`` if it exists and is a hopperflow file of this ``kind`` (see TITLES)."""
-    what = what or kind
+def existing_file(path, what: str) -> Path:
+    """``path`` if it is an existing file."""
     path = Path(path)
     if not path.exists():
         raise ConfigError(f"{what} file {path} does not exist")
     if not path.is_file():
         raise ConfigError(f"{what} file {path} is not a file")
+    return path
+
+
+def input_file(path, kind: str, what: str | None = None) -> Path:
+    """``path`` if it exists and is a hopperflow file of this ``kind`` (see TITLES)."""
+    what = what or kind
+    path = existing_file(path, what)
     title = netcdf_title(path)
     if title is None:
         raise ConfigError(f"{what} file {path} is not a NetCDF file (expected a {TITLES[kind]} .nc file)")

@@ -45,6 +45,7 @@ class Summary:
     inputs: Callable[[dict, str], list[str]]  # (workflow config, results dir) -> the files it reduces
     one_input: bool = False  # summarize_<name> takes a single file, not a list
     options: tuple[Option, ...] = ()
+    input_kind: str | None = "run"  # what its inputs are (preflight.TITLES); None: any experiment data
 
     @property
     def path(self) -> str:
@@ -130,7 +131,7 @@ ALPHA_OPTIONS = (Option("rate", float, "the fixed r of panel (b)", lambda cfg: c
                  BOOTSTRAP)
 
 SUMMARIES = {s.name: s for s in (
-    Summary("chamber", _chamber_packing, one_input=True),
+    Summary("chamber", _chamber_packing, one_input=True, input_kind="packing"),
     Summary("simpic", _scene_runs("simpic"), one_input=True),
     Summary("intervala", _scene_runs("intervala"), one_input=True),
     Summary("gravtime", _scene_runs("gravtime")),
@@ -138,7 +139,7 @@ SUMMARIES = {s.name: s for s in (
     Summary("gravity", _scene_runs("gravity")),
     Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS),
     # the experimental-analysis figures: user data if configured, else every compliance run of the sweeps
-    Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,)),
+    Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,), input_kind=None),
 )}
 
 STUDIES = {s.name: s for s in (
