@@ -92,6 +92,24 @@ def test_bad_config_stops_before_any_job(tmp_path):
     assert not (d / "results").exists()
 
 
+def test_workflow_config_reads_numbers_refuses_repeats_and_names_the_key_in_one_line(tmp_path):
+    d = copy_workflow(tmp_path)
+    (d / "config/numbers.yaml").write_text("compliance: {exits: 25, transient_exits: 10, max_time: 2e4}\n"
+                                           "scenes:\n  simpic: {exit_width: 1.4, rate: 1e-2, stiffness: 1E-3}\n")
+    out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/numbers.yaml", check=False)
+    assert out.returncode == 0, out.stderr[-2000:]
+    (d / "config/dup.yaml").write_text("seeds: [1]\nseeds: [2]\n")
+    out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/dup.yaml", check=False)
+    assert out.returncode == 2 and "'seeds' appears twice" in out.stderr
+    (d / "config/bogus.yaml").write_text("bogus: 1\n")
+    out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/bogus.yaml", check=False)
+    problems = [ln for ln in out.stderr.splitlines() if ln.startswith("hopperflow:")]
+    assert out.returncode == 2 and problems == [
+        "hopperflow: workflow config: (top level): Additional properties are not allowed ('bogus' was unexpected)"]
+    assert "properties:" not in out.stderr  # not the whole schema
+    assert not (d / "results").exists()
+
+
 def test_smoke_run_makes_every_figure_and_summary(smoke_dir):
     for f in FIGURES:
         pdf, png = smoke_dir / f"figures/{f}.pdf", smoke_dir / f"figures/{f}.png"

@@ -57,6 +57,11 @@ Loader.yaml_implicit_resolvers = {
 Loader.add_implicit_resolver(_FLOAT_TAG, _FLOAT, list("-+0123456789."))
 
 
+def is_float_text(text: str) -> bool:
+    """Whether ``text`` is a float as YAML 1.2 writes one (``1e-2`` and ``5.53e5`` are)."""
+    return bool(_FLOAT.match(text))
+
+
 def loads(text: str, what: str = "YAML text"):
     """Parse ``text``; ``ConfigError`` naming ``what`` and the line if it is not valid YAML."""
     try:

@@ -1,14 +1,30 @@
 # Config loading and validation, and the helpers that turn config into file lists.
 # The logic lives in hopperflow.sweeps and hopperflow.figures.registry; this file only wires it to Snakemake.
+import sys
+
 from snakemake.utils import validate
 
 from hopperflow import __version__ as ENGINE_VERSION
-from hopperflow import sweeps
+from hopperflow import sweeps, workflow_config
 from hopperflow.figures import registry
 from hopperflow.params import ConfigError
 
 
-validate(config, schema="../schemas/config.schema.yaml")
+def config_error(exc):
+    """A bad config ends snakemake with one line per problem (exit status 2), before any job."""
+    for line in str(exc).splitlines():
+        print(f"hopperflow: {line}", file=sys.stderr)
+    sys.exit(2)
+
+
+try:  # numbers as users write them (1e-2), no repeated keys, one line per schema problem
+    _checked = workflow_config.prepare(config, workflow.overwrite_configfiles or workflow.configfiles,
+                                       workflow.source_path("../schemas/config.schema.yaml"))
+except ConfigError as exc:
+    config_error(exc)
+config.clear()
+config.update(_checked)
+validate(config, schema="../schemas/config.schema.yaml")  # fills the schema's defaults
 if config.get("accuracy"):  # imported only when configured: the study module loads the engine
     from hopperflow.studies import accuracy as ACCURACY
 try:
@@ -16,13 +32,13 @@ try:
     if config.get("accuracy"):
         ACCURACY.validate(config)
 except ConfigError as exc:
-    raise ValueError(f"invalid workflow configuration: {exc}") from None
+    config_error(exc)
 
 RESULTS = config["results_dir"]
 try:  # a configured data directory must exist and hold data before anything runs
     sweeps.experiment_inputs(config, RESULTS)
 except (OSError, ValueError) as exc:
-    raise ValueError(f"invalid workflow configuration: {exc}") from None
+    config_error(exc)
 FIGDIR = config["figures_dir"]
 POINTS = {p.name: p for p in sweeps.all_points(config)}
 PACKINGS = {sweeps.packing_name(w, s): (w, s) for w, s in sweeps.packings(config)}

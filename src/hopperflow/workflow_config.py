@@ -1,0 +1,65 @@
+"""The workflow config as Snakemake hands it over: numbers as users write them, strict files, one-line errors.
+
+Snakemake reads ``--configfile`` files with PyYAML's YAML 1.1 rules, so
+``rate: 1e-2`` arrives as the string "1e-2", and a key written twice
+silently keeps the last value.  ``prepare`` (called by
+workflow/rules/common.smk before anything is scheduled) re-reads every
+config file with the package's own loader (yamlio.py), which refuses
+repeated keys and empty files, turns the strings that YAML 1.2 reads as
+numbers into numbers, and checks the result against the workflow's JSON
+Schema, reporting each problem in one line that names its key (Snakemake's
+own ``validate`` prints the whole schema).
+"""
+
+from __future__ import annotations
+
+from . import yamlio
+from .errors import ConfigError
+
+
+def numbers_as_written(value):
+    """``value`` with every string that YAML 1.2 reads as a float turned into that float (recursively)."""
+    if isinstance(value, dict):
+        return {k: numbers_as_written(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [numbers_as_written(v) for v in value]
+    if isinstance(value, str) and yamlio.is_float_text(value.strip()):
+        return float(yamlio.loads(value.strip()))
+    return value
+
+
+def check_files(paths) -> None:
+    """Each config file parses strictly: YAML, not empty, no key written twice."""
+    for path in paths:
+        data = yamlio.load_file(path, "workflow config")
+        if not isinstance(data, dict):
+            raise ConfigError(f"workflow config {path}: must be a mapping of keys (engine, seeds, scenes, ...)")
+
+
+def _where(error) -> str:
+    return ".".join(str(k) if not isinstance(k, int) else f"[{k}]" for k in error.absolute_path).replace(".[", "[")
+
+
+def schema_errors(config: dict, schema_path) -> list[str]:
+    """One line per violation of the workflow's JSON Schema, each naming its key."""
+    import jsonschema
+
+    schema = yamlio.load_file(schema_path, "schema")
+    validator = jsonschema.Draft202012Validator(schema)
+    lines = []
+    for e in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+        where = _where(e) or "(top level)"
+        msg = e.message if len(e.message) <= 200 else e.message[:200] + "..."
+        lines.append(f"{where}: {msg}")
+    return lines
+
+
+def prepare(config: dict, files, schema_path) -> dict:
+    """The config with numbers as written, checked; ``ConfigError`` (one line per problem) if it is not valid."""
+    check_files(files)
+    out = numbers_as_written(config)
+    errors = schema_errors(out, schema_path)
+    if errors:
+        raise ConfigError("\n".join(f"workflow config: {e}" for e in errors))
+    return out
+

@@ -1,0 +1,47 @@
+"""The workflow config as Snakemake hands it over (workflow_config.py): numbers, strict files, one-line errors."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from hopperflow import workflow_config
+from hopperflow.errors import ConfigError
+
+SCHEMA = Path(__file__).resolve().parents[1] / "workflow/schemas/config.schema.yaml"
+SMOKE = Path(__file__).resolve().parents[1] / "config/smoke.yaml"
+
+
+def test_strings_that_yaml_1_2_reads_as_numbers_become_numbers():
+    cfg = {"a": "1e-2", "b": ["5.53e5", "x", "1E3"], "c": {"d": "2e4", "e": "seeds", "f": "1e"}, "g": 3}
+    assert workflow_config.numbers_as_written(cfg) == {"a": 0.01, "b": [5.53e5, "x", 1000.0],
+                                                       "c": {"d": 2e4, "e": "seeds", "f": "1e"}, "g": 3}
+
+
+def test_a_snakemake_loaded_config_with_exponents_passes_the_schema(tmp_path):
+    cfg = yaml.safe_load(SMOKE.read_text())  # as Snakemake loads it: YAML 1.1
+    cfg["scenes"]["simpic"]["rate"] = "1e-2"
+    out = workflow_config.prepare(cfg, [SMOKE], SCHEMA)
+    assert out["scenes"]["simpic"]["rate"] == 0.01
+
+
+def test_repeated_keys_and_empty_files_are_refused(tmp_path):
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("seeds: [1]\nscenes: {}\nseeds: [2]\n")
+    with pytest.raises(ConfigError, match="'seeds' appears twice"):
+        workflow_config.check_files([dup])
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("")
+    with pytest.raises(ConfigError, match="is empty"):
+        workflow_config.check_files([empty])
+
+
+def test_each_schema_problem_is_one_line_naming_its_key():
+    cfg = yaml.safe_load(SMOKE.read_text())
+    cfg["bogus"] = 1
+    cfg["scenes"]["gravity"]["rates"] = ["abc", -1.0]
+    errors = workflow_config.schema_errors(cfg, SCHEMA)
+    assert "(top level): Additional properties are not allowed ('bogus' was unexpected)" in errors
+    assert any(e.startswith("scenes.gravity.rates[0]: 'abc' is not of type 'number'") for e in errors)
+    assert any(e.startswith("scenes.gravity.rates[1]:") for e in errors)
+    assert all("\n" not in e and len(e) < 260 for e in errors)
