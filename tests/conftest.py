@@ -160,8 +160,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def copy_workflow(dest: Path) -> Path:
-    """A copy of the workflow (Snakefile, workflow/, config/, examples/) to run in isolation."""
-    for name in ("Snakefile", "workflow", "config", "examples"):
+    """A copy of the workflow (Snakefile, workflow/, profiles/, config/, examples/) to run in isolation."""
+    for name in ("Snakefile", "workflow", "profiles", "config", "examples"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
     return dest

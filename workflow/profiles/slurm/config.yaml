@@ -19,3 +19,8 @@ default-resources:
 # not as hundreds of separate submissions
 slurm-array-jobs: simulate
 slurm-array-limit: 200
+# rerun a job when its inputs, parameters or environment change, not when the text of its rule
+# does: rule text moves with every restructuring of the workflow (a config writer's generated
+# code changed when a rule was added elsewhere), and rerunning it would rerun every simulation
+# behind it; what a job computes is fixed by its parameters (the engine config) and inputs
+rerun-triggers: [mtime, params, input, software-env]
