@@ -50,7 +50,7 @@ def test_blocked_exit_gives_the_pure_ramp(small_packing, tmp_path):
     p = params({**COMPLIANCE, "hopper": {**SMALL["hopper"], "exit_blocked": True},
                 "run": {"max_time": 3000.0, "sample_dt": 10.0}})
     ds = simulate(p, tmp_path / "blocked.nc", packing=small_packing)
-    t = ds.time.values
+    t = ds.sample_time.values
     s, r, a0 = p.driving.stiffness, p.driving.rate, p.a0
     assert ds.sizes["exit"] == 0 and (ds.A_out.values == 0).all()
     # exact up to the last-bit difference between numba's and numpy's log1p

@@ -1,4 +1,5 @@
-"""Whole runs (run.py): clogs and the arch, draining, seeds, the output file, packing checks, kill and resume, the CLI."""
+"""Whole runs (run.py): clogs and the arch, draining, seeds, the output file, packing checks, kill and resume,
+the CLI."""
 
 import os
 import signal
@@ -41,7 +42,8 @@ def test_draining_without_replacement_records_what_is_left(small_packing, tmp_pa
 
 
 def test_same_seed_gives_identical_files_and_another_seed_does_not(tmp_path):
-    cfg = {**COMPLIANCE, "droplets": {"n": 40}, "packing": {"max_time": 500.0}, "run": {**COMPLIANCE["run"], "exits": 15}}
+    cfg = {**COMPLIANCE, "droplets": {"n": 40}, "packing": {"max_time": 500.0},
+           "run": {**COMPLIANCE["run"], "exits": 15}}
     a = simulate(params(cfg), tmp_path / "a.nc")
     b = simulate(params(cfg), tmp_path / "b.nc")
     assert_same_data(xr.load_dataset(tmp_path / "a.nc"), xr.load_dataset(tmp_path / "b.nc"))
@@ -54,15 +56,16 @@ def test_output_schema_has_units_names_and_provenance(small_packing, tmp_path):
     p = params({**COMPLIANCE, "run": {**COMPLIANCE["run"], "snapshot_times": [0.0, 100.0]}})
     simulate(p, tmp_path / "o.nc", packing=small_packing)
     ds = xr.open_dataset(tmp_path / "o.nc", engine="netcdf4")
-    for name in list(ds.data_vars) + ["time", "snapshot_time"]:
+    for name in list(ds.data_vars) + ["sample_time", "snapshot_time", "exit"]:
         assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
-    for key in ("config", "seed", "hopperflow_version", "git_commit", "stop_reason", "transient_end_time"):
+    for key in ("config", "seed", "hopperflow_version", "git_commit", "numpy_version", "numba_version",
+                "python_version", "Conventions", "history", "references", "stop_reason", "transient_end_time"):
         assert key in ds.attrs
     assert ds.sizes["snapshot"] == 2 and ds.sizes["slot"] == 60
     assert (np.diff(ds.exit_time.values) >= 0).all()
     assert ds.steady.values.sum() == 40 and ds.attrs["stop_reason"] == "exits"
     # sampled every sample_dt from t = 0
-    assert np.allclose(np.diff(ds.time.values), 10.0)
+    assert np.allclose(np.diff(ds.sample_time.values), 10.0)
     ds.close()
 
 

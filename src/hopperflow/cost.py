@@ -34,10 +34,10 @@ import itertools
 import math
 from pathlib import Path
 
-import xarray as xr
 import yaml
 
 from .params import load_params
+from .runfile import open_run
 from .sweeps import all_points, engine_config
 
 
@@ -50,7 +50,7 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
             continue
         with open(tsv) as f:
             row = next(csv.DictReader(f, delimiter="\t"))
-        with xr.open_dataset(nc, engine="netcdf4") as ds:
+        with open_run(nc, lazy=True) as ds:
             out.append({"cpu": float(row.get("cpu_time") or 0.0) or float(row["s"]),
                         "p": load_params(yaml.safe_load(ds.attrs["config"])), "steps": int(ds.n_steps),
                         "exits": int(ds.exit_time.size),

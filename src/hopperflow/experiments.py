@@ -101,7 +101,8 @@ def _column(path, header, rows, name) -> np.ndarray:
         try:
             out[i] = float(r[k])
         except (ValueError, IndexError):
-            raise DataError(f"{path}: row {i + 2}, column {name!r}: {r[k] if k < len(r) else ''!r} is not a number") from None
+            cell = r[k] if k < len(r) else ""
+            raise DataError(f"{path}: row {i + 2}, column {name!r}: {cell!r} is not a number") from None
     return out
 
 
@@ -162,12 +163,11 @@ def load_experiment(path) -> Experiment:
 
 
 def _from_run(path: Path) -> Experiment:
-    import xarray as xr
-
     from .params import load_params
+    from .runfile import SAMPLE_TIME, open_run
 
     try:
-        ds = xr.load_dataset(path, engine="netcdf4")
+        ds = open_run(path)
         p = load_params(yaml.safe_load(ds.attrs["config"]))
     except (OSError, KeyError, ValueError) as exc:
         raise DataError(f"{path}: not a hopperflow run file ({exc})") from None
@@ -176,7 +176,7 @@ def _from_run(path: Path) -> Experiment:
     t0 = ds.attrs.get("transient_end_time", math.nan)
     phi = math.nan
     if "phi_exit" in ds and np.isfinite(t0):
-        phi = float(ds.phi_exit.values[ds.time.values > t0].mean())
+        phi = float(ds.phi_exit.values[ds[SAMPLE_TIME].values > t0].mean())
     pid = f"w{p.hopper.exit_width:g} r{p.driving.rate:g} s{p.driving.stiffness:g} seed{p.run.seed}"
     return Experiment(id=pid, exit_times=t, phi=phi, source="simulation", time_units="simulation time",
                       meta={"rate": p.driving.rate, "stiffness": p.driving.stiffness,
@@ -217,9 +217,9 @@ def export_tracks(run_path, out_csv, experiment_id: str | None = None) -> Path:
     Frames are the snapshots, one every ``run.transient_snapshot_dt``; the
     exit line is x = 0 crossed in +x.
     """
-    import xarray as xr
+    from .runfile import open_run
 
-    ds = xr.load_dataset(run_path, engine="netcdf4")
+    ds = open_run(run_path)
     if ds.sizes["snapshot"] < 2:
         raise DataError(f"{run_path}: needs snapshots (run.transient_snapshots) to make trajectories")
     st = ds.snapshot_time.values

@@ -1,12 +1,20 @@
-"""The run's NetCDF file: what is stored, with units and long names.
+"""The run's NetCDF file: what is stored, with units and long names (CF-1.8).
 
 Dimensions: ``exit`` (one per droplet that crossed the exit line, in time
-order), ``time`` (samples every run.sample_dt), ``clog`` and ``arch_member``
-(fixed g), ``snapshot`` and ``slot`` (configurations at run.snapshot_times).
-Attributes hold the full parameter set as YAML, the seed, package version,
-git commit, why the run stopped, and the transient rule's outcome.  Wall
-time is an attribute, not a variable, so that data variables of a resumed
-run equal an uninterrupted one bit for bit.
+order; coordinate ``exit``, the exit number), ``sample_time`` (samples every
+run.sample_dt; named ``time`` in files written before the CF metadata, which
+runfile.open_run still reads), ``clog`` and ``arch_member`` (fixed g),
+``snapshot`` and ``slot`` (configurations at run.snapshot_times).
+Attributes hold the full parameter set as YAML, the seed, package, numpy,
+numba and Python versions, git commit, why the run stopped, and the
+transient rule's outcome, beside CF's ``Conventions``, ``history`` and
+``references``.  Wall time is an attribute, not a variable, so that data
+variables of a resumed run equal an uninterrupted one bit for bit.
+
+The model's units are dimensionless (F0 = b_droplet = b_plate = 1): such a
+variable has ``units = "1"`` and its scale in ``long_name``; integers are
+int32 (``int32`` refuses values that do not fit); coordinates have no
+``_FillValue``.  packing.py and summaries.py use the same helpers.
 """
 
 from __future__ import annotations
@@ -21,16 +29,69 @@ import numpy as np
 import xarray as xr
 
 from .errors import OutputError
-from .provenance import provenance
+from .provenance import file_attrs, provenance
+from .runfile import SAMPLE_TIME
 from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
 
-T_UNITS = "b_droplet <R> / F0 (simulation time)"
-L_UNITS = "simulation length (radius_mean = mean radius)"
-A_UNITS = "simulation length^2"
+TITLE = "hopperflow simulation run"
+# the scale of a dimensionless model quantity, said in its long_name (its units are "1")
+T_SCALE = "units of b_droplet <R> / F0"
+L_SCALE = "simulation length units, mean radius <R> = droplets.radius_mean"
+A_SCALE = "simulation length units squared"
+G_SCALE = "units of F0 / <R>^2"
+INT32 = np.iinfo(np.int32)
+
+
+def int32(values, name: str) -> np.ndarray:
+    """``values`` as int32, equal value for value; ``OutputError`` naming ``name`` if one does not fit."""
+    a = np.asarray(values)
+    if a.size and (a.min() < INT32.min or a.max() > INT32.max):
+        raise OutputError(f"cannot store {name} as int32: its values run from {a.min()} to {a.max()}, "
+                          f"outside [{INT32.min}, {INT32.max}]")
+    with np.errstate(invalid="ignore"):
+        out = a.astype(np.int32)
+    if not np.array_equal(out, a):
+        raise OutputError(f"cannot store {name} as int32: it holds values that are not integers")
+    return out
+
+
+def scaled(long_name: str, scale: str) -> str:
+    return f"{long_name} ({scale})"
+
+
+def _storable(attrs: dict) -> None:
+    """Attributes netCDF can hold: a boolean as int8 0/1, None as the string "none"."""
+    for k, v in attrs.items():
+        if isinstance(v, bool | np.bool_):
+            attrs[k] = np.int8(v)
+        elif v is None:
+            attrs[k] = "none"
+
+
+def cf_dataset(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` ready to write: coordinates without a ``_FillValue`` (CF 2.5.1), attributes netCDF can hold."""
+    _storable(ds.attrs)
+    for name in ds.variables:
+        _storable(ds[name].attrs)
+    for name in ds.coords:
+        ds[name].encoding["_FillValue"] = None
+    return ds
 
 
 def _v(dims, data, units, long_name, **extra):
     return (dims, data, {"units": units, "long_name": long_name, **extra})
+
+
+def _t(dims, data, long_name):
+    return _v(dims, np.asarray(data, float), "1", scaled(long_name, T_SCALE))
+
+
+def _l(dims, data, long_name):
+    return _v(dims, data, "1", scaled(long_name, L_SCALE))
+
+
+def _n(dims, data, name, long_name, **extra):
+    return _v(dims, int32(data, name), "1", long_name, **extra)
 
 
 def run_dataset(run) -> xr.Dataset:
@@ -54,41 +115,49 @@ def run_dataset(run) -> xr.Dataset:
 
     st = e.stats
     solves = int(st[S_SOLVES])
+    s = SAMPLE_TIME
     data = {
-        "exit_time": _v("exit", et, T_UNITS, "time the droplet centre crossed the exit line x = 0"),
-        "droplet_id": _v("exit", np.asarray(r.exit_id, np.int64)[order], "1", "identifier of the exiting droplet"),
-        "droplet_radius": _v("exit", np.asarray(r.exit_radius, float)[order], L_UNITS, "radius of the exiting droplet"),
-        "steady": _v("exit", steady.astype(np.int8), "1", "exit after the initial transient (1) or during it (0)"),
-        "g": _v("time", np.asarray(r.sample_g, float), "F0 / <R>^2", "driving force per R^2"),
-        "A_excess": _v("time", np.asarray(r.sample_excess, float), A_UNITS, "area pumped in minus area out, r a0 t - A_out"),
-        "A_out": _v("time", np.asarray(r.sample_out, float), A_UNITS,
-                    "area that has left: removed droplets plus segments beyond x = 0"),
-        "phi_exit": _v("time", np.asarray(r.sample_phi, float), "1",
+        "exit_time": _t("exit", et, "time the droplet centre crossed the exit line x = 0"),
+        "droplet_id": _n("exit", np.asarray(r.exit_id, np.int64)[order], "droplet_id",
+                         "identifier of the exiting droplet"),
+        "droplet_radius": _l("exit", np.asarray(r.exit_radius, float)[order], "radius of the exiting droplet"),
+        "steady": _v("exit", steady.astype(np.int8), "1", "exit after the initial transient (1) or during it (0)",
+                     flag_values=np.array([0, 1], np.int8), flag_meanings="transient steady"),
+        "g": _v(s, np.asarray(r.sample_g, float), "1", scaled("driving force per R^2, g", G_SCALE)),
+        "A_excess": _v(s, np.asarray(r.sample_excess, float), "1",
+                       scaled("area pumped in minus area out, r a0 t - A_out", A_SCALE)),
+        "A_out": _v(s, np.asarray(r.sample_out, float), "1",
+                    scaled("area that has left: removed droplets plus segments beyond x = 0", A_SCALE)),
+        "phi_exit": _v(s, np.asarray(r.sample_phi, float), "1",
                        "area fraction of droplets within run.phi_depth d behind the exit"),
-        "clog_time": _v("clog", np.asarray(r.clog_time, float), T_UNITS, "time of the last exit before the clog"),
-        "unclog_time": _v("clog", np.asarray(r.unclog_time, float), T_UNITS,
-                          "time the clog was detected and its arch removed"),
-        "clog_exits": _v("clog", np.asarray(r.clog_exits, np.int64), "1", "droplets exited since the previous clog"),
-        "arch_size": _v("clog", np.asarray([len(a) for a in r.arch_ids], np.int64), "1", "droplets in the arch"),
-        "arch_droplet_id": _v(("clog", "arch_member"), arch, "1", "identifiers of the arch droplets (-1 = none)"),
-        "snapshot_x": _v(("snapshot", "slot"), pad(r.snap_x, np.nan, float), L_UNITS, "droplet centre, flow direction"),
-        "snapshot_y": _v(("snapshot", "slot"), pad(r.snap_y, np.nan, float), L_UNITS, "droplet centre, transverse"),
-        "snapshot_radius": _v(("snapshot", "slot"), pad(r.snap_r, np.nan, float), L_UNITS, "droplet radius"),
-        "snapshot_droplet_id": _v(("snapshot", "slot"), pad(r.snap_id, -1, np.int64), "1", "droplet identifier (-1 = empty)"),
-        "n_steps": _v((), np.int64(st[S_STEPS]), "1", "time steps taken"),
-        "n_neighbour_rebuilds": _v((), np.int64(st[S_REBUILDS]), "1", "neighbour-list rebuilds"),
-        "n_step_redos": _v((), np.int64(st[S_REDOS]), "1", "steps redone after a stage left the skin"),
+        "clog_time": _t("clog", r.clog_time, "time of the last exit before the clog"),
+        "unclog_time": _t("clog", r.unclog_time, "time the clog was detected and its arch removed"),
+        "clog_exits": _n("clog", np.asarray(r.clog_exits, np.int64), "clog_exits",
+                         "droplets exited since the previous clog"),
+        "arch_size": _n("clog", np.asarray([len(a) for a in r.arch_ids], np.int64), "arch_size",
+                        "droplets in the arch"),
+        "arch_droplet_id": _n(("clog", "arch_member"), arch, "arch_droplet_id",
+                              "identifiers of the arch droplets (-1 = none)"),
+        "snapshot_x": _l(("snapshot", "slot"), pad(r.snap_x, np.nan, float), "droplet centre, flow direction"),
+        "snapshot_y": _l(("snapshot", "slot"), pad(r.snap_y, np.nan, float), "droplet centre, transverse"),
+        "snapshot_radius": _l(("snapshot", "slot"), pad(r.snap_r, np.nan, float), "droplet radius"),
+        "snapshot_droplet_id": _n(("snapshot", "slot"), pad(r.snap_id, -1, np.int64), "snapshot_droplet_id",
+                                  "droplet identifier (-1 = empty)"),
+        "n_steps": _n((), st[S_STEPS], "n_steps", "time steps taken"),
+        "n_neighbour_rebuilds": _n((), st[S_REBUILDS], "n_neighbour_rebuilds", "neighbour-list rebuilds"),
+        "n_step_redos": _n((), st[S_REDOS], "n_step_redos", "steps redone after a stage left the skin"),
         "mean_solver_iterations": _v((), float(st[S_ITERS]) / solves if solves else 0.0, "1",
                                      "mean conjugate-gradient iterations per viscous solve (exact only)"),
-        "final_time": _v((), e.time, T_UNITS, "simulated time at the end of the run"),
-        "n_droplets_left": _v((), np.int64(e.n), "1", "droplets in the hopper at the end"),
+        "final_time": _t((), e.time, "simulated time at the end of the run"),
+        "n_droplets_left": _n((), e.n, "n_droplets_left", "droplets in the hopper at the end"),
     }
     coords = {
-        "time": ("time", np.asarray(r.sample_time, float), {"units": T_UNITS, "long_name": "sample time"}),
-        "snapshot_time": ("snapshot", np.asarray(r.snap_time, float), {"units": T_UNITS, "long_name": "snapshot time"}),
+        "exit": _n("exit", np.arange(et.size), "exit", "exit number in time order (0 = first exit)"),
+        s: _t(s, r.sample_time, "sample time"),
+        "snapshot_time": _t("snapshot", r.snap_time, "snapshot time"),
     }
     attrs = {
-        "title": "hopperflow simulation run",
+        **file_attrs(TITLE),
         "config": p.to_yaml(),
         "seed": p.run.seed,
         "driving_mode": p.driving.mode,
@@ -101,7 +170,7 @@ def run_dataset(run) -> xr.Dataset:
         **{f"fastforward_{k}": v for k, v in run.ff.stats.items()},
         **provenance(),
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return cf_dataset(xr.Dataset(data, coords=coords, attrs=attrs))
 
 
 def _free_space(folder: Path) -> str:

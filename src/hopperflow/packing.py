@@ -71,25 +71,31 @@ def make_packing(p, on_chunk=None) -> dict:
 
 
 def packing_dataset(p, pk: dict) -> xr.Dataset:
-    from .provenance import provenance
+    """The packing file: positions and radii (dimensionless: units "1", scale in long_name), int32 ids,
+    CF global attributes, and the parameters it was made for (``packing_*``, read by load_packing)."""
+    from .output import L_SCALE, cf_dataset, int32, scaled
+    from .provenance import file_attrs, provenance
+
+    def length(values, long_name):
+        return ("droplet", values, {"units": "1", "long_name": scaled(long_name, L_SCALE)})
 
     ds = xr.Dataset(
         {
-            "x": ("droplet", pk["pos"][:, 0], {"units": "simulation length (mean radius = radius_mean)",
-                                               "long_name": "droplet centre, flow direction (exit at x = 0)"}),
-            "y": ("droplet", pk["pos"][:, 1], {"units": "simulation length", "long_name": "droplet centre, transverse"}),
-            "radius": ("droplet", pk["rad"], {"units": "simulation length", "long_name": "droplet radius"}),
-            "droplet_id": ("droplet", pk["ids"], {"units": "1", "long_name": "droplet identifier"}),
+            "x": length(pk["pos"][:, 0], "droplet centre, flow direction (exit at x = 0)"),
+            "y": length(pk["pos"][:, 1], "droplet centre, transverse"),
+            "radius": length(pk["rad"], "droplet radius"),
+            "droplet_id": ("droplet", int32(pk["ids"], "droplet_id"),
+                           {"units": "1", "long_name": "droplet identifier"}),
         },
         attrs={
-            "title": "hopperflow settled packing", "config": p.to_yaml(), "seed": p.run.seed,
+            **file_attrs("hopperflow settled packing"), "config": p.to_yaml(), "seed": p.run.seed,
             "settle_time": pk["settle_time"], "settle_max_speed": pk["settle_speed"],
             "settled": np.int8(pk["settled"]),
             "shift_back": pk["shift"], **provenance(),
             **{f"packing_{k}": v for k, v in _packing_key_values(p).items()},
         },
     )
-    return ds
+    return cf_dataset(ds)
 
 
 def _packing_key_values(p) -> dict:

@@ -1,12 +1,24 @@
-"""Where a result came from: package version and git commit."""
+"""Where a result came from: package, numpy, numba and Python versions and the git commit; and the
+global attributes every NetCDF the package writes carries (CF ``Conventions``, ``history``, ``references``)."""
 
 from __future__ import annotations
 
+import datetime
 import functools
+import platform
+import shlex
 import subprocess
+import sys
+from importlib import metadata
 from pathlib import Path
 
+import numpy as np
+
 from . import __version__
+
+CONVENTIONS = "CF-1.8"
+REFERENCES = ("Hong, Desmond, Chen & Weeks, \"Clogging and avalanches in quasi-2D emulsion hopper flow\" "
+              "(the paper this package reproduces)")
 
 
 @functools.lru_cache(maxsize=1)
@@ -26,5 +38,25 @@ def git_commit() -> str:
         return "unknown"
 
 
+@functools.lru_cache(maxsize=1)
+def _numba_version() -> str:
+    try:  # from the installed metadata: importing numba here would slow every reader down
+        return metadata.version("numba")
+    except metadata.PackageNotFoundError:
+        return "not installed"
+
+
 def provenance() -> dict[str, str]:
-    return {"hopperflow_version": __version__, "git_commit": git_commit()}
+    return {"hopperflow_version": __version__, "git_commit": git_commit(), "numpy_version": np.__version__,
+            "numba_version": _numba_version(), "python_version": platform.python_version()}
+
+
+def history() -> str:
+    """CF ``history``: when (ISO 8601, UTC) and by which command line the file was made."""
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return f"{now}: {shlex.join(sys.argv) if sys.argv else 'python'}"
+
+
+def file_attrs(title: str) -> dict[str, str]:
+    """The global attributes of a NetCDF file with this ``title``: CF conventions, history, references."""
+    return {"title": title, "Conventions": CONVENTIONS, "history": history(), "references": REFERENCES}

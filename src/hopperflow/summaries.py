@@ -6,6 +6,13 @@ figure scripts read only these summaries, so restyling a figure never
 touches a simulation, and every fitted value lives here, not in plotting
 code.  Intervals are taken from steady-state exits only (after the run's
 transient), pooled over seeds unless stated.
+
+Each summary carries CF-1.8 metadata as the run files do (output.py): the
+title "hopperflow figure summary", ``Conventions``, ``history`` and
+``references``; the model's dimensionless quantities have units "1" and
+their scale in ``long_name``; counts are int32; coordinates have no
+``_FillValue``.  Run files are read with runfile.open_run, which also reads
+those written before the samples' coordinate was renamed ``sample_time``.
 """
 
 from __future__ import annotations
@@ -19,15 +26,23 @@ import yaml
 
 from . import analysis
 from .hopper import Hopper
+from .output import G_SCALE, L_SCALE, T_SCALE, cf_dataset, int32
 from .params import load_params
-from .provenance import provenance
+from .provenance import file_attrs, provenance
+from .runfile import SAMPLE_TIME, open_run
 
-T = "b_droplet <R> / F0 (simulation time)"
-L = "simulation length"
+TITLE = "hopperflow figure summary"
+T, L, G = T_SCALE, L_SCALE, G_SCALE  # scales of dimensionless model quantities (units "1")
+RATE = "droplets per unit of b_droplet <R> / F0"
+RATE_COORD = {"units": "1", "long_name": f"flux rate r ({RATE})"}
+WIDTH_COORD = {"units": "1", "long_name": "exit width w/d (units of the mean droplet diameter d)"}
+STIFFNESS_COORD = {"units": "1", "long_name": "stiffness s (per simulation length unit squared)"}
+G_COORD = {"units": "1", "long_name": f"fixed driving g ({G})"}
+SECONDS = ("s", "second", "seconds")
 
 
 def load_run(path):
-    ds = xr.load_dataset(path, engine="netcdf4")
+    ds = open_run(path)
     return ds, load_params(yaml.safe_load(ds.attrs["config"]))
 
 
@@ -47,11 +62,17 @@ def _geometry_attrs(p) -> dict:
 
 
 def _attrs(figure: str, sources) -> dict:
-    return {"figure": figure, "sources": "\n".join(str(s) for s in sources), **provenance()}
+    return {**file_attrs(TITLE), "figure": figure, "sources": "\n".join(str(s) for s in sources), **provenance()}
 
 
-def _v(dims, data, units, long_name):
-    return (dims, data, {"units": units, "long_name": long_name})
+def _v(dims, data, units, long_name, scale=None):
+    return (dims, data, {"units": units, "long_name": f"{long_name} ({scale})" if scale else long_name})
+
+
+def _count(dims, data, name, long_name):
+    """A count or index: int32 when every value is an integer, float when NaN marks a missing one."""
+    a = np.asarray(data)
+    return _v(dims, int32(a, name) if a.dtype.kind in "iu" else a, "1", long_name)
 
 
 def _pad(rows, fill=np.nan):
@@ -66,12 +87,12 @@ def _pad(rows, fill=np.nan):
 def summarize_chamber(packing_path) -> xr.Dataset:
     ds = xr.load_dataset(packing_path, engine="netcdf4")
     p = load_params(yaml.safe_load(ds.attrs["config"]))
-    out = xr.Dataset(
-        {"x": _v("droplet", ds.x.values, L, "droplet centre, flow direction"),
-         "y": _v("droplet", ds.y.values, L, "droplet centre, transverse"),
-         "radius": _v("droplet", ds.radius.values, L, "droplet radius")},
+    out = cf_dataset(xr.Dataset(
+        {"x": _v("droplet", ds.x.values, "1", "droplet centre, flow direction", L),
+         "y": _v("droplet", ds.y.values, "1", "droplet centre, transverse", L),
+         "radius": _v("droplet", ds.radius.values, "1", "droplet radius", L)},
         attrs={**_attrs("chamber", [packing_path]), **_geometry_attrs(p), "n_droplets": int(ds.sizes["droplet"])},
-    )
+    ))
     return out
 
 
@@ -85,16 +106,16 @@ def summarize_simpic(run_path) -> xr.Dataset:
     exit_of = dict(zip(ds.droplet_id.values.tolist(), ds.exit_time.values.tolist()))
     t_exit = np.array([exit_of.get(int(i), np.nan) for i in ids[keep]])
     fit = analysis.fit_power_law(steady_intervals(ds) * p.driving.rate)
-    return xr.Dataset(
-        {"x": _v("droplet", ds.snapshot_x.values[0][keep], L, "droplet centre, flow direction"),
-         "y": _v("droplet", ds.snapshot_y.values[0][keep], L, "droplet centre, transverse"),
-         "radius": _v("droplet", ds.snapshot_radius.values[0][keep], L, "droplet radius"),
-         "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), T,
-                         "time after the snapshot at which the droplet exits (NaN: not within the run)")},
+    return cf_dataset(xr.Dataset(
+        {"x": _v("droplet", ds.snapshot_x.values[0][keep], "1", "droplet centre, flow direction", L),
+         "y": _v("droplet", ds.snapshot_y.values[0][keep], "1", "droplet centre, transverse", L),
+         "radius": _v("droplet", ds.snapshot_radius.values[0][keep], "1", "droplet radius", L),
+         "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), "1",
+                         "time after the snapshot at which the droplet exits (NaN: not within the run)", T)},
         attrs={**_attrs("simpic", [run_path]), **_geometry_attrs(p), "rate": p.driving.rate,
                "stiffness": p.driving.stiffness, "snapshot_time": float(ds.snapshot_time.values[0]),
                "alpha": fit["alpha"], "alpha_err": fit["alpha_err"], "n_tail": fit["n_tail"]},
-    )
+    ))
 
 
 def summarize_intervala(run_path) -> xr.Dataset:
@@ -123,16 +144,16 @@ def summarize_intervala(run_path) -> xr.Dataset:
                       ds.snapshot_radius.values[s][keep], ids[keep])
     data = {}
     for name, (x, y, r, ids) in rows.items():
-        data[f"{name}_x"] = _v(f"{name}_droplet", x, L, f"droplet centre x, {name} snapshot")
-        data[f"{name}_y"] = _v(f"{name}_droplet", y, L, f"droplet centre y, {name} snapshot")
-        data[f"{name}_radius"] = _v(f"{name}_droplet", r, L, f"droplet radius, {name} snapshot")
-        data[f"{name}_id"] = _v(f"{name}_droplet", ids, "1", f"droplet identifier, {name} snapshot")
-    return xr.Dataset(data, attrs={
+        data[f"{name}_x"] = _v(f"{name}_droplet", x, "1", f"droplet centre x, {name} snapshot", L)
+        data[f"{name}_y"] = _v(f"{name}_droplet", y, "1", f"droplet centre y, {name} snapshot", L)
+        data[f"{name}_radius"] = _v(f"{name}_droplet", r, "1", f"droplet radius, {name} snapshot", L)
+        data[f"{name}_id"] = _count(f"{name}_droplet", ids, f"{name}_id", f"droplet identifier, {name} snapshot")
+    return cf_dataset(xr.Dataset(data, attrs={
         **_attrs("intervala", [run_path]), **_geometry_attrs(p),
         "first_snapshot_time": float(st[sa]), "second_snapshot_time": float(st[sb]),
         "first_exit_time": float(et[k]), "second_exit_time": float(et[k + 1]),
         "first_exit_id": int(eid[k]), "second_exit_id": int(eid[k + 1]), "delta_t": float(et[k + 1] - et[k]),
-        "rate": p.driving.rate, "stiffness": p.driving.stiffness})
+        "rate": p.driving.rate, "stiffness": p.driving.stiffness}))
 
 
 # ---- compliance sweeps -----------------------------------------------------
@@ -152,16 +173,16 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
     rt, g = [], []
     for r in rates:
         ds = groups[r][0][0]
-        rt.append(ds.time.values * r)
+        rt.append(ds[SAMPLE_TIME].values * r)
         g.append(ds.g.values)
     s = groups[rates[0]][0][1].driving.stiffness
-    return xr.Dataset(
+    return cf_dataset(xr.Dataset(
         {"rt": _v(("rate", "sample"), _pad(rt), "1", "normalised time r t (droplets pumped in)"),
-         "g": _v(("rate", "sample"), _pad(g), "F0 / <R>^2", "driving force per R^2")},
-        coords={"rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"})},
+         "g": _v(("rate", "sample"), _pad(g), "1", "driving force per R^2", G)},
+        coords={"rate": ("rate", np.array(rates), RATE_COORD)},
         attrs={**_attrs("gravtime", run_paths), "stiffness": s,
                "exit_width_d": groups[rates[0]][0][1].hopper.exit_width},
-    )
+    ))
 
 
 def _interval_fits(groups, bootstrap: int = 0, seed: int = 0):
@@ -189,16 +210,16 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
         fits.append((rate, fit, expo, pooled.size, analysis.fit_exponential(pooled)))
     rates = np.array([f[0] for f in fits])
     p0 = next(iter(groups.values()))[0][1]
-    return xr.Dataset(
+    return cf_dataset(xr.Dataset(
         {"bin_centre": _v(("rate", "bin"), _pad(centres), "1", "normalised interval r Delta t (log-bin centre)"),
          "pdf": _v(("rate", "bin"), _pad(dens), "1", "probability density of r Delta t"),
          "alpha": _v("rate", np.array([f[1]["alpha"] for f in fits]), "1", "power-law tail exponent"),
          "alpha_err": _v("rate", np.array([f[1]["alpha_err"] for f in fits]), "1", "standard error of alpha"),
          "xmin": _v("rate", np.array([f[1]["xmin"] for f in fits]), "1", "start of the power-law tail (r Delta t)"),
-         "n_tail": _v("rate", np.array([f[1]["n_tail"] for f in fits]), "1", "intervals in the tail"),
+         "n_tail": _count("rate", np.array([f[1]["n_tail"] for f in fits]), "n_tail", "intervals in the tail"),
          "exp_rate": _v("rate", np.array([f[4]["rate"] for f in fits]), "1",
                         "exponential fit to all intervals: decay rate of p(r Delta t)"),
-         "n_intervals": _v("rate", np.array([f[3] for f in fits]), "1", "intervals pooled over seeds"),
+         "n_intervals": _count("rate", np.array([f[3] for f in fits]), "n_intervals", "intervals pooled over seeds"),
          "flow_class": _v("rate", np.array([f[1]["class"] for f in fits], object), "1",
                           "power law / intermediate / exponential (analysis.classify)"),
          "p_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["p"] for f in fits]), "1",
@@ -207,16 +228,16 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
                          "log-likelihood ratio, power law vs exponential on the tail"),
          "exp_rate_tail": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
                              "exponential fitted to the tail (x >= xmin): decay rate")},
-        coords={"rate": ("rate", rates, {"units": "1 / time", "long_name": "flux rate r"})},
+        coords={"rate": ("rate", rates, RATE_COORD)},
         attrs={**_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness, "exit_width_d": p0.hopper.exit_width},
-    )
+    ))
 
 
 def _steady_g(ds):
     t0 = ds.attrs.get("transient_end_time", np.nan)
     if not np.isfinite(t0):
         return np.zeros(0)
-    return ds.g.values[ds.time.values > t0]
+    return ds.g.values[ds[SAMPLE_TIME].values > t0]
 
 
 def summarize_gravity(run_paths) -> xr.Dataset:
@@ -268,23 +289,23 @@ def summarize_gravity(run_paths) -> xr.Dataset:
         nclog[i, j] = cp["n_clogs"]
         nexit[i, j] = total_exits
     a0 = next(iter(cg.values()))[0][1] if cg else next(iter(fg.values()))[0][1]
-    return xr.Dataset(
-        {"mean_g": _v(("exit_width", "rate"), mean_g, "F0 / <R>^2", "time-averaged g in steady state"),
-         "g_p10": _v(("exit_width", "rate"), p10, "F0 / <R>^2", "10th percentile of g"),
-         "g_p90": _v(("exit_width", "rate"), p90, "F0 / <R>^2", "90th percentile of g"),
-         "mean_g_seed_sd": _v(("exit_width", "rate"), seed_sd, "F0 / <R>^2", "spread of <g> over seeds"),
-         "compliance_flux": _v(("exit_width", "rate"), flux_c, "1 / time", "measured steady outflow rate"),
-         "fixed_flux": _v(("exit_width", "g"), flux, "1 / time", "fixed-g mean flux <r> over flowing time"),
+    return cf_dataset(xr.Dataset(
+        {"mean_g": _v(("exit_width", "rate"), mean_g, "1", "time-averaged g in steady state", G),
+         "g_p10": _v(("exit_width", "rate"), p10, "1", "10th percentile of g", G),
+         "g_p90": _v(("exit_width", "rate"), p90, "1", "90th percentile of g", G),
+         "mean_g_seed_sd": _v(("exit_width", "rate"), seed_sd, "1", "spread of <g> over seeds", G),
+         "compliance_flux": _v(("exit_width", "rate"), flux_c, "1", "measured steady outflow rate", RATE),
+         "fixed_flux": _v(("exit_width", "g"), flux, "1", "fixed-g mean flux <r> over flowing time", RATE),
          "p_clog": _v(("exit_width", "g"), pc, "1", "clogging probability per droplet, 1/<N>"),
          "p_clog_lo": _v(("exit_width", "g"), plo, "1", "lower end of the 68% interval"),
          "p_clog_hi": _v(("exit_width", "g"), phi, "1", "upper end of the interval (rule of three if no clog)"),
          "n_clogs": _v(("exit_width", "g"), nclog, "1", "clogs observed"),
          "n_exits": _v(("exit_width", "g"), nexit, "1", "droplets exited in the fixed-g runs")},
-        coords={"exit_width": ("exit_width", np.array(widths), {"units": "d", "long_name": "exit width w/d"}),
-                "rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"}),
-                "g": ("g", np.array(gs), {"units": "F0 / <R>^2", "long_name": "fixed driving g"})},
+        coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
+                "rate": ("rate", np.array(rates), RATE_COORD),
+                "g": ("g", np.array(gs), G_COORD)},
         attrs={**_attrs("gravity", run_paths), "stiffness": a0.driving.stiffness},
-    )
+    ))
 
 
 def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0) -> xr.Dataset:
@@ -310,7 +331,7 @@ def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0
     ar = table(rates, lambda w, r: (w, r, stiffness))
     as_ = table(stiffs, lambda w, s: (w, rate, s))
     dims_r, dims_s = ("exit_width", "rate"), ("exit_width", "stiffness")
-    return xr.Dataset(
+    return cf_dataset(xr.Dataset(
         {"alpha_vs_rate": _v(dims_r, ar[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
          "alpha_vs_rate_err": _v(dims_r, ar[1], "1", "standard error of the pooled fit"),
          "alpha_vs_rate_seed_sd": _v(dims_r, ar[2], "1", "spread of alpha over seeds"),
@@ -321,11 +342,11 @@ def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0
          "alpha_vs_stiffness_seed_sd": _v(dims_s, as_[2], "1", "spread of alpha over seeds"),
          "alpha_vs_stiffness_n_tail": _v(dims_s, as_[3], "1", "intervals in the fitted tail"),
          "alpha_vs_stiffness_boot_std": _v(dims_s, as_[4], "1", "bootstrap spread of alpha, x_min re-chosen")},
-        coords={"exit_width": ("exit_width", np.array(widths), {"units": "d", "long_name": "exit width w/d"}),
-                "rate": ("rate", np.array(rates), {"units": "1 / time", "long_name": "flux rate r"}),
-                "stiffness": ("stiffness", np.array(stiffs), {"units": "1 / area", "long_name": "stiffness s"})},
+        coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
+                "rate": ("rate", np.array(rates), RATE_COORD),
+                "stiffness": ("stiffness", np.array(stiffs), STIFFNESS_COORD)},
         attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate, "bootstrap": bootstrap},
-    )
+    ))
 
 
 # ---- experiments (the paper's experimental-analysis figures) ---------------
@@ -383,25 +404,27 @@ def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int =
     def col(key, sub=None):
         return np.array([(f[key][sub] if sub else f[key]) if key in f else np.nan for f in fits], float)
 
-    ex = np.arange(len(exps))
+    ex = np.arange(len(exps), dtype=np.int32)
     units = exps[0].time_units
+    tu, ts, ru, rs = _time_units(units)
     data = {
         "experiment_id": _v("experiment", np.array([e.id for e in exps], object), "1", "experiment identifier"),
         "source": _v("experiment", np.array([e.source for e in exps], object), "1", "simulation or experiment"),
         "phi": _v("experiment", np.array([e.phi for e in exps]), "1", "area fraction near the exit"),
-        "flux": _v("experiment", np.array([e.flux for e in exps]), f"1 / {units}", "mean exit rate"),
-        "n_exits": _v("experiment", np.array([e.exit_times.size for e in exps]), "1", "exits analysed"),
+        "flux": _v("experiment", np.array([e.flux for e in exps]), ru, "mean exit rate", rs),
+        "n_exits": _count("experiment", np.array([e.exit_times.size for e in exps]), "n_exits", "exits analysed"),
         "alpha": _v("experiment", col("alpha"), "1", "power-law exponent of P(Delta t) (x_min by KS)"),
         "alpha_err": _v("experiment", col("alpha_err"), "1", "standard error of alpha at the chosen x_min"),
         "alpha_boot_std": _v("experiment", col("alpha_boot_std"), "1",
                              "bootstrap spread of alpha, x_min re-chosen each time"),
-        "xmin": _v("experiment", col("xmin"), units, "start of the power-law tail"),
+        "xmin": _v("experiment", col("xmin"), tu, "start of the power-law tail", ts),
         "n_tail": _v("experiment", col("n_tail"), "1", "intervals in the tail"),
-        "exp_rate": _v("experiment", col("exponential", "rate"), f"1 / {units}", "exponential fit on the tail"),
+        "exp_rate": _v("experiment", col("exponential", "rate"), ru, "exponential fit on the tail", rs),
         "tpl_alpha": _v("experiment", col("truncated_power_law", "alpha"), "1", "truncated power law: exponent"),
-        "tpl_rate": _v("experiment", col("truncated_power_law", "rate"), f"1 / {units}",
-                       "truncated power law: cutoff rate"),
-        "lr_pl_exp": _v("experiment", col("pl_vs_exp", "R"), "1", "log-likelihood ratio power law / exponential (tail)"),
+        "tpl_rate": _v("experiment", col("truncated_power_law", "rate"), ru,
+                       "truncated power law: cutoff rate", rs),
+        "lr_pl_exp": _v("experiment", col("pl_vs_exp", "R"), "1",
+                        "log-likelihood ratio power law / exponential (tail)"),
         "p_pl_exp": _v("experiment", col("pl_vs_exp", "p"), "1", "Vuong p-value of lr_pl_exp"),
         "lr_pl_exp_broad": _v("experiment", col("pl_vs_exp_broad", "R"), "1",
                               "log-likelihood ratio power law / exponential (broad sample)"),
@@ -411,16 +434,26 @@ def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int =
         "p_pl_tpl": _v("experiment", col("pl_vs_truncated", "p"), "1", "chi^2 (1 dof) p-value of lr_pl_tpl"),
         "flow_class": _v("experiment", np.array([f["class"] for f in fits], object), "1",
                          "power law / intermediate / exponential (analysis.classify)"),
-        "window": _v("experiment", np.array(windows), units, "window holding 10 exits on average"),
+        "window": _v("experiment", np.array(windows), tu, "window holding 10 exits on average", ts),
         "count_skewness": _v("experiment", np.array(skews), "1", "skewness of exits per window"),
-        "example_index": _v("example", np.array(picks), "1", "experiment shown as smooth / intermediate / avalanche"),
-        "example_time": _v(("example", "exit_rank"), _pad(cum_t), units, "exit time from the first exit"),
+        "example_index": _count("example", np.array(picks), "example_index",
+                                "experiment shown as smooth / intermediate / avalanche"),
+        "example_time": _v(("example", "exit_rank"), _pad(cum_t), tu, "exit time from the first exit", ts),
         "example_cumulative": _v(("example", "exit_rank"), _pad(cum_n), "1", "droplets out"),
         "example_counts": _v(("example", "window_index"), _pad(counts), "1", "exits per window"),
         "example_pdf_x": _v(("example", "bin"), _pad(pdf_x), "1", "Delta t / <Delta t> (log-bin centre)"),
         "example_pdf": _v(("example", "bin"), _pad(pdf_y), "1", "probability density of Delta t / <Delta t>"),
     }
-    return xr.Dataset(data, coords={"experiment": ex, "example": ("example", list(EXAMPLE_LABELS))},
-                      attrs={**_attrs("experiments", inputs), "time_units": units,
-                             "classification_rule": yaml.safe_dump(analysis.CLASS_RULE),
-                             "bootstrap": bootstrap, "gof": gof})
+    coords = {"experiment": ("experiment", ex, {"units": "1", "long_name": "experiment number, in input order"}),
+              "example": ("example", list(EXAMPLE_LABELS), {"long_name": "kind of flow the example shows"})}
+    return cf_dataset(xr.Dataset(data, coords=coords,
+                                 attrs={**_attrs("experiments", inputs), "time_units": units,
+                                        "classification_rule": yaml.safe_dump(analysis.CLASS_RULE),
+                                        "bootstrap": bootstrap, "gof": gof}))
+
+
+def _time_units(units: str):
+    """(units, scale) of a time and of a rate in ``units``: seconds, or the model's dimensionless time."""
+    if str(units).lower() in SECONDS:
+        return "s", None, "s-1", None
+    return "1", T, "1", "per unit of b_droplet <R> / F0"

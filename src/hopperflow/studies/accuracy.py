@@ -39,10 +39,13 @@ import numpy as np
 import xarray as xr
 
 from ..analysis.comparison import OBSERVABLES, two_sample_p, within_noise
-from ..params import ConfigError, load_params
-from ..radii import CUT_SIGMAS
 from ..driving import chamber_g
 from ..engine import Engine, SimulationError
+from ..output import cf_dataset
+from ..params import ConfigError, load_params
+from ..provenance import file_attrs, provenance
+from ..radii import CUT_SIGMAS
+from ..runfile import SAMPLE_TIME, open_run
 from ..stability import dt_limit
 from ..sweeps import Point, _merge, engine_config
 
@@ -210,29 +213,35 @@ def divergence(cfg: dict, scene: str, seed: int, packing) -> xr.Dataset:
         g_err = float(np.max(np.abs(g - ref_g)) / np.mean(np.abs(ref_g)))
         rows.append((pos_err, g_err, cost / window, 1))
     pos_err, g_err, cost, ok = (np.array(v) for v in zip(*rows))
-    return xr.Dataset(
+    return cf_dataset(xr.Dataset(
         {
             **_candidate_vars(cands),
-            "position_error": ("candidate", pos_err, {"units": "radius_mean",
-                                                      "long_name": "RMS distance to the reference after the window"}),
+            "position_error": ("candidate", pos_err, {"units": "1", "long_name": "RMS distance to the reference "
+                                                      "after the window (units of droplets.radius_mean)"}),
             "g_error": ("candidate", g_err, {"units": "1", "long_name": "max |g - g_ref| over the window / mean g"}),
-            "cost": ("candidate", cost, {"units": "core-s per time unit",
-                                          "long_name": "process time per simulated time unit"}),
-            "stable": ("candidate", ok.astype(np.int8), {"long_name": "ran the window without a blow-up"}),
+            "cost": ("candidate", cost, {"units": "s", "long_name": "process time (core seconds) per simulated "
+                                          "time unit (b_droplet <R> / F0)"}),
+            "stable": ("candidate", ok.astype(np.int8), {"long_name": "ran the window without a blow-up",
+                                                         "flag_values": np.array([0, 1], np.int8),
+                                                         "flag_meanings": "blew_up stable"}),
         },
         coords={"candidate": [candidate_name(c) for c in cands]},
-        attrs={"scene": scene, "seed": seed, "window": window, "sample_spacing": spacing, "warmup": acc["warmup"],
-               "g_start": g0},
-    )
+        attrs={**file_attrs("hopperflow speed/accuracy window"), "scene": scene, "seed": seed, "window": window,
+               "sample_spacing": spacing, "warmup": acc["warmup"], "g_start": g0, **provenance()},
+    ))
 
 
 def _candidate_vars(cands):
     return {
-        "method": ("candidate", [c["method"] for c in cands]),
-        "dt": ("candidate", np.array([c["dt"] for c in cands], float)),
-        "viscous": ("candidate", [c["viscous"] for c in cands]),
-        "tol": ("candidate", np.array([c["tol"] if c["tol"] is not None else np.nan for c in cands], float)),
-        "fastforward": ("candidate", np.array([int(bool(c.get("fastforward"))) for c in cands], np.int8)),
+        "method": ("candidate", [c["method"] for c in cands], {"long_name": "integration method"}),
+        "dt": ("candidate", np.array([c["dt"] for c in cands], float),
+               {"units": "1", "long_name": "time step (units of b_droplet <R> / F0)"}),
+        "viscous": ("candidate", [c["viscous"] for c in cands], {"long_name": "viscous scheme"}),
+        "tol": ("candidate", np.array([c["tol"] if c["tol"] is not None else np.nan for c in cands], float),
+                {"units": "1", "long_name": "viscous solver tolerance (NaN: none)"}),
+        "fastforward": ("candidate", np.array([int(bool(c.get("fastforward"))) for c in cands], np.int8),
+                        {"units": "1", "long_name": "fast-forward on (1) or off (0)",
+                         "flag_values": np.array([0, 1], np.int8), "flag_meanings": "off on"}),
     }
 
 
@@ -247,7 +256,7 @@ def run_observables(ds: xr.Dataset) -> dict:
     t0 = float(ds.attrs["transient_end_time"])
     t0 = 0.0 if not math.isfinite(t0) else t0
     if ds.attrs["driving_mode"] == "compliance":
-        steady = ds.time.values > t0
+        steady = ds[SAMPLE_TIME].values > t0
         n = steady_exit_times(ds).size
         iv = steady_intervals(ds)
         alpha = fit_power_law(iv)["alpha"] if iv.size >= 20 else math.nan
@@ -275,7 +284,7 @@ def run_samples(ds: xr.Dataset, clog_time: float) -> dict:
         t = t[t > t0] if math.isfinite(t0) else t
         if t.size > 1:
             ends = t[1:][np.diff(t) > clog_time]
-            out["g_break"] = np.interp(ends, ds.time.values, ds.g.values)
+            out["g_break"] = np.interp(ends, ds[SAMPLE_TIME].values, ds.g.values)
     return out
 
 
@@ -300,8 +309,8 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     clog_time = load_params(cfg["engine"]).clog.quiet_time
     by = by_name(cfg)
     for a, s in enumerate(sc):
-        runs = {name: [xr.load_dataset(f"{results_dir}/{stat_stem(s, name, k)}.nc", engine="netcdf4")
-                       for k in acc["seeds"]] for name in names}
+        runs = {name: [open_run(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
+                for name in names}
         per_run = {}
         for name in names:
             smp = [run_samples(ds, clog_time) for ds in runs[name]]
@@ -323,7 +332,7 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
                 if x.size:
                     mean[o][a, b] = x.mean()
                     sem[o][a, b] = x.std(ddof=1) / math.sqrt(x.size) if x.size > 1 else np.nan
-    data = {"cost": (("scene", "candidate"), cost, {"units": "core-s per run", "long_name": "mean CPU time of a run"})}
+    data = {"cost": (("scene", "candidate"), cost, {"units": "s", "long_name": "mean CPU time of a run, core-s"})}
     for o in OBSERVABLES:
         err = np.abs(mean[o] - mean[o][:, :1])
         noise = np.sqrt(sem[o] ** 2 + sem[o][:, :1] ** 2)
@@ -395,8 +404,7 @@ def to_csv(ds: xr.Dataset) -> str:
 
 def write_outputs(ds: xr.Dataset, nc, csv_path) -> None:
     from ..output import write_atomic
-    from ..provenance import provenance
 
-    ds.attrs.update({"title": "hopperflow speed/accuracy study", **provenance()})
-    write_atomic(ds, nc)
+    ds.attrs.update({**file_attrs("hopperflow speed/accuracy study"), **provenance()})
+    write_atomic(cf_dataset(ds), nc)
     Path(csv_path).write_text(to_csv(ds))

@@ -27,9 +27,11 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..hopper import F0
-from ..params import load_params
 from ..engine import Engine, SimulationError
+from ..hopper import F0
+from ..output import L_SCALE, T_SCALE, cf_dataset, scaled
+from ..params import load_params
+from ..provenance import file_attrs, provenance
 from ..stability import STABILITY_INTERVAL, dt_limit
 
 LONE_G = 0.05  # driving of the lone-droplet test
@@ -135,21 +137,31 @@ def run_study(radii=(0.4, 0.5, 0.7, 1.0, 1.3), methods=("rk4", "rk2", "euler"), 
                 rmin[a, b, c] = r0
                 lim = dt_limit("rk4", r0, law)
                 jam[a, b, c] = first_failure_scan(ok, 0.02, 4.0 * lim)
-    return xr.Dataset(
+
+    def dt(long_name):  # the model's time is dimensionless: units "1", the scale in long_name
+        return {"units": "1", "long_name": scaled(long_name, T_SCALE)}
+
+    return cf_dataset(xr.Dataset(
         {"lone_dt_max": (("wall_force", "method", "radius"), lone,
-                         {"units": "b <R> / F0", "long_name": "largest stable and accurate dt, lone droplet on a wall"}),
+                         dt("largest stable and accurate dt, lone droplet on a wall")),
          "lone_dt_bound": (("wall_force", "method", "radius"), bound,
-                           {"units": "b <R> / F0", "long_name": "analytic bound: stability interval / relaxation rate"}),
+                           dt("analytic bound: stability interval / relaxation rate")),
          "jammed_dt_max": (("wall_force", "viscous", "polydispersity"), jam,
-                           {"units": "b <R> / F0", "long_name": "largest stable and accurate dt, jammed packing (rk4)"}),
+                           dt("largest stable and accurate dt, jammed packing (rk4)")),
          "jammed_smallest_radius": (("wall_force", "viscous", "polydispersity"), rmin,
-                                    {"units": "simulation length", "long_name": "smallest droplet of the packing"})},
-        coords={"wall_force": list(laws), "method": list(methods), "radius": np.array(radii, float),
-                "viscous": list(viscous), "polydispersity": np.array(polydispersities, float)},
-        attrs={"stability_interval": str(STABILITY_INTERVAL), "lone_g": LONE_G,
+                                    {"units": "1", "long_name": scaled("smallest droplet of the packing", L_SCALE)})},
+        coords={"wall_force": ("wall_force", list(laws), {"long_name": "wall force law"}),
+                "method": ("method", list(methods), {"long_name": "integration method"}),
+                "radius": ("radius", np.array(radii, float),
+                           {"units": "1", "long_name": scaled("radius of the lone droplet", L_SCALE)}),
+                "viscous": ("viscous", list(viscous), {"long_name": "viscous scheme"}),
+                "polydispersity": ("polydispersity", np.array(polydispersities, float),
+                                   {"units": "1", "long_name": "polydispersity of the jammed packing"})},
+        attrs={**file_attrs("hopperflow dt stability study"), **provenance(),
+               "stability_interval": str(STABILITY_INTERVAL), "lone_g": LONE_G,
                "lone_criterion": f"within 1e-6 R of the rest position after {LONE_RELAXATIONS} relaxation times",
                "jammed_criterion": "every droplet within 1e-2 of a dt = 0.005 run after 100 time units, g = 0.01"},
-    )
+    ))
 
 
 def to_table(ds: xr.Dataset) -> str:

@@ -1,0 +1,38 @@
+"""Reading run files: the one place that knows their names, old and new.
+
+Run files written before the CF metadata (see output.py) named the samples'
+dimension and coordinate ``time``; they are now ``sample_time`` (a
+variable named ``time`` is taken by CF checkers for a calendar time, which
+the model's dimensionless time is not).  ``open_run`` gives either kind
+with today's names, so every reader (summaries, experiments, cost, the
+accuracy study) reads both.
+"""
+
+from __future__ import annotations
+
+import xarray as xr
+
+SAMPLE_TIME = "sample_time"
+# names in run files written before this version -> today's
+LEGACY_NAMES = {"time": SAMPLE_TIME}
+
+
+def current_names(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with the legacy names of a run file renamed (a current file is returned as it is)."""
+    old = {k: v for k, v in LEGACY_NAMES.items() if (k in ds.variables or k in ds.dims) and v not in ds.variables}
+    if not old:
+        return ds
+    out = ds.rename(old)
+    out.set_close(ds.close)
+    return out
+
+
+def open_run(path, lazy: bool = False) -> xr.Dataset:
+    """A run file as a Dataset with today's names, read into memory (the file closed again).
+
+    ``lazy=True`` opens it instead (values read on use): close it, or use it
+    in a ``with`` block.
+    """
+    if lazy:
+        return current_names(xr.open_dataset(path, engine="netcdf4"))
+    return current_names(xr.load_dataset(path, engine="netcdf4"))
