@@ -18,6 +18,9 @@ from hopperflow.params import ConfigError
 def test_stiffness_extremes(s):
     try:
         run = _run(driving__stiffness=s, driving__rate=1e-2)
+    except ConfigError as exc:  # one droplet of excess area would drive g far past F0: refused (s a0 <= 10)
+        assert "s a0" in str(exc) and s > 3
+        return
     except SimulationError as exc:  # far more out than pumped in: log of a non-positive number
         assert "1 + s A_excess" in str(exc) and "undefined" in str(exc)
         assert s >= 1.0

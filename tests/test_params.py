@@ -37,7 +37,7 @@ def test_defaults_are_model_md():
         ("integrator", "dt", 0.0, "> 0"),
         ("integrator", "dt", -0.1, "> 0"),
         ("integrator", "method", "rk3", "rk4, rk2, euler"),
-        ("integrator", "tol", 0.0, "(0, 1e-2]"),
+        ("integrator", "tol", 0.0, "[1e-14, 1e-2]"),
         ("run", "exits", 0, ">= 1"),
         ("run", "replace", "yes", "true or false"),
         ("run", "snapshot_times", [-1.0], "times >= 0"),

@@ -163,7 +163,7 @@ def _run_summarize(args) -> int:
         return _fail(f"{s.name} takes exactly one input file")
     options = {o.name: getattr(args, o.name) for o in s.options}
     if any(v is None for v in options.values()):
-        return _fail(f"{s.name} needs " + " and ".join(f"--{o.name}" for o in s.options if o.required))
+        return _fail(f"{s.name} needs " + " and ".join(f"--{o.name}" for o in s.options if options[o.name] is None))
     for f in args.inputs:
         if s.input_kind:
             preflight.input_file(f, s.input_kind, f"{s.name} input")
@@ -198,8 +198,10 @@ def _run_figure(args) -> int:
     try:
         figure = draw(args.figure, ds)
     except (KeyError, AttributeError, IndexError) as exc:
+        made_by = (f"hopperflow summarize {fig.reads.name} ..." if isinstance(fig.reads, Summary)
+                   else f"snakemake study_{fig.reads.name}")
         raise DataError(f"figure {fig.name} cannot be drawn from {args.summary} ({type(exc).__name__}: {exc}): "
-                        f"it reads {fig.reads.path} (hopperflow summarize {fig.reads.name} ...)") from None
+                        f"it reads {fig.reads.path} ({made_by})") from None
     save(figure, args.output)
     return 0
 
@@ -376,9 +378,17 @@ def _add_table(sub):
 def _run_table(args) -> int:
     from . import tables
 
-    preflight.existing_file(args.input, f"{args.study} study output")
+    what = f"{args.study} study output"
+    if preflight.netcdf_title(preflight.existing_file(args.input, what)) is None:
+        return _fail(f"{what} {args.input} is not a NetCDF file (expected results/studies/{args.study}.nc)")
+    if args.config:
+        preflight.existing_file(args.config, f"{args.study} study config")
     preflight.output_path(args.output)
-    tables.write(args.study, args.input, args.output, args.config, args.command)
+    try:
+        tables.write(args.study, args.input, args.output, args.config, args.command)
+    except (KeyError, AttributeError, IndexError) as exc:
+        raise DataError(f"table {args.study} cannot be made from {args.input} ({type(exc).__name__}: {exc}): "
+                        f"it reads results/studies/{args.study}.nc (snakemake study_{args.study})") from None
     return 0
 
 

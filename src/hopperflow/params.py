@@ -64,20 +64,23 @@ def _between(lo: float, hi: float, lo_open=False, hi_open=False):
 SPEC: dict[str, dict[str, Key]] = {
     "droplets": {
         "n": Key("int", 500, _ge(1), ">= 1"),
-        "radius_mean": Key("float", 1.0, _gt(0), "> 0 (simulation length units)"),
+        "radius_mean": Key("float", 1.0, _between(1e-3, 1e3), "in [1e-3, 1e3] (simulation length units; the model "
+                           "is not scale-free: 1 is the convention, 0.5 the paper's literal reading)"),
         "polydispersity": Key("float", 0.1, _between(0, 0.3), "in [0, 0.3] (std/mean of radii)"),
     },
     "hopper": {
         "exit_width": Key("float", 1.4, _gt(0), "> 0 (units of mean diameter d)"),
         "angle_deg": Key("float", 56.0, _between(0, 90, True, True), "in (0, 90) degrees from the flow axis"),
-        "channel_width": Key("float", 20.0, _gt(0), "> 0 (units of d) and > exit_width"),
+        "channel_width": Key("float", 20.0, _between(0, 1e6, True), "in (0, 1e6] (units of d; a million diameters, "
+                             "wider than any packing a machine holds) and > exit_width"),
         "wall_force": Key("str", "linear", choices=("linear", "inverse")),
         "exit_blocked": Key("bool", False),
     },
     "driving": {
         "mode": Key("str", "compliance", choices=("compliance", "fixed")),
-        "rate": Key("float", 1.0e-3, _gt(0), "> 0 (droplets per unit time)"),
-        "stiffness": Key("float", 1.0e-4, _gt(0), "> 0 (per unit area)"),
+        "rate": Key("float", 1.0e-3, _between(0, 1, True), "> 0 and <= 1 (droplets per unit time; faster "
+                    "pumping drives g past any stable dt within steps)"),
+        "stiffness": Key("float", 1.0e-4, _gt(0), "> 0 (per unit area) and s a0 <= 10"),
         "g": Key("float", 0.01, _ge(0), ">= 0 (driving force per R^2)"),
         "g_start": Key("float", 0.0, _between(0, 1), "in [0, 1] (compliance: g at t = 0, a warm start)"),
     },
@@ -85,9 +88,12 @@ SPEC: dict[str, dict[str, Key]] = {
         "method": Key("str", "rk4", choices=("rk4", "rk2", "euler")),
         "dt": Key("float", 0.1, _gt(0), "> 0 (simulation time units)"),
         "viscous": Key("str", "exact", choices=("exact", "lagged")),
-        "tol": Key("float", 1.0e-8, _between(0, 1e-2, True), "in (0, 1e-2] (relative residual)"),
-        "max_iter": Key("int", 1000, _ge(1), ">= 1"),
-        "skin": Key("float", 0.3, _between(0, 5, True), "in (0, 5] (units of radius_mean)"),
+        "tol": Key("float", 1.0e-8, _between(1e-14, 1e-2), "in [1e-14, 1e-2] (relative residual; below 1e-14, "
+                   "about 100 times the rounding of a double, a solve may never meet it)"),
+        "max_iter": Key("int", 1000, _between(100, 10**6), "in [100, 1e6] (a solve from rest takes 20 to 50 "
+                        "iterations at 50 to 200 droplets, so a smaller cap stops good runs)"),
+        "skin": Key("float", 0.3, _between(1e-3, 5), "in [1e-3, 5] (units of radius_mean; a skin the step outruns "
+                    "is doubled at most 30 times)"),
         "allow_unstable_dt": Key("bool", False),
     },
     "clog": {
@@ -115,7 +121,7 @@ SPEC: dict[str, dict[str, Key]] = {
         "max_time": Key("float", 2.0e5, _gt(0), "> 0 (simulation time units)"),
     },
     "run": {
-        "seed": Key("int", 1, _ge(0), ">= 0"),
+        "seed": Key("int", 1, _between(0, 2**63 - 1), "in [0, 2^63 - 1] (stored as a 64-bit integer)"),
         "exits": Key("count", 1000, _ge(1), ">= 1 or .inf"),
         "transient_exits": Key("int", 100, _ge(0), ">= 0"),
         "transient_window": Key("int", 50, _ge(2), ">= 2 (exits in the rate window)"),
@@ -126,7 +132,8 @@ SPEC: dict[str, dict[str, Key]] = {
         "sample_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time units)"),
         "phi_depth": Key("float", 2.0, _gt(0), "> 0 (units of d: depth of the region behind the exit for phi_exit)"),
         "snapshot_times": Key("floats", (), _ge(0), "a list of times >= 0"),
-        "transient_snapshots": Key("int", 0, _ge(0), ">= 0 (snapshots taken from the end of the transient on)"),
+        "transient_snapshots": Key("int", 0, _between(0, 10**5), "in [0, 1e5] (snapshots taken from the end of the "
+                                   "transient on; the run looks through the schedule at every stop)"),
         "transient_snapshot_dt": Key("float", 10.0, _gt(0), "> 0 (simulation time between those snapshots)"),
         "checkpoint_every_s": Key("float", 60.0, _ge(0), ">= 0 (wall-clock seconds)"),
     },
@@ -320,7 +327,63 @@ def _cross_checks(p: dict) -> list[str]:
         errs.append(f"fastforward.min_jump = {ff['min_jump']!r}: must be <= fastforward.max_jump ({ff['max_jump']})")
     if r["sample_dt"] < integ["dt"]:
         errs.append(f"run.sample_dt = {r['sample_dt']!r}: must be >= integrator.dt ({integ['dt']})")
-    return errs
+    return errs + _step_counts(p) + _free_motion(p) + _compliance(p)
+
+
+MAX_S_A0 = 10.0  # g = ln(1 + s a0 k) after k droplets of excess area: at s a0 = 10 one droplet gives g = 2.4
+
+
+def _compliance(p: dict) -> list[str]:
+    """A chamber so stiff that a fraction of a droplet's area moves g by more than the contact force scale: the
+    first droplet that leaves unpumped makes 1 + s A_excess <= 0 and stops the run (s is per unit area, so the
+    bound is on s a0, a0 the mean droplet area)."""
+    from .radii import mean_square_radius
+
+    d, s = p["droplets"], p["driving"]["stiffness"]
+    a0 = math.pi * mean_square_radius(d["radius_mean"], d["polydispersity"])
+    if p["driving"]["mode"] != "compliance" or s * a0 <= MAX_S_A0:
+        return []
+    return [f"driving.stiffness = {s!r}: s a0 = {s * a0:.3g} (a0 = {a0:.3g}, the mean droplet area) is above "
+            f"{MAX_S_A0:g}: one droplet of excess area would drive g to {math.log1p(s * a0):.3g}, and the first "
+            f"droplet out unpumped makes 1 + s A_excess <= 0; use s <= {MAX_S_A0 / a0:.3g}"]
+
+
+def _free_motion(p: dict) -> list[str]:
+    """A droplet without contacts moves g dt per step; the step check stops a run (runaway) at a step that carries
+    a droplet by its radius or more, so a g that does so from the start, while settling or at the run's first g,
+    is refused (like a dt above the stability limit, and unless integrator.allow_unstable_dt)."""
+    from .radii import smallest_radius
+
+    integ, d, drv = p["integrator"], p["droplets"], p["driving"]
+    if integ["allow_unstable_dt"]:
+        return []
+    rmin = smallest_radius(d["radius_mean"], d["polydispersity"])
+    g = {"packing.g": p["packing"]["g"]} | (
+        {"driving.g": drv["g"]} if drv["mode"] == "fixed" else {"driving.g_start": drv["g_start"]})
+    return [f"{k} = {v!r}: a free droplet moves g dt = {v * integ['dt']:.3g} per step of integrator.dt = "
+            f"{integ['dt']!r}, not less than the smallest radius {rmin:.3g}: the run would stop at once (runaway); "
+            "use a smaller dt or g (or integrator.allow_unstable_dt: true)" for k, v in g.items()
+            if not v * integ["dt"] < rmin]
+
+
+MAX_STEPS = 1e15  # time steps a time may span: far beyond any run (1e15 steps of 1 us each: 30 years)
+
+
+def _step_counts(p: dict) -> list[str]:
+    """Times the run counts in steps of dt (stop, samples, snapshots, jumps) must be whole numbers of steps
+    it can count: at most MAX_STEPS (beyond it, or at t / dt = inf, there is no step count)."""
+    dt, r = p["integrator"]["dt"], p["run"]
+    times = {"run.sample_dt": r["sample_dt"], "packing.max_time": p["packing"]["max_time"]}
+    if r["transient_snapshots"]:
+        times["run.transient_snapshot_dt"] = r["transient_snapshot_dt"]
+    if p["fastforward"]["enabled"]:
+        times["fastforward.max_jump"] = p["fastforward"]["max_jump"]
+    if r["max_time"] != INF:
+        times["run.max_time"] = r["max_time"]
+    if r["snapshot_times"]:
+        times["run.snapshot_times"] = max(r["snapshot_times"])
+    return [f"{k} = {t!r}: {t / dt:.3g} steps of integrator.dt = {dt!r}, more than {MAX_STEPS:g} (a shorter time "
+            "or a longer dt)" for k, t in times.items() if not t / dt <= MAX_STEPS]
 
 
 def parse_override(text: str) -> tuple[str, Any]:
