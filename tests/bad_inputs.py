@@ -367,9 +367,7 @@ FITS = [
     C("fit-sidecar-units", "fit with a sidecar in milliseconds", "fit t.csv",
       "time_units = 'ms': exit times must be in seconds", {**TIMES, "t.yaml": "time_units: ms\n"}),
     C("fit-sidecar-invalid", "fit with an invalid sidecar", "fit t.csv", "not valid YAML",
-      {**TIMES, "t.yaml": "id: [\n"},
-      known_bug="experiments._sidecar reads the sidecar with yaml.safe_load and puts PyYAML's multi-line message "
-                "in the error (use yamlio.loads)"),
+      {**TIMES, "t.yaml": "id: [\n"}),
 ]
 EXPORTS = [
     C("export-packing", "export a packing", "export packing.nc -o e.csv",

@@ -26,7 +26,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .errors import DataError
+from . import yamlio
+from .errors import ConfigError, DataError
 
 TIME_UNITS = ("s", "second", "seconds")
 TRACK_COLUMNS = ("frame", "particle", "x", "y")
@@ -67,9 +68,9 @@ def _sidecar(path: Path) -> dict:
     if not side.exists():
         return {}
     try:
-        meta = yaml.safe_load(side.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise DataError(f"{side} (sidecar of {path.name}): not valid YAML: {exc}") from None
+        meta = yamlio.loads(side.read_text(), f"{side} (sidecar of {path.name})") or {}
+    except ConfigError as exc:
+        raise DataError(str(exc)) from None
     if not isinstance(meta, dict):
         raise DataError(f"{side} (sidecar of {path.name}): must be a mapping of keys (id, phi, ...)")
     units = meta.get("time_units")
