@@ -83,11 +83,8 @@ def _run_simulate(args) -> int:
     from .run import simulate
 
     p = _params(args)
-    preflight.output_path(args.output)
-    if args.packing:
-        preflight.input_file(args.packing, "packing")
     _warn_all(preflight.size_check(p))
-    ds = simulate(p, args.output, packing=args.packing, quiet=args.quiet)
+    ds = simulate(p, args.output, packing=args.packing, quiet=args.quiet)  # checks its paths before any work
     if not args.quiet:
         print(f"{args.output}: {ds.sizes['exit']} exits, stopped by {ds.attrs['stop_reason']} "
               f"at t = {float(ds.final_time):.6g}", file=sys.stderr)
