@@ -111,7 +111,7 @@ def test_fixed_g_fast_forward_waits_for_speeds_well_below_g():
         def __init__(self, v):
             self.v = v
 
-        def max_speed(self):
+        def hopper_speed(self):
             return self.v
 
     p = params({"driving": {"mode": "fixed", "g": 0.003}, "fastforward": {"enabled": True}})

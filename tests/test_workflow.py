@@ -194,6 +194,29 @@ def test_changing_one_sweep_point_reruns_only_it_and_its_dependents(smoke_dir):
     assert [o for r, o in jobs if r == "summary"] == ["results/summaries/gravtime.nc"]
 
 
+def test_a_scene_engine_override_reruns_only_that_scenes_points(smoke_dir):
+    cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
+    cfg["scenes"]["gravtime"]["engine"] = {"hopper": {"outlet_length": 5.0, "outlet_walls": True}}
+    (smoke_dir / "config/outlet.yaml").write_text(yaml.safe_dump(cfg))
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/outlet.yaml").stdout)
+    assert sorted({r for r, _ in jobs}) == ["all", "fig_gravtime", "point_config", "simulate", "summary"], jobs
+    sim = sorted(o for r, o in jobs if r == "simulate")  # gravtime's points, renamed; no packing (outlet keys)
+    assert len(sim) == len(cfg["scenes"]["gravtime"]["rates"]) and all(re.search(r"_seed1_v[0-9a-f]{8}\.nc$", o)
+                                                                        for o in sim), sim
+    assert [o for r, o in jobs if r == "summary"] == ["results/summaries/gravtime.nc"]
+    # a droplets override settles its own packings first
+    cfg["scenes"]["gravtime"]["engine"] = {"droplets": {"n": 30}}
+    (smoke_dir / "config/fewer.yaml").write_text(yaml.safe_dump(cfg))
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/fewer.yaml").stdout)
+    assert [o for r, o in jobs if r == "pack"] and all(re.search(r"_p[0-9a-f]{8}\.nc$", o)
+                                                        for r, o in jobs if r == "pack"), jobs
+    # a bad override stops snakemake before any job, naming the scene's key
+    cfg["scenes"]["gravtime"]["engine"] = {"hopper": {"outlet_walls": True}}
+    (smoke_dir / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
+    out = snakemake(smoke_dir, "-n", "--configfile", "config/bad.yaml", check=False)
+    assert out.returncode == 2 and "scenes.gravtime.engine: hopper.outlet_walls" in out.stderr, out.stderr[-2000:]
+
+
 def test_restyling_a_figure_reruns_no_simulation(smoke_dir):
     """A figure rule depends on its summary only: forcing it reruns just the figure."""
     jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/smoke.yaml", "--forcerun", "fig_simpdf").stdout)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .output import atomic_file
 
-FORMAT = 2  # 2: the fast-forward control saved as its own state
+FORMAT = 3  # 2: the fast-forward control saved as its own state; 3: the hopper speed and removal times
 # the run's rule state (run.py) that a resumed run needs
 RULE_FIELDS = ("transient_end", "transient_end_exit", "last_event", "exits_since_clog", "steady_exits",
                "stop_reason", "wall_seconds", "snap_steps")

@@ -3,7 +3,8 @@
 ``Engine`` holds the state of one hopper (the kernel containers of state.py,
 step count, outflow bookkeeping, RNG) and advances it with the numba
 kernels, handling what the kernels return to Python for: droplets wholly
-past the exit (replaced at the back, or removed when the hopper drains),
+leaving at the outlet's end (hopper.removable: replaced at the back, or
+removed when the hopper drains; each removal's time is kept in ``removed``),
 full buffers, and errors (raised as ``SimulationError`` with a message
 naming the time, step, droplet and likely cause).  It knows nothing of a
 run's rules (run.py) or of when to take implicit steps (fastforward.py);
@@ -22,7 +23,7 @@ import numpy as np
 
 from . import implicit
 from .driving import D_AREMOVED, D_SIZE, drive_array, driving_state, log_argument, slab_area
-from .hopper import G_SIZE, Hopper
+from .hopper import G_SIZE, Hopper, removable
 from .integrate import (
     RET_CONTACTS,
     RET_DONE,
@@ -47,6 +48,7 @@ from .state import (
     I_ERR_VALUE,
     I_G,
     I_NEED,
+    I_VHOP,
     I_VMAX,
     M_PAIRS,
     M_VALID,
@@ -119,6 +121,7 @@ class Engine:
         self.rng = rng
         self.step = 0
         self.a_removed = (0.0, 0.0)  # compensated sum of removed areas
+        self.removed: list[tuple[float, int]] = []  # (time, id) of each removal, for the run to collect
         self.nb = new_neighbour_list(self.cap)
         self.work = new_work(self.cap)
         self.counters = new_counters(self.cap)
@@ -229,23 +232,27 @@ class Engine:
         """Apply the step ``implicit_step`` converged on: positions, clock, and the mean velocity."""
         n, h = self.n, nsteps * self.dt
         x1 = self.iwork.x1
+        in_hopper = self.pos[:n, 0] - self.rad[:n] <= 0.0  # at the step's start, as the explicit steps count
         self.vel[:n] = (x1[:n] - self.pos[:n]) / h
         self.pos[:n] = x1[:n]
         self.step += nsteps
         self.work.k[:, :n] = self.vel[:n]  # the exact solver's first guesses
-        self.info[I_VMAX] = float(np.sqrt((self.vel[:n] ** 2).sum(axis=1)).max()) if n else 0.0
-        # a droplet that exited before the stretch may now be wholly past the exit: it leaves
-        # (and is replaced) as after an explicit step, rather than drift away for the whole stretch
-        if n and bool(np.any(self.pos[:n, 0] - self.rad[:n] > 0.0)):
+        speed = np.sqrt((self.vel[:n] ** 2).sum(axis=1))
+        self.info[I_VMAX] = float(speed.max()) if n else 0.0
+        self.info[I_VHOP] = float(speed[in_hopper].max()) if in_hopper.any() else 0.0
+        # a droplet that exited before the stretch may now be due to leave: it does (and is
+        # replaced) as after an explicit step, rather than drift away for the whole stretch
+        if n and removable.py_func(self.pos[:n, 0], self.rad[:n], self.geom).any():
             self._remove_exited()
 
     def _remove_exited(self):
-        """Droplets wholly past the exit leave; replaced at the back unless draining."""
+        """Droplets past the outlet's end leave; replaced at the back unless draining."""
         replace = self.p.run.replace
         i = 0
         while i < self.n:
-            if self.pos[i, 0] - self.rad[i] > 0.0:
+            if removable.py_func(self.pos[i, 0], self.rad[i], self.geom):
                 R = self.rad[i]
+                self.removed.append((self.time, int(self.ids[i])))
                 self.a_removed = neumaier_add(*self.a_removed, math.pi * R * R)
                 if replace:
                     others = np.ones(self.n, bool)
@@ -321,6 +328,10 @@ class Engine:
 
     def max_speed(self) -> float:
         return float(self.info[I_VMAX])
+
+    def hopper_speed(self) -> float:
+        """The largest speed of droplets not wholly past the exit line (what the clog rule and fast-forward see)."""
+        return float(self.info[I_VHOP])
 
     # ---- checkpoint state ---------------------------------------------------
     def state(self) -> dict:

@@ -63,7 +63,7 @@ class FastForward:
         """Start jumping once no droplet has moved faster than v_enter, nor exited, for quiet_time."""
         e, ff = run.e, self.p.fastforward
         v_enter = min(ff.v_enter, ff.v_enter_g * self.p.driving.g) if run.fixed else ff.v_enter
-        if e.max_speed() >= v_enter:
+        if e.hopper_speed() >= v_enter:
             self.quiet_start = e.time
         elif e.n and e.time - max(self.quiet_start, run.last_event) >= ff.quiet_time * self.backoff:
             self.active = True

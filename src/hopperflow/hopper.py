@@ -3,9 +3,16 @@
 Geometry (MODEL.md).  The exit is the segment x = 0, |y| <= w/2.  Two funnel
 walls rise from the exit corners (0, +-w/2) into x < 0 at angle theta to the
 flow axis (+x) until they meet the channel walls |y| = W/2 at x = x_meet; the
-channel is open at the back (x -> -inf).  There are no walls beyond the exit.
+channel is open at the back (x -> -inf).  Beyond the exit lies the outlet
+(``hopper.outlet_length`` L, in d; MODEL.md "The outlet"): a droplet is
+removed once it is wholly past the exit line and its centre is past x = L d,
+so with L = 0 (the default) it leaves as soon as it is wholly out.  With
+``hopper.outlet_walls`` the walls |y| = w/2 continue from the exit corners to
+x = L d (same wall law); their far ends are point obstacles.  Without them
+there are no walls beyond the exit.
 The exit corners are point obstacles for droplets not already touching the
-funnel wall on their side.  With ``exit_blocked`` a gate closes the exit: the
+funnel wall on their side (with outlet walls, for droplets behind the exit
+line only: past it the outlet wall itself takes over, continuously).  With ``exit_blocked`` a gate closes the exit: the
 whole line x = 0 pushes back every droplet reaching past it.  (Beyond the
 corners that line lies inside the walls, so only the exit is closed; a gate
 cut at |y| = w/2 would switch its force on and off under a droplet wedged
@@ -35,7 +42,7 @@ F0 = 1.0  # contact force scale (fixes the force unit)
 H_FLOOR = 0.01  # inverse wall law: distance floor keeping the force finite
 
 # indices into the geom array (G_SIZE entries)
-G_HW, G_HCH, G_COS, G_SIN, G_LEN, G_XMEET, G_LAW, G_BLOCKED, G_SIZE = range(9)
+G_HW, G_HCH, G_COS, G_SIN, G_LEN, G_XMEET, G_LAW, G_BLOCKED, G_XOUT, G_OUTWALLS, G_SIZE = range(11)
 LAW_LINEAR, LAW_INVERSE = 0, 1
 
 
@@ -48,6 +55,8 @@ class Hopper:
     theta: float  # funnel wall angle to the flow axis, radians
     wall_law: str  # "linear" or "inverse"
     blocked: bool = False
+    outlet_end: float = 0.0  # x = L d where droplets past the exit line are removed
+    outlet_walls: bool = False  # walls |y| = w/2 from the exit corners to outlet_end
 
     @classmethod
     def from_params(cls, p, blocked: bool | None = None) -> Hopper:
@@ -58,6 +67,8 @@ class Hopper:
             theta=math.radians(p.hopper.angle_deg),
             wall_law=p.hopper.wall_force,
             blocked=p.hopper.exit_blocked if blocked is None else blocked,
+            outlet_end=p.hopper.outlet_length * d,
+            outlet_walls=p.hopper.outlet_walls,
         )
 
     @property
@@ -79,6 +90,8 @@ class Hopper:
         g[G_XMEET] = self.x_meet
         g[G_LAW] = LAW_LINEAR if self.wall_law == "linear" else LAW_INVERSE
         g[G_BLOCKED] = 1.0 if self.blocked else 0.0
+        g[G_XOUT] = self.outlet_end
+        g[G_OUTWALLS] = 1.0 if self.outlet_walls else 0.0
         return g
 
     def region_area(self, depth: float) -> float:
@@ -98,13 +111,61 @@ def _push(h, R, law):
     return F0 * (1.0 / hh - 1.0 / R)
 
 
-@njit(cache=True)
+# Explicit fast-math flags, those of forces.contact_and_driving_forces (its caller in every step): numba
+# lets a callee inherit its caller's fastmath unless the callee sets it, and keeps the first compilation,
+# so without them the rounding of the wall force (1e-16, which a chaotic run grows) depended on which
+# kernel happened to compile first, in this process or in the on-disk cache.
+WALL_FASTMATH = {"contract", "arcp"}
+
+
+@njit(cache=True, fastmath=WALL_FASTMATH)
+def _outlet_wall_force(x, y, R, geom):
+    """wall_force for a droplet past the exit line (x >= 0) between outlet walls.
+
+    The walls y = +-hw for 0 <= x <= xo (inward normals -+y), then their end
+    points; the gate too if the exit is blocked.
+    """
+    hw = geom[G_HW]
+    xo = geom[G_XOUT]
+    law = int(geom[G_LAW])
+    fx = 0.0
+    fy = 0.0
+    side = 0
+    for sgn in (1.0, -1.0):
+        ys = sgn * y
+        if x <= xo:
+            h = hw - ys
+            if h < R:
+                fy += -_push(h, R, law) * sgn
+                side |= 1 if sgn > 0 else 2
+            continue
+        dx = x - xo
+        dy = ys - hw
+        dist = math.sqrt(dx * dx + dy * dy)
+        if dist < R:
+            f = _push(dist, R, law)
+            if dist > 0.0:
+                fx += f * dx / dist
+                fy += f * dy / dist * sgn
+            else:
+                fx += f
+            side |= 1 if sgn > 0 else 2
+    if geom[G_BLOCKED] != 0.0:
+        fx -= _push(-x, R, law)
+    return fx, fy, side
+
+
+@njit(cache=True, fastmath=WALL_FASTMATH)
 def wall_force(x, y, R, geom):
     """Total wall force on a droplet, and whether it touches the upper/lower side.
 
     Returns (fx, fy, side) with side bit 1 = touches an upper wall or corner,
     bit 2 = touches a lower one (used to find arches).
     """
+    if geom[G_OUTWALLS] != 0.0 and x >= 0.0:
+        # past the exit line only the outlet walls (and the gate) can touch: a branch of its own
+        # keeps the hopper's code, and so its rounding, as it was before the outlet existed
+        return _outlet_wall_force(x, y, R, geom)
     hw = geom[G_HW]
     hch = geom[G_HCH]
     c = geom[G_COS]
@@ -191,6 +252,20 @@ def wall_distance(x, y, geom):
             d = math.sqrt((x - xm) ** 2 + (ys - hch) ** 2)
         if d < best:
             best = d
+        if geom[G_OUTWALLS] != 0.0:
+            d = _seg_dist(x, ys, 0.0, hw, geom[G_XOUT], hw)
+            if d < best:
+                best = d
     if geom[G_BLOCKED] != 0.0:
         best = min(best, abs(x))  # the gate: the whole line x = 0
     return best
+
+
+@njit(cache=True, inline="always")
+def removable(x, R, geom):
+    """Whether a droplet at x leaves the simulation: wholly past the exit line and past the outlet's end.
+
+    Written with ``&`` so that its Python twin ``removable.py_func`` takes arrays too: the engine's
+    Python side uses that (a compiled call per droplet from Python costs more than the test).
+    """
+    return (x - R > 0.0) & (x > geom[G_XOUT])

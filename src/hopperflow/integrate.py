@@ -9,7 +9,7 @@ the viscous solve (exact or lagged).  Methods:
 Time is kept as step count x dt, never accumulated.
 
 ``advance`` runs many steps inside numba and returns to Python only for
-events it cannot handle itself (a droplet wholly past the exit needs a
+events it cannot handle itself (a droplet leaving at the outlet's end needs a
 replacement drawn from the run's RNG; a buffer is full; an error).
 """
 
@@ -22,6 +22,7 @@ from numba import njit
 
 from .driving import D_BLOCKED, driving_g
 from .forces import contact_and_driving_forces
+from .hopper import removable
 from .neighbours import build_neighbours, max_displacement2
 from .state import (
     C_DT,
@@ -35,6 +36,7 @@ from .state import (
     I_ERR_VALUE,
     I_G,
     I_NEED,
+    I_VHOP,
     I_VMAX,
     M_PAIRS,
     M_VALID,
@@ -69,7 +71,7 @@ def control_array(p) -> np.ndarray:
     return ctrl
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def velocity(pos, rad, n, t, geom, drive, ctrl, nb, w, v_prev, v, c):
     """Stage velocity v(pos, t) into ``v``; returns an error code (0 = fine).
 
@@ -128,7 +130,7 @@ def _stage_positions(n, xs, pos, k, h, ref_pos):
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def take_step(d, n, step, geom, drive, ctrl, nb, w, c):
     """One step from ``d.pos`` at time step*dt into ``w.xnew`` (containers: state.py).
 
@@ -198,8 +200,14 @@ def _rebuild(d, n, ctrl, geom, nb, c):
 
 @njit(cache=True)
 def _step_check(d, n, xnew, dt, info):
-    """0 if every droplet moved by less than its radius (info[I_VMAX] = the largest speed), else the error code."""
+    """0 if every droplet moved by less than its radius, else the error code.
+
+    info[I_VMAX] = the largest speed; info[I_VHOP] = the largest of droplets
+    not wholly past the exit line at the step's start (without an outlet,
+    every droplet present, so the two are equal).
+    """
     vmax = 0.0
+    vhop = 0.0
     for i in range(n):
         dx = xnew[i, 0] - d.pos[i, 0]
         dy = xnew[i, 1] - d.pos[i, 1]
@@ -210,16 +218,20 @@ def _step_check(d, n, xnew, dt, info):
             return RET_NONFINITE if not math.isfinite(d2) else RET_RUNAWAY
         if d2 > vmax:
             vmax = d2
+        if d2 > vhop and d.pos[i, 0] - d.rad[i] <= 0.0:
+            vhop = d2
     info[I_VMAX] = math.sqrt(vmax) / dt
+    info[I_VHOP] = math.sqrt(vhop) / dt
     return 0
 
 
 @njit(cache=True)
-def _update(d, n, step, dt, blocked, last, w, nb, c):
+def _update(d, n, step, dt, blocked, last, geom, w, nb, c):
     """The step's end in one pass: exits (centre crossing x = 0, interpolated), positions, velocities.
 
-    Returns (whether some droplet is now wholly past the exit, the largest
-    squared displacement since the list was built).
+    Returns (whether some droplet is now to be removed: wholly past the exit
+    and past the outlet's end, the largest squared displacement since the
+    list was built).
     """
     pos, rad, k = d.pos, d.rad, w.k
     exit_t, exit_slot, exit_count = c.exit_t, c.exit_slot, c.exit_count
@@ -237,7 +249,7 @@ def _update(d, n, step, dt, blocked, last, w, nb, c):
             d.exited[i] = 1
         pos[i, 0] = x1
         pos[i, 1] = y1
-        if x1 - rad[i] > 0.0:
+        if removable(x1, rad[i], geom):
             remove = True
         d.vel[i, 0] = k[last, i, 0]
         d.vel[i, 1] = k[last, i, 1]
@@ -257,7 +269,8 @@ def advance(d, n, step0, max_steps, geom, drive, ctrl, w, nb, c):
     the Counters (state.py).  Exits (centre crossing x = 0, time
     interpolated linearly within the step) are appended to the counters'
     exit buffer.  Returns RET_REMOVE after a step that leaves some droplet
-    wholly past the exit (x - R > 0), for the caller to replace it.  On
+    to be removed (hopper.removable: wholly past the exit and past the
+    outlet's end), for the caller to replace it.  On
     error the state is that before the failed step.
     """
     dt = ctrl[C_DT]
@@ -300,7 +313,7 @@ def advance(d, n, step0, max_steps, geom, drive, ctrl, w, nb, c):
         code = _step_check(d, n, w.xnew, dt, c.info)
         if code != 0:
             return code, s
-        remove, disp2 = _update(d, n, step, dt, blocked, last, w, nb, c)
+        remove, disp2 = _update(d, n, step, dt, blocked, last, geom, w, nb, c)
         c.stats[S_STEPS] += 1
         if remove:
             return RET_REMOVE, s + 1

@@ -94,6 +94,12 @@ def _n(dims, data, name, long_name, **extra):
     return _v(dims, int32(data, name), "1", long_name, **extra)
 
 
+def _removal_times(rec, exit_ids) -> np.ndarray:
+    """Each exit's removal time, matched by droplet id (ids are never reused)."""
+    when = dict(zip(rec.removal_id, rec.removal_time))
+    return np.array([when.get(int(i), np.nan) for i in exit_ids], float)
+
+
 def run_dataset(run) -> xr.Dataset:
     p, e, r = run.p, run.e, run.rec
     order = np.argsort(np.asarray(r.exit_time, float), kind="stable")
@@ -121,6 +127,8 @@ def run_dataset(run) -> xr.Dataset:
         "droplet_id": _n("exit", np.asarray(r.exit_id, np.int64)[order], "droplet_id",
                          "identifier of the exiting droplet"),
         "droplet_radius": _l("exit", np.asarray(r.exit_radius, float)[order], "radius of the exiting droplet"),
+        "removal_time": _t("exit", _removal_times(r, np.asarray(r.exit_id, np.int64)[order]),
+                           "time the droplet was removed at the outlet's end (NaN: still present at the end)"),
         "steady": _v("exit", steady.astype(np.int8), "1", "exit after the initial transient (1) or during it (0)",
                      flag_values=np.array([0, 1], np.int8), flag_meanings="transient steady"),
         "g": _v(s, np.asarray(r.sample_g, float), "1", scaled("driving force per R^2, g", G_SCALE)),
@@ -149,7 +157,7 @@ def run_dataset(run) -> xr.Dataset:
         "mean_solver_iterations": _v((), float(st[S_ITERS]) / solves if solves else 0.0, "1",
                                      "mean conjugate-gradient iterations per viscous solve (exact only)"),
         "final_time": _t((), e.time, "simulated time at the end of the run"),
-        "n_droplets_left": _n((), e.n, "n_droplets_left", "droplets in the hopper at the end"),
+        "n_droplets_left": _n((), e.n, "n_droplets_left", "droplets present at the end (hopper and outlet)"),
     }
     coords = {
         "exit": _n("exit", np.arange(et.size), "exit", "exit number in time order (0 = first exit)"),

@@ -75,6 +75,11 @@ SPEC: dict[str, dict[str, Key]] = {
                              "wider than any packing a machine holds) and > exit_width"),
         "wall_force": Key("str", "linear", choices=("linear", "inverse")),
         "exit_blocked": Key("bool", False),
+        # the outlet beyond the exit (MODEL.md "The outlet"); a packing is made with the exit closed,
+        # so these stay out of the packing's keys
+        "outlet_length": Key("float", 0.0, _between(0, 1e3), "in [0, 1e3] (units of d: droplets wholly past the "
+                             "exit line are removed once their centre passes x = outlet_length d; 0 = at once)"),
+        "outlet_walls": Key("bool", False),
     },
     "driving": {
         "mode": Key("str", "compliance", choices=("compliance", "fixed")),
@@ -318,6 +323,9 @@ def _cross_checks(p: dict) -> list[str]:
     # the channel must be wide enough to hold a droplet of the largest radius
     if h["channel_width"] < 1.0 + 3 * d["polydispersity"]:
         errs.append(f"hopper.channel_width = {h['channel_width']!r}: too narrow for the largest droplet")
+    if h["outlet_walls"] and h["outlet_length"] <= 0:
+        errs.append("hopper.outlet_walls = true: needs hopper.outlet_length > 0 (the walls run from the exit "
+                    "corners to the outlet's end)")
     if r["exits"] == INF and r["clogs"] == INF and r["max_time"] == INF and r["replace"]:
         errs.append("run: exits, clogs and max_time are all .inf: the run would never stop (set one finite)")
     if p["driving"]["mode"] == "compliance" and r["clogs"] != INF:

@@ -44,6 +44,8 @@ class Records:
     exit_time: list = field(default_factory=list)
     exit_id: list = field(default_factory=list)
     exit_radius: list = field(default_factory=list)
+    removal_time: list = field(default_factory=list)  # when each droplet left at the outlet's end
+    removal_id: list = field(default_factory=list)
     sample_time: list = field(default_factory=list)
     sample_g: list = field(default_factory=list)
     sample_excess: list = field(default_factory=list)
@@ -94,6 +96,7 @@ class Run:
         self.steady_exits = 0
         self.stop_reason = None
         self.wall_seconds = 0.0
+        self.packing_source = "not recorded"  # what the run started from (make_run and simulate set it)
         # fast-forward: through compliance clogs and ramps, and at fixed g through the
         # creep that precedes a clog's detection
         self.ff = FastForward(p)
@@ -160,11 +163,14 @@ class Run:
         r.snap_id.append(e.ids[: e.n].copy())
 
     def check_clog(self) -> bool:
-        """Fixed g: no exit for quiet_time and every droplet slower than v_max; True if a clog was recorded."""
+        """Fixed g: no exit for quiet_time, every droplet in the hopper below v_max; True if a clog was recorded."""
         e, c = self.e, self.p.clog
-        if e.time - self.last_event < c.quiet_time or e.max_speed() >= c.v_max:
+        if e.time - self.last_event < c.quiet_time or e.hopper_speed() >= c.v_max:
             return False
-        arch = arches.find_arch(e.pos[: e.n], e.rad[: e.n], e.geom)
+        # the arch holds the droplets still behind the exit line: those in an outlet (touching its
+        # walls, at no cost behind the line) would otherwise make a spurious "arch" there
+        inside = np.nonzero(e.exited[: e.n] == 0)[0]
+        arch = [int(inside[i]) for i in arches.find_arch(e.pos[inside], e.rad[inside], e.geom)]
         r = self.rec
         r.clog_time.append(self.last_event)
         r.unclog_time.append(e.time)
@@ -234,6 +240,10 @@ class Run:
                     self.check_clog()
                 if self.ff.enabled and not self.stop_reason:
                     self.ff.check_quiescent(self)
+            if e.removed:
+                self.rec.removal_time.extend(t for t, _ in e.removed)
+                self.rec.removal_id.extend(did for _, did in e.removed)
+                e.removed.clear()
             if progress:
                 progress(self)
             if checkpoint:
@@ -251,8 +261,9 @@ def make_run(p, packing=None, on_chunk=None) -> Run:
         warn(f"the packing {'settled now' if packing is None else packing} did not settle: largest speed "
              f"above packing.v_settle = {p.packing.v_settle:g} at packing.max_time = {p.packing.max_time:g}")
     rng = np.random.default_rng([p.run.seed, 1])
-    eng = Engine(p, pk["pos"], pk["rad"], pk["ids"], rng)
-    return Run(p, eng)
+    run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], rng))
+    run.packing_source = str(packing) if packing is not None else f"generated from seed {p.run.seed}"
+    return run
 
 
 def _packing_digest(path) -> str:

@@ -36,7 +36,9 @@ C_DT, C_METHOD, C_VISCOUS, C_TOL, C_MAXIT, C_SKIN, C_SIZE = range(7)
 # stats: what the kernels count (int64 array)
 S_STEPS, S_REBUILDS, S_ITERS, S_SOLVES, S_MAXITERS, S_REDOS, S_SIZE = range(7)
 # info: what the kernels report back (float array)
-I_VMAX, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_SIZE = range(6)
+# I_VHOP: the largest speed of droplets not wholly past the exit line at the step's start (the clog rule
+# and fast-forward's entry read it: droplets drifting through an outlet do not count)
+I_VMAX, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VHOP, I_SIZE = range(7)
 # NeighbourList.meta (int64): pairs listed, wall candidates, whether the list is valid
 M_PAIRS, M_WALL, M_VALID, M_SIZE = range(4)
 # ImplicitWork.out (float): Newton iterations, force-evaluation units, largest growth rate
@@ -108,7 +110,8 @@ class Counters(NamedTuple):
     """What the kernels count and report, and the exits of a stretch of steps.
 
     stats      (S_SIZE,) int64  steps, rebuilds, solver iterations, solves, most iterations, redos
-    info       (I_SIZE,)        largest speed, failing droplet, failing value, last g, pairs needed
+    info       (I_SIZE,)        largest speed, failing droplet, failing value, last g, pairs needed,
+                                    largest speed in the hopper (I_VHOP)
     exit_t     (E,)             exit times (centre crossings) since the caller last emptied the buffer
     exit_slot  (E,) int64       the exiting droplets' ids
     exit_count (1,) int64       entries in use

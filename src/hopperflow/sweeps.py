@@ -7,11 +7,23 @@ naming the parameter points it needs.  Every point becomes one simulation
 job writing one NetCDF; a point shared by several scenes (same exit width,
 r, s or g, seed) has one file and runs once.  Scenes that must store more
 than exits and g samples (snapshots) get their own, tagged, points.
+
+A scene may carry its own ``engine`` mapping (merged over the top-level
+``engine``, section by section), its own ``seeds`` and its own ``compliance``
+/ ``fixed`` stop rules (merged over the top-level ones).  Whether two scenes
+share a point is decided by the digest of what the point's run would use
+(the merged engine config and stop rules): a point whose settings equal the
+top level's keeps its plain name; any other gets the digest in its name
+(``..._seed1_v<digest>``).  Likewise a packing is shared while the settings
+it depends on (droplets, hopper without the outlet keys, packing) are the
+top level's, and gets ``_p<digest>`` otherwise.
 """
 
 from __future__ import annotations
 
 import copy
+import hashlib
+import json
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
@@ -48,21 +60,24 @@ class Point:
     stiffness: float = 0.0
     g: float = 0.0
     tag: str = ""  # scene-specific storage ("simpic", "intervala") or ""
+    variant: str = ""  # digest of a scene's own engine settings and stop rules, "" for the top level's
+    packing_variant: str = ""  # digest of the settings its packing depends on, "" for the top level's
 
     @property
     def name(self) -> str:
         pre = f"{self.tag}_" if self.tag else ""
+        post = f"_v{self.variant}" if self.variant else ""
         if self.kind == "compliance":
-            return f"compliance/{pre}w{self.exit_width:g}_r{self.rate:g}_s{self.stiffness:g}_seed{self.seed}"
-        return f"fixed/{pre}w{self.exit_width:g}_g{self.g:g}_seed{self.seed}"
+            return f"compliance/{pre}w{self.exit_width:g}_r{self.rate:g}_s{self.stiffness:g}_seed{self.seed}{post}"
+        return f"fixed/{pre}w{self.exit_width:g}_g{self.g:g}_seed{self.seed}{post}"
 
     @property
     def packing(self) -> str:
-        return packing_name(self.exit_width, self.seed)
+        return packing_name(self.exit_width, self.seed, self.packing_variant)
 
 
-def packing_name(exit_width: float, seed: int) -> str:
-    return f"w{exit_width:g}_seed{seed}"
+def packing_name(exit_width: float, seed: int, variant: str = "") -> str:
+    return f"w{exit_width:g}_seed{seed}" + (f"_p{variant}" if variant else "")
 
 
 def run_file(results_dir: str, point: Point) -> str:
@@ -86,41 +101,105 @@ def _merge(base: dict, extra: dict) -> dict:
     return {sec: dict(sorted(vals.items())) for sec, vals in sorted(out.items())}
 
 
-def _compliance(w, r, s, seeds, tag=""):
-    return [Point("compliance", float(w), int(k), rate=float(r), stiffness=float(s), tag=tag) for k in seeds]
+# what a packing depends on: the engine sections it is settled with (the outlet keys do not change it:
+# a packing is made with the exit closed)
+PACKING_SECTIONS = ("droplets", "hopper", "packing")
+OUTLET_KEYS = ("outlet_length", "outlet_walls")
 
 
-def _fixed(w, g, seeds):
-    return [Point("fixed", float(w), int(k), g=float(g)) for k in seeds]
+def _digest(blob) -> str:
+    return hashlib.sha256(json.dumps(blob, sort_keys=True).encode()).hexdigest()[:8]
+
+
+def scene_engine(cfg: dict, scene: str) -> dict:
+    """The engine config of a scene: its own ``engine`` mapping merged over the top-level one."""
+    return _merge(cfg["engine"], cfg["scenes"][scene].get("engine") or {})
+
+
+def scene_stops(cfg: dict, scene: str, kind: str) -> dict:
+    """The stop rules of a scene's runs of this kind (``compliance`` or ``fixed``)."""
+    return {**cfg[kind], **(cfg["scenes"][scene].get(kind) or {})}
+
+
+def scene_seeds(cfg: dict, scene: str) -> list[int]:
+    return list(cfg["scenes"][scene].get("seeds") or cfg["seeds"])
+
+
+def _packing_part(engine: dict) -> dict:
+    part = {sec: dict(engine.get(sec, {})) for sec in PACKING_SECTIONS}
+    for k in OUTLET_KEYS:
+        part["hopper"].pop(k, None)
+    return part
+
+
+def packing_variant(cfg: dict, scene: str) -> str:
+    """"" if the scene's packings are the top level's, else the digest of what makes them differ."""
+    mine = _packing_part(scene_engine(cfg, scene))
+    return "" if mine == _packing_part(_merge(cfg["engine"], {})) else _digest(mine)
+
+
+def run_variant(cfg: dict, scene: str, kind: str) -> str:
+    """"" if the scene's runs of this kind use the top level's settings, else their digest."""
+    engine, stops = scene_engine(cfg, scene), scene_stops(cfg, scene, kind)
+    if engine == _merge(cfg["engine"], {}) and stops == cfg[kind]:
+        return ""
+    return _digest({"engine": engine, "stops": stops})
+
+
+def _variants(cfg: dict) -> dict[str, tuple[dict, dict]]:
+    """Every run variant in use -> (its engine config, its stop rules); "" for the top level's."""
+    out = {kind: {"": (_merge(cfg["engine"], {}), cfg[kind])} for kind in ("compliance", "fixed")}
+    for scene in RUN_SCENES:
+        for kind in out:
+            out[kind][run_variant(cfg, scene, kind)] = (scene_engine(cfg, scene), scene_stops(cfg, scene, kind))
+    return out
+
+
+def _compliance(w, r, s, seeds, tag="", variant=("", "")):
+    return [Point("compliance", float(w), int(k), rate=float(r), stiffness=float(s), tag=tag, variant=variant[0],
+                  packing_variant=variant[1]) for k in seeds]
+
+
+def _fixed(w, g, seeds, variant=("", "")):
+    return [Point("fixed", float(w), int(k), g=float(g), variant=variant[0], packing_variant=variant[1])
+            for k in seeds]
 
 
 def scene_points(cfg: dict, figure: str) -> list[Point]:
     """The simulation points one figure reads (none for the chamber schematic)."""
+    if figure not in RUN_SCENES:
+        return _no_points(figure)
     sc = cfg["scenes"][figure]
-    seeds = cfg["seeds"]
+    seeds = scene_seeds(cfg, figure)
+    pv = packing_variant(cfg, figure)
+    cv = (run_variant(cfg, figure, "compliance"), pv)
+    fv = (run_variant(cfg, figure, "fixed"), pv)
     if figure == "simpic" or figure == "intervala":
-        return _compliance(sc["exit_width"], sc["rate"], sc["stiffness"], seeds[:1], tag=figure)
+        return _compliance(sc["exit_width"], sc["rate"], sc["stiffness"], seeds[:1], tag=figure, variant=cv)
     if figure in ("gravtime", "simpdf"):
         pts = []
         for r in sc["rates"]:
-            pts += _compliance(sc["exit_width"], r, sc["stiffness"], seeds[:1] if figure == "gravtime" else seeds)
+            pts += _compliance(sc["exit_width"], r, sc["stiffness"], seeds[:1] if figure == "gravtime" else seeds,
+                               variant=cv)
         return pts
     if figure == "gravity":
         pts = []
         for w in sc["exit_widths"]:
             for r in sc["rates"]:
-                pts += _compliance(w, r, sc["stiffness"], seeds)
+                pts += _compliance(w, r, sc["stiffness"], seeds, variant=cv)
             for g in sc["g"]:
-                pts += _fixed(w, g, seeds)
+                pts += _fixed(w, g, seeds, variant=fv)
         return pts
-    if figure == "alpha":
-        pts = []
-        for w in sc["exit_widths"]:
-            for r in sc["rates"]:
-                pts += _compliance(w, r, sc["stiffness"], seeds)
-            for s in sc["stiffnesses"]:
-                pts += _compliance(w, sc["rate"], s, seeds)
-        return sorted(set(pts))
+    pts = []  # alpha
+    for w in sc["exit_widths"]:
+        for r in sc["rates"]:
+            pts += _compliance(w, r, sc["stiffness"], seeds, variant=cv)
+        for s in sc["stiffnesses"]:
+            pts += _compliance(w, sc["rate"], s, seeds, variant=cv)
+    return sorted(set(pts))
+
+
+def _no_points(figure: str) -> list[Point]:
     if figure == "chamber":
         return []
     raise KeyError(figure)
@@ -135,7 +214,10 @@ def all_points(cfg: dict) -> list[Point]:
 
 def engine_config(cfg: dict, point: Point) -> dict:
     """The full engine config (nested dict) of one simulation point."""
-    stop = cfg[point.kind]
+    try:
+        engine, stop = _variants(cfg)[point.kind][point.variant]
+    except KeyError:
+        raise ConfigError(f"simulation point {point.name}: no scene of this config has its settings") from None
     extra: dict = {
         "hopper": {"exit_width": point.exit_width},
         "run": {"seed": point.seed, "exits": stop["exits"], "transient_exits": stop["transient_exits"],
@@ -152,25 +234,49 @@ def engine_config(cfg: dict, point: Point) -> dict:
         sc = cfg["scenes"]["intervala"]
         extra["run"]["transient_snapshots"] = sc["snapshots"]
         extra["run"]["transient_snapshot_dt"] = sc["snapshot_dt"]
-    return _merge(cfg["engine"], extra)
+    return _merge(engine, extra)
 
 
-def packing_config(cfg: dict, exit_width: float, seed: int) -> dict:
-    """Engine config for settling the packing shared by every run at this width and seed."""
-    return _merge(cfg["engine"], {"hopper": {"exit_width": float(exit_width)}, "run": {"seed": int(seed)}})
+def _packing_engines(cfg: dict) -> dict[str, dict]:
+    """Every packing variant in use -> an engine config it is settled with ("" for the top level's)."""
+    out = {"": _merge(cfg["engine"], {})}
+    for scene in ("chamber", *RUN_SCENES):
+        out.setdefault(packing_variant(cfg, scene), scene_engine(cfg, scene))
+    return out
 
 
-def packings(cfg: dict) -> list[tuple[float, int]]:
-    pk = {(p.exit_width, p.seed) for p in all_points(cfg)}
-    pk.add((float(cfg["scenes"]["chamber"]["exit_width"]), int(cfg["seeds"][0])))
-    acc = cfg.get("accuracy")  # the speed/accuracy study starts from the same packings
+def packing_config(cfg: dict, exit_width: float, seed: int, variant: str = "") -> dict:
+    """Engine config for settling the packing shared by every run at this width, seed and packing variant."""
+    return _merge(_packing_engines(cfg)[variant], {"hopper": {"exit_width": float(exit_width)},
+                                                   "run": {"seed": int(seed)}})
+
+
+def chamber_packing(cfg: dict) -> str:
+    """The packing the chamber schematic draws: its exit width, its first seed, its packing variant."""
+    return packing_name(float(cfg["scenes"]["chamber"]["exit_width"]), scene_seeds(cfg, "chamber")[0],
+                        packing_variant(cfg, "chamber"))
+
+
+def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
+    """Every packing the config needs: name -> (exit width, seed, packing variant)."""
+    pk = {(p.exit_width, p.seed, p.packing_variant) for p in all_points(cfg)}
+    pk.add((float(cfg["scenes"]["chamber"]["exit_width"]), scene_seeds(cfg, "chamber")[0],
+            packing_variant(cfg, "chamber")))
+    acc = cfg.get("accuracy")  # the speed/accuracy study starts from the top level's packings
     if acc:
-        pk.update((float(acc["exit_width"]), int(s)) for s in acc["seeds"])
-    return sorted(pk)
+        pk.update((float(acc["exit_width"]), int(s), "") for s in acc["seeds"])
+    return {packing_name(*k): k for k in sorted(pk)}
 
 
 def validate_points(cfg: dict) -> None:
-    """Validate every point's engine config now, before any job runs."""
+    """Validate each scene's engine override and every point's engine config now, before any job runs."""
+    for scene in ("chamber", *RUN_SCENES):
+        if cfg["scenes"][scene].get("engine"):
+            try:
+                load_params(scene_engine(cfg, scene))
+            except ConfigError as exc:
+                lines = str(exc).splitlines()
+                raise ConfigError("\n".join(f"scenes.{scene}.engine: {line}" for line in lines)) from None
     for p in all_points(cfg):
         try:
             load_params(engine_config(cfg, p))

@@ -41,12 +41,12 @@ except (OSError, ValueError) as exc:
     config_error(exc)
 FIGDIR = config["figures_dir"]
 POINTS = {p.name: p for p in sweeps.all_points(config)}
-PACKINGS = {sweeps.packing_name(w, s): (w, s) for w, s in sweeps.packings(config)}
+PACKINGS = sweeps.packings(config)  # name -> (exit width, seed, packing variant)
 
 
 wildcard_constraints:
     point="(compliance|fixed)/[A-Za-z0-9_.+-]+",
-    packing="w[0-9.]+_seed[0-9]+",
+    packing="w[0-9.]+_seed[0-9]+(_p[0-9a-f]{8})?",
 
 
 def packing_file(name):
@@ -67,8 +67,7 @@ def accuracy_packing(seed):
 
 
 def packing_config(wildcards):
-    w, s = PACKINGS[wildcards.packing]
-    return sweeps.packing_config(config, w, s)
+    return sweeps.packing_config(config, *PACKINGS[wildcards.packing])
 
 
 def point_packing(wildcards):

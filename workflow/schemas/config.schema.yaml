@@ -15,6 +15,24 @@ definitions:
       max_time: {type: number, exclusiveMinimum: 0}
       clogs: {type: integer, minimum: 1}
     required: [exits, transient_exits, max_time]
+  stop_override:
+    description: a scene's own stop rules, merged over the top-level ones
+    type: object
+    additionalProperties: false
+    properties:
+      exits: {type: integer, minimum: 1}
+      transient_exits: {type: integer, minimum: 0}
+      max_time: {type: number, exclusiveMinimum: 0}
+      clogs: {type: integer, minimum: 1}
+  engine_override:
+    description: a scene's own engine parameters, merged section by section over the top-level engine
+      (validated by hopperflow itself)
+    type: object
+  seeds:
+    type: array
+    items: {type: integer, minimum: 0}
+    minItems: 1
+    uniqueItems: true
 properties:
   results_dir: {type: string, default: results}
   figures_dir: {type: string, default: figures}
@@ -92,7 +110,10 @@ properties:
         type: object
         additionalProperties: false
         required: [exit_width]
-        properties: {exit_width: {$ref: "#/definitions/width"}}
+        properties:
+          exit_width: {$ref: "#/definitions/width"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
       simpic:
         type: object
         additionalProperties: false
@@ -101,6 +122,10 @@ properties:
           exit_width: {$ref: "#/definitions/width"}
           rate: {$ref: "#/definitions/posnum"}
           stiffness: {$ref: "#/definitions/posnum"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
+          compliance: {$ref: "#/definitions/stop_override"}
+          fixed: {$ref: "#/definitions/stop_override"}
       intervala:
         type: object
         additionalProperties: false
@@ -111,6 +136,10 @@ properties:
           stiffness: {$ref: "#/definitions/posnum"}
           snapshots: {type: integer, minimum: 2}
           snapshot_dt: {$ref: "#/definitions/posnum"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
+          compliance: {$ref: "#/definitions/stop_override"}
+          fixed: {$ref: "#/definitions/stop_override"}
       gravtime: &rate_sweep
         type: object
         additionalProperties: false
@@ -119,6 +148,10 @@ properties:
           exit_width: {$ref: "#/definitions/width"}
           stiffness: {$ref: "#/definitions/posnum"}
           rates: {$ref: "#/definitions/rates"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
+          compliance: {$ref: "#/definitions/stop_override"}
+          fixed: {$ref: "#/definitions/stop_override"}
       simpdf: *rate_sweep
       gravity:
         type: object
@@ -129,6 +162,10 @@ properties:
           stiffness: {$ref: "#/definitions/posnum"}
           rates: {$ref: "#/definitions/rates"}
           g: {$ref: "#/definitions/rates"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
+          compliance: {$ref: "#/definitions/stop_override"}
+          fixed: {$ref: "#/definitions/stop_override"}
       alpha:
         type: object
         additionalProperties: false
@@ -139,4 +176,8 @@ properties:
           rates: {$ref: "#/definitions/rates"}
           rate: {$ref: "#/definitions/posnum"}
           stiffnesses: {$ref: "#/definitions/rates"}
+          engine: {$ref: "#/definitions/engine_override"}
+          seeds: {$ref: "#/definitions/seeds"}
+          compliance: {$ref: "#/definitions/stop_override"}
+          fixed: {$ref: "#/definitions/stop_override"}
 required: [compliance, fixed, scenes]

@@ -119,8 +119,7 @@ def _scene_runs(scene: str):
 
 def _chamber_packing(cfg: dict, results: str) -> list[str]:
     """The packing the runs at the chamber scene's exit width start from (first seed)."""
-    w = cfg["scenes"]["chamber"]["exit_width"]
-    return [sweeps.packing_file(results, sweeps.packing_name(w, cfg["seeds"][0]))]
+    return [sweeps.packing_file(results, sweeps.chamber_packing(cfg))]
 
 
 BOOTSTRAP = Option("bootstrap", int, "resamples for alpha's spread over the x_min choice",

@@ -1,0 +1,81 @@
+"""From the workflow config to points (sweeps.py): per-scene engine settings, seeds and stop rules,
+and which points and packings scenes share."""
+
+import copy
+
+import pytest
+import yaml
+
+from hopperflow import sweeps
+from hopperflow.params import ConfigError
+
+BASE = yaml.safe_load(open("config/smoke.yaml"))
+
+
+def _cfg(**scene_settings):
+    cfg = copy.deepcopy(BASE)
+    for scene, extra in scene_settings.items():
+        cfg["scenes"][scene].update(extra)
+    return cfg
+
+
+def _names(cfg, scene=None):
+    pts = sweeps.scene_points(cfg, scene) if scene else sweeps.all_points(cfg)
+    return {p.name for p in pts}
+
+
+def test_no_override_keeps_todays_names():
+    names = _names(BASE)
+    assert "compliance/w1.4_r0.01_s0.001_seed1" in names and not any("_v" in n for n in names)
+    assert set(sweeps.packings(BASE)) == {"w1.4_seed1", "w2_seed1", "w1.4_seed2"}  # seed 2: the accuracy study
+    # an override that repeats the top level's values is no override
+    same = _cfg(gravity={"engine": {"droplets": {"n": BASE["engine"]["droplets"]["n"]}},
+                         "compliance": {"exits": BASE["compliance"]["exits"]}})
+    assert _names(same) == names
+
+
+def test_an_engine_override_gets_its_own_points_and_keeps_the_others():
+    outlet = {"hopper": {"outlet_length": 5.0, "outlet_walls": True}}
+    cfg = _cfg(gravity={"engine": outlet})
+    grav = _names(cfg, "gravity")
+    assert all(n.split("_")[-1].startswith("v") for n in grav)
+    assert _names(cfg, "alpha") == _names(BASE, "alpha")  # alpha still reads the plain runs
+    pt = sweeps.scene_points(cfg, "gravity")[0]
+    assert sweeps.engine_config(cfg, pt)["hopper"]["outlet_length"] == 5.0
+    assert sweeps.engine_config(cfg, sweeps.scene_points(cfg, "alpha")[0])["hopper"].get("outlet_length") is None
+    # the outlet keys do not change a packing: the override's points share the plain packings
+    assert {p.packing for p in sweeps.scene_points(cfg, "gravity")} <= set(sweeps.packings(BASE))
+    # two scenes with the same override share their common points
+    both = _cfg(gravity={"engine": outlet}, alpha={"engine": copy.deepcopy(outlet)})
+    shared = _names(both, "gravity") & _names(both, "alpha")
+    assert shared and shared == {n for n in _names(both, "gravity") if "/w" in n and "_r" in n}
+
+
+def test_a_droplets_or_hopper_override_gets_its_own_packings():
+    cfg = _cfg(simpdf={"engine": {"droplets": {"n": 30}}})
+    pk = sweeps.packings(cfg)
+    own = {p.packing for p in sweeps.scene_points(cfg, "simpdf")}
+    assert len(own) == 1 and next(iter(own)).startswith("w1.4_seed1_p") and own <= set(pk)
+    w, seed, variant = pk[next(iter(own))]
+    assert sweeps.packing_config(cfg, w, seed, variant)["droplets"]["n"] == 30
+    assert sweeps.packing_config(cfg, w, seed)["droplets"]["n"] == BASE["engine"]["droplets"]["n"]
+
+
+def test_scene_seeds_and_stop_rules():
+    cfg = _cfg(gravity={"seeds": [1, 2, 3], "fixed": {"clogs": 7}})
+    grav = sweeps.scene_points(cfg, "gravity")
+    assert {p.seed for p in grav} == {1, 2, 3}
+    fixed = [p for p in grav if p.kind == "fixed"]
+    assert all(p.variant for p in fixed) and sweeps.engine_config(cfg, fixed[0])["run"]["clogs"] == 7
+    # the compliance runs keep the top level's stop rules: seeds 1 are shared with alpha
+    assert not any(p.variant for p in grav if p.kind == "compliance")
+    assert _names(cfg, "alpha") <= _names(cfg)
+
+
+def test_a_bad_override_is_refused_naming_the_scene_key():
+    cfg = _cfg(gravity={"engine": {"hopper": {"outlet_walls": True}}})
+    with pytest.raises(ConfigError, match=r"^scenes\.gravity\.engine: hopper\.outlet_walls"):
+        sweeps.validate_points(cfg)
+    cfg = _cfg(alpha={"engine": {"droplets": {"m": 3}}})
+    with pytest.raises(ConfigError, match=r"scenes\.alpha\.engine: .*droplets\.m"):
+        sweeps.validate_points(cfg)
