@@ -23,7 +23,7 @@ def draw(s):
     ax.axhline(0, color="0.7", lw=0.5, ls=":")
     ax.annotate("flow", xy=(4.5, -hch * 0.6), xytext=(0.5, -hch * 0.6), arrowprops=dict(arrowstyle="->"), fontsize=8)
     ax.set_aspect("equal")
-    ax.set_xlim(back, 8)
+    ax.set_xlim(back, max(8.0, float(a.get("outlet_end", 0.0)) + 2.0))
     ax.set_ylim(-hch - 1, hch + 1)
     ax.set_xlabel("x (simulation units; exit at x = 0)")
     ax.set_ylabel("y")

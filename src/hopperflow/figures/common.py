@@ -28,10 +28,21 @@ def colour(w):
 
 
 def draw_hopper(ax, attrs, back: float, lw=1.5):
-    """Walls from x = back to the exit corners, from a summary's geometry attributes."""
+    """Walls from x = back to the exit corners, and the outlet, from a summary's geometry attributes.
+
+    Outlet walls are drawn as walls; an outlet without walls as a dotted line where droplets are removed.
+    """
     hw, hch, xm = attrs["half_exit"], attrs["half_channel"], attrs["x_meet"]
+    end = float(attrs.get("outlet_end", 0.0))
+    walls = bool(int(attrs.get("outlet_walls", 0)))
     for s in (1, -1):
-        ax.plot([back, xm, 0.0], [s * hch, s * hch, s * hw], color="k", lw=lw, solid_capstyle="round")
+        xs, ys = [back, xm, 0.0], [s * hch, s * hch, s * hw]
+        if walls:
+            xs.append(end)
+            ys.append(s * hw)
+        ax.plot(xs, ys, color="k", lw=lw, solid_capstyle="round")
+    if end > 0:
+        ax.plot([end, end], [-hw, hw], color="0.5", lw=0.6, ls=":")
 
 
 def draw_disks(ax, x, y, r, colours, **kw):

@@ -13,7 +13,7 @@ def draw(s):
         draw_disks(ax, x, y, r, cols)
         draw_hopper(ax, a, -14.0)
         ax.set_aspect("equal")
-        ax.set_xlim(-14, 4)
+        ax.set_xlim(-14, max(4.0, float(a.get("outlet_end", 0.0)) + 2.0))
         ax.set_ylim(-a["half_channel"] - 1, a["half_channel"] + 1)
         ax.set_xlabel("x")
         ax.set_title(f"t = {a[f'{name}_snapshot_time']:.0f}: droplet {ex} about to exit "

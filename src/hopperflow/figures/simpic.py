@@ -18,7 +18,7 @@ def draw(s):
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, top))
     fig.colorbar(sm, ax=ax, label="r × (exit time − snapshot time)   (grey: not exited)")
     ax.set_aspect("equal")
-    ax.set_xlim(back, 5)
+    ax.set_xlim(back, max(5.0, float(a.get("outlet_end", 0.0)) + 2.0))
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_title(f"w/d = {a['exit_width_d']:g}, r = {a['rate']:g}, s = {a['stiffness']:g};  "
