@@ -198,3 +198,12 @@ def test_outlet_keys_leave_the_packing_alone(small_packing):
     p = params({**SMALL, **OUTLET})
     run = make_run(p, small_packing)  # the packing made without an outlet fits a run with one
     assert run.e.hopper.outlet_end == pytest.approx(10.0) and run.e.hopper.outlet_walls
+
+
+def test_drain_window_rates_count_droplets_left_by_removal():
+    from hopperflow.studies.outlet import window_rates
+
+    # 10 droplets removed one per time unit from t = 1: 10 -> 6 left takes 4 units after t = 0 ... 5
+    rates = window_rates(np.arange(1.0, 11.0), 10, edges=(10, 6, 2, 0))
+    assert rates[0] == pytest.approx(4 / 4.0) and rates[1] == pytest.approx(4 / 4.0)
+    assert np.isnan(window_rates(np.arange(1.0, 4.0), 10, edges=(10, 6, 2))[1])  # never got to 2 left
