@@ -106,7 +106,8 @@ def caption_context(cfg: dict) -> dict:
 
     data_dir = cfg["experiments"]["data_dir"]
     data = (f"user data in {data_dir}" if data_dir
-            else "the simulated compliance sweep (each run one experiment; labelled simulation)")
+            else "the compliance runs of the gravity and alpha scenes, with those scenes' engine settings "
+                 "(each run one experiment; labelled simulation)")
     return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data}
 
 
@@ -209,12 +210,13 @@ intervalhist."""),
 The flow class of every experiment (rule in hopperflow.analysis.classify;
 thresholds stored in the summary) against its flux and the area fraction φ
 near the exit (for simulations: droplet area within 2 d behind the exit,
-averaged over the steady state). Counterpart of the paper's Fig. phase."""),
+averaged over the steady state). Data: {experiment_data}. Counterpart of the
+paper's Fig. phase."""),
     Figure("intervalfitting", SUMMARIES["experiments"], """\
 The power-law exponent α of every experiment against its flux; error bars
 are the bootstrap spread of α with x_min re-chosen on each resample
 ({experiments[bootstrap]} resamples). The dashed
-line is α = 3. Counterpart of the paper's Fig. intervalfitting."""),
+line is α = 3. Counterpart of the paper's Fig. intervalfitting. Data: {experiment_data}."""),
     Figure("stability", STUDIES["stability"], """\
 Largest stable and accurate time step against the smallest droplet radius.
 Symbols: measured (hopperflow.studies.stability): a lone droplet pushed onto a
