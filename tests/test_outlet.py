@@ -207,3 +207,19 @@ def test_drain_window_rates_count_droplets_left_by_removal():
     rates = window_rates(np.arange(1.0, 11.0), 10, edges=(10, 6, 2, 0))
     assert rates[0] == pytest.approx(4 / 4.0) and rates[1] == pytest.approx(4 / 4.0)
     assert np.isnan(window_rates(np.arange(1.0, 4.0), 10, edges=(10, 6, 2))[1])  # never got to 2 left
+
+
+def test_scene_study_runs_end_to_end_on_a_tiny_hopper(monkeypatch):
+    from hopperflow.studies import outlet
+
+    monkeypatch.setattr(outlet, "SCENE_ENGINE", {**outlet.SCENE_ENGINE, "droplets": {"n": 30},
+                                                 "hopper": {"exit_width": 1.4, "channel_width": 5.0},
+                                                 "packing": {"max_time": 300.0}})
+    monkeypatch.setattr(outlet, "SCENE_POINTS", {
+        "<g>": ({"mode": "compliance", "rate": 3e-2, "stiffness": 1e-3}, {"exits": 8, "transient_exits": 4,
+                                                                         "max_time": 2e3}),
+        "P_clog": ({"mode": "fixed", "g": 0.01}, {"exits": 20, "transient_exits": 2, "clogs": 2, "max_time": 2e3})})
+    rows = []
+    table = outlet.scenes(2, rows.append)
+    assert len(rows) == 2 and table == rows[-1] and table.count("\n") == 3
+    assert "nan" not in table.splitlines()[2]  # <g> is measured with and without the outlet

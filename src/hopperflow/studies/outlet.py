@@ -26,6 +26,7 @@ import argparse
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -122,12 +123,13 @@ SCENE_POINTS = {  # observable -> driving and stop rules (the default config's)
 def _observable(run) -> float:
     r = run.rec
     if run.fixed:
-        return clog_probability(np.asarray(r.clog_exits))["p"] if r.clog_exits else math.nan
+        return clog_probability(np.asarray(r.clog_exits))["p_clog"] if r.clog_exits else math.nan
     t = np.asarray(r.sample_time)
     return float(np.mean(np.asarray(r.sample_g)[t > run.transient_end])) if run.transient_end else math.nan
 
 
-def scenes(seeds: int) -> str:
+def scenes(seeds: int, on_row=None) -> str:
+    """The table; ``on_row(table so far)`` after each observable (a long study keeps its partial results)."""
     lines = ["| observable | no outlet | outlet 5 d, walls | difference | difference / SE | CPU s |",
              "|---|---|---|---|---|---|"]
     for label, (driving, stops) in SCENE_POINTS.items():
@@ -146,6 +148,8 @@ def scenes(seeds: int) -> str:
         d, sd = _mean_se(b - a)  # paired by seed: same packing
         lines.append(f"| {label} | {ma:.4g} ± {sa:.2g} | {mb:.4g} ± {sb:.2g} | {d:+.3g} ± {sd:.2g} | "
                      f"{d / sd:+.2f} | {time.process_time() - t0:.0f} |")
+        if on_row:
+            on_row("\n".join(lines))
     return "\n".join(lines)
 
 
@@ -164,15 +168,18 @@ def main(argv=None) -> int:
                 f"to no outlet, seed by seed), {DRAIN_N} droplets, g = {DRAIN_G}, w/d 4, inverse walls")
     else:
         seeds = args.seeds or 4
-        table = scenes(seeds)
         what = (f"Paper-scene observables without and with the original code's outlet (mean ± SE over {seeds} "
                 "seeds, paired by packing), 150 droplets, w/d 1.4, s = 1e-4")
+
+        def partial(t):
+            if args.markdown:
+                Path(args.markdown).write_text(f"{what} (partial: the study is still running).\n\n{t}\n")
+
+        table = scenes(seeds, partial)
     cmd = "python -m hopperflow.studies.outlet " + " ".join(argv if argv is not None else sys.argv[1:])
     text = f"{what}.\n\n{table}\n\n`{cmd}`: {time.perf_counter() - t0:.0f} s wall.\n"
     print(text)
     if args.markdown:
-        from pathlib import Path
-
         Path(args.markdown).write_text(text)
     return 0
 
