@@ -2,7 +2,8 @@
 #   snakemake --cores all                 # all figures, default (quick) config
 #   snakemake --cores all fig_alpha       # one figure
 #   snakemake --cores all --configfile config/paper.yaml
-#   snakemake --cores all docs            # the studies' tables in docs/generated/
+#   snakemake --cores all claims          # the paper's claims judged: results/claims.csv, figures/claims.md
+#   snakemake --cores all docs            # the studies' tables and the claims in docs/generated/
 from snakemake.utils import min_version
 
 min_version("8.0")
@@ -16,6 +17,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyze.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/claims.smk"
 include: "workflow/rules/docs.smk"
 
 

@@ -21,7 +21,7 @@ scenes:
   chamber: {exit_width: 1.4}
   simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
   intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 60, snapshot_dt: 5.0}
-  gravtime: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  gravtime: {exit_width: 1.4, stiffness: 3.0e-5, rates: [1.0e-3, 1.0e-2, 3.0e-2]}   # simpic's s: the paper's r = 1e-3 curve is that run
   simpdf: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
   gravity:
     exit_widths: [1.4, 2.0]

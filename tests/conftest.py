@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -165,6 +167,23 @@ def copy_workflow(dest: Path) -> Path:
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, dest / name)
     return dest
+
+
+def snakemake(cwd, *args, check=True):
+    """``python -m snakemake ARGS`` in ``cwd``; AssertionError with the output's end if it fails and ``check``."""
+    cmd = [sys.executable, "-m", "snakemake", *args]
+    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900)
+    if check and out.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{out.stdout[-4000:]}\n{out.stderr[-4000:]}")
+    return out
+
+
+@pytest.fixture(scope="session")
+def smoke_dir(tmp_path_factory):
+    """A copy of the workflow after a complete smoke run (shared by the workflow and claims tests)."""
+    d = copy_workflow(tmp_path_factory.mktemp("wf"))
+    snakemake(d, "--cores", "2", "--configfile", "config/smoke.yaml")
+    return d
 
 
 def assert_same_data(a, b):

@@ -40,6 +40,7 @@ OPTIONS = {
     "study": ["--output", "--csv", "--config", "--scene", "--seed", "--candidate", "--packing", "--windows",
               "--results", "--benchmarks"],
     "table": ["--output", "--config", "--command"],
+    "claims": ["--output", "--markdown", "--figure", "--command"],
 }
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import copy_workflow
+from conftest import copy_workflow, snakemake
 
 from hopperflow.figures import registry
 
@@ -19,22 +19,6 @@ CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
 # the rule a dry run of each target must plan, where it is not a simulation
 PLANS = {"fig_chamber": "pack", "fig_stability": "stability_table", "study_stability": "stability_table",
          "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run", "docs": "docs_table"}
-
-
-def snakemake(cwd, *args, check=True):
-    cmd = [sys.executable, "-m", "snakemake", *args]
-    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=900)
-    if check and out.returncode != 0:
-        raise AssertionError(f"{' '.join(cmd)} failed:\n{out.stdout[-4000:]}\n{out.stderr[-4000:]}")
-    return out
-
-
-@pytest.fixture(scope="module")
-def smoke_dir(tmp_path_factory):
-    """A copy of the workflow after a complete smoke run."""
-    d = copy_workflow(tmp_path_factory.mktemp("wf"))
-    snakemake(d, "--cores", "2", "--configfile", "config/smoke.yaml")
-    return d
 
 
 def test_lint_is_clean(tmp_path):
@@ -235,7 +219,7 @@ def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs)
 
 
 def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
-    """config/studies/paper_exact.yaml: the paper's 40 simulations, planned under results_exact/
+    """config/studies/paper_exact.yaml: the paper's 43 simulations, planned under results_exact/
     with the exact solve and fast-forward in their point configs."""
     import yaml
 
@@ -244,7 +228,7 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 40 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 43 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
     base = yaml.safe_load(open(d / "config/paper.yaml"))
     over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
     base["engine"]["integrator"].update(over["engine"]["integrator"])

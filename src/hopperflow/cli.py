@@ -10,6 +10,7 @@
     hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
     hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
     hopperflow table STUDY STUDY.nc -o TABLE.md [--config CONFIG.yaml]  # a study's table as Markdown
+    hopperflow claims SUMMARY.nc ... -o claims.csv [--markdown claims.md] [--figure claims.pdf]  # the paper's claims
 
 Each command's own --help lists its options.  Exit status: 0 done, 2 bad
 input (one line per problem, before any work), 1 a failed run or write,
@@ -389,6 +390,67 @@ def _run_table(args) -> int:
     return 0
 
 
+# ---- claims: the paper's claims judged from the stored summaries ---------------------------
+def _add_claims(sub):
+    s = _command(sub, "claims", "judge the paper's claims from the stored figure summaries",
+                 "Reads the simpic, gravtime, simpdf, gravity and alpha summaries; the rules and thresholds are in "
+                 "hopperflow.analysis.claims.")
+    s.add_argument("summaries", nargs="+", help="the figure summaries (results/summaries/<name>.nc)")
+    s.add_argument("-o", "--output", help="the ledger as CSV (results/claims.csv)")
+    s.add_argument("--markdown", help="the ledger as Markdown (figures/claims.md)")
+    s.add_argument("--figure", help="the ledger on one page: this PDF and the PNG beside it")
+    s.add_argument("--command", default="hopperflow claims", help="the command that made the files, quoted in them")
+
+
+def _run_claims(args) -> int:
+    from pathlib import Path
+
+    import xarray as xr
+
+    from .analysis import claims
+    from .output import atomic_file
+
+    if not (args.output or args.markdown or args.figure):
+        return _fail("claims writes nothing without -o CSV, --markdown MD or --figure PDF")
+    sums = {}
+    for f in args.summaries:
+        preflight.input_file(f, "summary", "claims input")
+        with xr.open_dataset(f, engine="netcdf4") as ds:
+            name = ds.attrs.get("figure")
+        if name not in claims.SUMMARIES:
+            return _fail(f"claims input {f} is the {name} summary, which no claim reads "
+                         f"(give the {', '.join(claims.SUMMARIES)} summaries)")
+        if name in sums:
+            return _fail(f"claims input: two {name} summaries ({sums[name]} and {f})")
+        sums[name] = f
+    missing = [n for n in claims.SUMMARIES if n not in sums]
+    if missing:
+        return _fail("claims needs the " + ", ".join(f"{n} (results/summaries/{n}.nc)" for n in missing)
+                     + " summar" + ("y" if len(missing) == 1 else "ies") + " too")
+    for out in (args.output, args.markdown, args.figure):
+        if out:
+            preflight.output_path(out)
+    try:
+        ledger = claims.evaluate({n: xr.load_dataset(f, engine="netcdf4") for n, f in sums.items()})
+    except (KeyError, AttributeError, IndexError) as exc:
+        raise DataError(f"claims cannot be read from the summaries ({type(exc).__name__}: {exc}): they predate the "
+                        "ensembles; remake them (hopperflow summarize, or snakemake claims)") from None
+    if args.output:
+        with atomic_file(args.output, "claims table") as tmp:
+            Path(tmp).write_text(claims.to_csv(ledger))
+    png = None
+    if args.figure:
+        from .figures.claims import draw
+        from .figures.common import save
+
+        png = save(draw(ledger), args.figure)[1]
+    if args.markdown:
+        rel = os.path.relpath(png, Path(args.markdown).parent) if png else None
+        with atomic_file(args.markdown, "claims page") as tmp:
+            Path(tmp).write_text(claims.markdown(ledger, args.command, [str(sums[n]) for n in claims.SUMMARIES], rel))
+    return 0
+
+
 # subcommand -> (add its parser, run it), in the order --help lists them
 COMMANDS = {
     "simulate": (_add_simulate, _run_simulate),
@@ -401,6 +463,7 @@ COMMANDS = {
     "export": (_add_export, _run_export),
     "study": (_add_study, _run_study),
     "table": (_add_table, _run_table),
+    "claims": (_add_claims, _run_claims),
 }
 
 

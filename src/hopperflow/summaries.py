@@ -25,6 +25,8 @@ import xarray as xr
 import yaml
 
 from . import analysis
+from .analysis import ensemble, runstats
+from .analysis.runstats import SIMPIC_WINDOW_EXITS, steady_exit_times, steady_intervals
 from .hopper import Hopper
 from .output import G_SCALE, L_SCALE, T_SCALE, cf_dataset, int32
 from .params import load_params
@@ -39,19 +41,15 @@ WIDTH_COORD = {"units": "1", "long_name": "exit width w/d (units of the mean dro
 STIFFNESS_COORD = {"units": "1", "long_name": "stiffness s (per simulation length unit squared)"}
 G_COORD = {"units": "1", "long_name": f"fixed driving g ({G})"}
 SECONDS = ("s", "second", "seconds")
+RUN_DIM = "run"  # the runs (seeds) of one parameter point, padded with NaN where a point has fewer
+REPLICATE_DIM = "replicate"  # the bootstrap resamples of whole runs (analysis.ensemble)
+RESAMPLING_SEED = 0  # of every point's bootstrap over runs (each point its own stream from it)
+LR_BROAD = "log-likelihood ratio per interval, power law over exponential, broad sample (> 0: power law)"
 
 
 def load_run(path):
     ds = open_run(path)
     return ds, load_params(yaml.safe_load(ds.attrs["config"]))
-
-
-def steady_exit_times(ds) -> np.ndarray:
-    return ds.exit_time.values[ds.steady.values == 1]
-
-
-def steady_intervals(ds) -> np.ndarray:
-    return analysis.intervals(steady_exit_times(ds))
 
 
 def _geometry_attrs(p) -> dict:
@@ -166,8 +164,55 @@ def _group(paths, key):
     return dict(sorted(groups.items()))
 
 
+def _objects(items) -> np.ndarray:
+    """An object array holding ``items`` as they are (numpy would otherwise unpack lists into dimensions)."""
+    out = np.empty(len(items), object)
+    for i, x in enumerate(items):
+        out[i] = x
+    return out
+
+
+def _run_seeds(runs) -> np.ndarray:
+    return np.array([p.run.seed for _, p, _ in runs], float)
+
+
+def _ensemble_vars(name, dims, grid, width: int, long_name: str, units: str = "1", scale=None,
+                   replicates: bool = False, estimate: str | None = None) -> dict:
+    """The stored ensemble of one quantity over a grid of points (``grid``: Ensemble or None per point):
+    ``<name>_per_seed`` (one value per run, NaN-padded), ``_se``, the 95% interval ``_ci_low``/``_ci_high``
+    (bootstrap over runs; NaN below ensemble.MIN_RUNS_BOOTSTRAP runs), ``_n_runs``; with ``replicates``
+    the bootstrap replicates, from which the claims compute functions of several points; with
+    ``estimate`` (its long name) the estimate itself as ``<name>``."""
+    arr = ensemble.grid_arrays(grid, width)
+    level = f"{ensemble.CONFIDENCE:.0%} bootstrap over runs"
+    out = {f"{name}_per_seed": _v(dims + (RUN_DIM,), arr["per_run"], units, f"{long_name}, each run", scale),
+           f"{name}_se": _v(dims, arr["se"], units, f"standard error over runs of {long_name}", scale),
+           f"{name}_ci_low": _v(dims, arr["ci_low"], units, f"{long_name}: lower end of the {level}", scale),
+           f"{name}_ci_high": _v(dims, arr["ci_high"], units, f"{long_name}: upper end of the {level}", scale),
+           f"{name}_n_runs": _v(dims, arr["n"], "1", f"runs (seeds) behind {long_name}")}
+    if replicates:
+        out[f"{name}_replicates"] = _v(dims + (REPLICATE_DIM,), arr["replicates"], units,
+                                       f"{long_name}, refitted on runs drawn with replacement", scale)
+    if estimate:
+        out[name] = _v(dims, arr["estimate"], units, estimate, scale)
+    return out
+
+
+def _estimates_of(grid) -> np.ndarray:
+    return np.array([np.nan if e is None else e.estimate for e in grid.flat], float).reshape(grid.shape)
+
+
+def _seed_var(name, dims, grid_runs, width: int) -> dict:
+    per = np.full(grid_runs.shape + (width,), np.nan)
+    for idx in np.ndindex(grid_runs.shape):
+        if grid_runs[idx]:
+            s = _run_seeds(grid_runs[idx])
+            per[idx][: s.size] = s
+    return {name: _v(dims + (RUN_DIM,), per, "1", "seed of each run (NaN: no run)")}
+
+
 def summarize_gravtime(run_paths) -> xr.Dataset:
-    """g(t) against r t for each rate (first seed of each)."""
+    """g(t) against r t for each rate (first seed of each), and each run's sawtooth statistics."""
     groups = _group(run_paths, lambda p: p.driving.rate)
     rates = list(groups)
     rt, g = [], []
@@ -175,27 +220,41 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
         ds = groups[r][0][0]
         rt.append(ds[SAMPLE_TIME].values * r)
         g.append(ds.g.values)
+    width = max(len(v) for v in groups.values())
+    grids = {k: np.full(len(rates), None, object) for k in ("cv", "max")}
+    runs = np.full(len(rates), None, object)
+    for j, r in enumerate(rates):
+        runs[j] = groups[r]
+        stats = [runstats.g_stats(ds) for ds, _, _ in groups[r]]
+        for k in grids:
+            grids[k][j] = ensemble.mean_over_runs([s[k] for s in stats], rng=_point_rng(j))
     s = groups[rates[0]][0][1].driving.stiffness
     return cf_dataset(xr.Dataset(
         {"rt": _v(("rate", "sample"), _pad(rt), "1", "normalised time r t (droplets pumped in)"),
-         "g": _v(("rate", "sample"), _pad(g), "1", "driving force per R^2", G)},
+         "g": _v(("rate", "sample"), _pad(g), "1", "driving force per R^2", G),
+         **_seed_var("seed", ("rate",), runs, width),
+         **_ensemble_vars("g_cv", ("rate",), grids["cv"], width, "relative spread of g in steady state, sd/mean"),
+         **_ensemble_vars("g_max", ("rate",), grids["max"], width, "largest g in steady state", scale=G)},
         coords={"rate": ("rate", np.array(rates), RATE_COORD)},
         attrs={**_attrs("gravtime", run_paths), "stiffness": s,
                "exit_width_d": groups[rates[0]][0][1].hopper.exit_width},
     ))
 
 
-def _interval_fits(groups, bootstrap: int = 0, seed: int = 0):
-    """Per group: pooled normalised intervals, every fit of them, per-seed alpha spread."""
-    rng = np.random.default_rng(seed)
+def _point_rng(*key):
+    """The resampling stream of one point: fixed, and independent of every other point's."""
+    return np.random.default_rng([RESAMPLING_SEED, *key])
+
+
+def _interval_fits(groups, bootstrap: int = 0):
+    """Per group: (key, pooled normalised intervals, pooled fit, alpha Ensemble, broad-LR Ensemble, runs)."""
     out = []
-    for key, runs in groups.items():
+    for k, (key, runs) in enumerate(groups.items()):
         r = runs[0][1].driving.rate
-        pooled = np.concatenate([steady_intervals(ds) * r for ds, _, _ in runs])
-        fit = analysis.fit_intervals(pooled, rng=rng, bootstrap=bootstrap)
-        per_seed = [analysis.fit_power_law(steady_intervals(ds) * r)["alpha"] for ds, _, _ in runs]
-        per_seed = np.array([a for a in per_seed if np.isfinite(a)])
-        out.append((key, pooled, fit, per_seed, fit["exponential"]))
+        per_run = [steady_intervals(ds) * r for ds, _, _ in runs]
+        fit, alpha = ensemble.pooled_alpha(per_run, rng=_point_rng(k), bootstrap=bootstrap)
+        lr = ensemble.pooled_broad_lr(per_run, rng=_point_rng(k, 1))
+        out.append((key, np.concatenate(per_run), fit, alpha, lr, runs))
     return out
 
 
@@ -203,12 +262,15 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
     """P(Delta t r) for each rate with power-law and exponential fits and the flow class."""
     groups = _group(run_paths, lambda p: p.driving.rate)
     centres, dens, fits = [], [], []
-    for rate, pooled, fit, per_seed, expo in _interval_fits(groups, bootstrap):
+    fitted = _interval_fits(groups, bootstrap)
+    for rate, pooled, fit, _, _, _ in fitted:
         c, d, _ = analysis.log_binned_pdf(pooled)
         centres.append(c)
         dens.append(d)
-        fits.append((rate, fit, expo, pooled.size, analysis.fit_exponential(pooled)))
+        fits.append((rate, fit, fit["exponential"], pooled.size, analysis.fit_exponential(pooled)))
     rates = np.array([f[0] for f in fits])
+    width = max(len(v) for v in groups.values())
+    alpha_grid, lr_grid, runs = (_objects([f[i] for f in fitted]) for i in (3, 4, 5))
     p0 = next(iter(groups.values()))[0][1]
     return cf_dataset(xr.Dataset(
         {"bin_centre": _v(("rate", "bin"), _pad(centres), "1", "normalised interval r Delta t (log-bin centre)"),
@@ -227,17 +289,93 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
          "lr_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["R"] for f in fits]), "1",
                          "log-likelihood ratio, power law vs exponential on the tail"),
          "exp_rate_tail": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
-                             "exponential fitted to the tail (x >= xmin): decay rate")},
+                             "exponential fitted to the tail (x >= xmin): decay rate"),
+         "lr_broad": _v("rate", np.array([e.estimate for e in lr_grid]), "1", LR_BROAD),
+         **_seed_var("seed", ("rate",), runs, width),
+         **_ensemble_vars("alpha", ("rate",), alpha_grid, width, "power-law tail exponent", replicates=True),
+         **_ensemble_vars("lr_broad", ("rate",), lr_grid, width, LR_BROAD, replicates=True)},
         coords={"rate": ("rate", rates, RATE_COORD)},
         attrs={**_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness, "exit_width_d": p0.hopper.exit_width},
     ))
 
 
-def _steady_g(ds):
-    t0 = ds.attrs.get("transient_end_time", np.nan)
-    if not np.isfinite(t0):
-        return np.zeros(0)
-    return ds.g.values[ds[SAMPLE_TIME].values > t0]
+def _gravity_compliance(cg, widths, rates, width):
+    """Per (exit width, rate): pooled percentiles of g, and the ensembles of <g>, spread, flux, skewness, LR."""
+    shape = (len(widths), len(rates))
+    p10, p90 = np.full(shape, np.nan), np.full(shape, np.nan)
+    names = ("mean_g", "g_spread", "compliance_flux", "count_skewness", "lr_broad_compliance")
+    grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
+    for (w, r), runs in cg.items():
+        ij = (widths.index(w), rates.index(r))
+        key = (0, *ij)
+        allg = np.concatenate([runstats.steady_g(ds) for ds, _, _ in runs])
+        if allg.size:
+            p10[ij], p90[ij] = np.percentile(allg, [10, 90])
+        st = [runstats.compliance_stats(ds) for ds, _, _ in runs]
+        for q, (name, values) in enumerate((("mean_g", [s["mean"] for s in st]),
+                                            ("g_spread", [s["p90"] - s["p10"] for s in st]),
+                                            ("compliance_flux", [s["flux"] for s in st]),
+                                            ("count_skewness", [s["skew"] for s in st]))):
+            grids[name][ij] = ensemble.mean_over_runs(values, rng=_point_rng(*key, q))
+        grids["lr_broad_compliance"][ij] = ensemble.pooled_broad_lr(
+            [steady_intervals(ds) * r for ds, _, _ in runs], rng=_point_rng(*key, 99))
+        grids["runs"][ij] = runs
+    dims = ("exit_width", "rate")
+    return {
+        "g_p10": _v(dims, p10, "1", "10th percentile of g, runs pooled", G),
+        "g_p90": _v(dims, p90, "1", "90th percentile of g, runs pooled", G),
+        **_seed_var("seed_compliance", dims, grids["runs"], width),
+        **_ensemble_vars("mean_g", dims, grids["mean_g"], width, "time-averaged g in steady state", scale=G,
+                         estimate="time-averaged g in steady state, mean over runs"),
+        **_ensemble_vars("g_spread", dims, grids["g_spread"], width, "90th minus 10th percentile of g", scale=G),
+        **_ensemble_vars("compliance_flux", dims, grids["compliance_flux"], width, "steady outflow rate",
+                         scale=RATE, estimate="measured steady outflow rate, mean over runs"),
+        **_ensemble_vars("count_skewness", dims, grids["count_skewness"], width, "skewness of exits per window",
+                         estimate="skewness of exits per window (10 on average), mean over runs"),
+        **_ensemble_vars("lr_broad_compliance", dims, grids["lr_broad_compliance"], width, LR_BROAD,
+                         replicates=True, estimate=LR_BROAD),
+    }
+
+
+def _gravity_fixed(fg, widths, gs, width):
+    """Per (exit width, g): the flux while flowing and P_clog as means over runs, pooled clog counts, LR."""
+    shape = (len(widths), len(gs))
+    nclog, nexit, plo, phi = (np.full(shape, np.nan) for _ in range(4))
+    names = ("fixed_flux", "p_clog", "lr_broad_fixed")
+    grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
+    for (w, g), runs in fg.items():
+        ij = (widths.index(w), gs.index(g))
+        st = [runstats.fixed_stats(ds) for ds, _, _ in runs]
+        grids["fixed_flux"][ij] = ensemble.mean_over_runs([s["flux"] for s in st], rng=_point_rng(1, *ij, 0))
+        pc = grids["p_clog"][ij] = ensemble.mean_over_runs([s["p_clog"] for s in st], rng=_point_rng(1, *ij, 1))
+        grids["lr_broad_fixed"][ij] = ensemble.pooled_broad_lr([steady_intervals(ds) for ds, _, _ in runs],
+                                                                rng=_point_rng(1, *ij, 2))
+        grids["runs"][ij] = runs
+        cp = analysis.clog_probability(np.concatenate([ds.clog_exits.values for ds, _, _ in runs]))
+        total = sum(ds.exit_time.size for ds, _, _ in runs)
+        nclog[ij], nexit[ij] = cp["n_clogs"], total
+        if pc.n >= ensemble.MIN_RUNS_SE:  # 68% interval: the standard error over runs
+            plo[ij], phi[ij] = pc.estimate - pc.se, pc.estimate + pc.se
+        elif cp["n_clogs"]:  # one run: the exact (beta) interval of its clogs
+            plo[ij], phi[ij] = cp["p_lo"], cp["p_hi"]
+        else:  # no clog seen: 95% upper bound by the rule of three
+            plo[ij], phi[ij] = 0.0, 3.0 / max(total, 1)
+    pclog = _estimates_of(grids["p_clog"])
+    pclog[pclog == 0] = np.nan  # no clog seen: the figure draws the upper bound
+    dims = ("exit_width", "g")
+    return {
+        "p_clog": _v(dims, pclog, "1", "clogging probability per droplet, 1/<N>, mean over runs (NaN: no clog)"),
+        "p_clog_lo": _v(dims, plo, "1", "lower end of the 68% interval (standard error over runs, or exact)"),
+        "p_clog_hi": _v(dims, phi, "1", "upper end of the interval (rule of three if no clog)"),
+        "n_clogs": _v(dims, nclog, "1", "clogs observed"),
+        "n_exits": _v(dims, nexit, "1", "droplets exited in the fixed-g runs"),
+        **_seed_var("seed_fixed", dims, grids["runs"], width),
+        **_ensemble_vars("fixed_flux", dims, grids["fixed_flux"], width, "flux over flowing time", scale=RATE,
+                         estimate="fixed-g mean flux <r> over flowing time, mean over runs"),
+        **_ensemble_vars("p_clog", dims, grids["p_clog"], width, "clogging probability per droplet"),
+        **_ensemble_vars("lr_broad_fixed", dims, grids["lr_broad_fixed"], width, LR_BROAD, replicates=True,
+                         estimate=LR_BROAD),
+    }
 
 
 def summarize_gravity(run_paths) -> xr.Dataset:
@@ -249,58 +387,10 @@ def summarize_gravity(run_paths) -> xr.Dataset:
     widths = sorted({k[0] for k in cg} | {k[0] for k in fg})
     rates = sorted({k[1] for k in cg})
     gs = sorted({k[1] for k in fg})
-    shape_c = (len(widths), len(rates))
-    mean_g, p10, p90, seed_sd, flux_c = (np.full(shape_c, np.nan) for _ in range(5))
-    for (w, r), runs in cg.items():
-        i, j = widths.index(w), rates.index(r)
-        samples = [_steady_g(ds) for ds, _, _ in runs]
-        allg = np.concatenate(samples) if samples else np.zeros(0)
-        if allg.size:
-            mean_g[i, j] = allg.mean()
-            p10[i, j], p90[i, j] = np.percentile(allg, [10, 90])
-            means = [s.mean() for s in samples if s.size]
-            seed_sd[i, j] = np.std(means, ddof=1) if len(means) > 1 else np.nan
-        fl = []
-        for ds, _, _ in runs:
-            t = steady_exit_times(ds)
-            if t.size > 1:
-                fl.append((t.size - 1) / (t[-1] - t[0]))
-        flux_c[i, j] = np.mean(fl) if fl else np.nan
-    shape_f = (len(widths), len(gs))
-    flux, pc, plo, phi, nclog, nexit = (np.full(shape_f, np.nan) for _ in range(6))
-    for (w, g), runs in fg.items():
-        i, j = widths.index(w), gs.index(g)
-        fl, ncl = [], []
-        total_exits = 0
-        for ds, p, _ in runs:
-            t = ds.exit_time.values
-            t0 = ds.attrs.get("transient_end_time", 0.0)
-            t0 = 0.0 if not np.isfinite(t0) else t0
-            fl.append(analysis.flowing_flux(t, ds.clog_time.values, ds.unclog_time.values, t0,
-                                            float(ds.final_time)))
-            ncl += ds.clog_exits.values.tolist()
-            total_exits += t.size
-        flux[i, j] = np.nanmean(fl)
-        cp = analysis.clog_probability(ncl)
-        if cp["n_clogs"]:
-            pc[i, j], plo[i, j], phi[i, j] = cp["p_clog"], cp["p_lo"], cp["p_hi"]
-        else:  # no clog seen: 95% upper bound by the rule of three
-            pc[i, j], plo[i, j], phi[i, j] = np.nan, 0.0, 3.0 / max(total_exits, 1)
-        nclog[i, j] = cp["n_clogs"]
-        nexit[i, j] = total_exits
+    width = max(len(v) for v in every.values())
     a0 = next(iter(cg.values()))[0][1] if cg else next(iter(fg.values()))[0][1]
     return cf_dataset(xr.Dataset(
-        {"mean_g": _v(("exit_width", "rate"), mean_g, "1", "time-averaged g in steady state", G),
-         "g_p10": _v(("exit_width", "rate"), p10, "1", "10th percentile of g", G),
-         "g_p90": _v(("exit_width", "rate"), p90, "1", "90th percentile of g", G),
-         "mean_g_seed_sd": _v(("exit_width", "rate"), seed_sd, "1", "spread of <g> over seeds", G),
-         "compliance_flux": _v(("exit_width", "rate"), flux_c, "1", "measured steady outflow rate", RATE),
-         "fixed_flux": _v(("exit_width", "g"), flux, "1", "fixed-g mean flux <r> over flowing time", RATE),
-         "p_clog": _v(("exit_width", "g"), pc, "1", "clogging probability per droplet, 1/<N>"),
-         "p_clog_lo": _v(("exit_width", "g"), plo, "1", "lower end of the 68% interval"),
-         "p_clog_hi": _v(("exit_width", "g"), phi, "1", "upper end of the interval (rule of three if no clog)"),
-         "n_clogs": _v(("exit_width", "g"), nclog, "1", "clogs observed"),
-         "n_exits": _v(("exit_width", "g"), nexit, "1", "droplets exited in the fixed-g runs")},
+        {**_gravity_compliance(cg, widths, rates, width), **_gravity_fixed(fg, widths, gs, width)},
         coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
                 "rate": ("rate", np.array(rates), RATE_COORD),
                 "g": ("g", np.array(gs), G_COORD)},
@@ -308,40 +398,46 @@ def summarize_gravity(run_paths) -> xr.Dataset:
     ))
 
 
+def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
+    """The variables of alpha against one axis (rate or stiffness), every exit width."""
+    shape = (len(widths), len(axis_vals))
+    a, e, sd, n, bs = (np.full(shape, np.nan) for _ in range(5))
+    grids = {k: np.full(shape, None, object) for k in ("alpha", "ratio", "runs")}
+    for i, w in enumerate(widths):
+        for j, v in enumerate(axis_vals):
+            got = fits.get(key_of(w, v))
+            if got:
+                fit, alpha, runs = got
+                a[i, j], e[i, j], n[i, j] = fit["alpha"], fit["alpha_err"], fit["n_tail"]
+                per = alpha.per_run[np.isfinite(alpha.per_run)]
+                sd[i, j] = per.std(ddof=1) if per.size > 1 else np.nan
+                bs[i, j] = fit.get("alpha_boot_std", np.nan)
+                grids["alpha"][i, j], grids["runs"][i, j] = alpha, runs
+                ratios = [runstats.exit_ratio(ds, p.driving.rate) for ds, p, _ in runs]
+                grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_point_rng(2, axis == "rate", i, j))
+    dims = ("exit_width", axis)
+    return {name: _v(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
+            f"{name}_err": _v(dims, e, "1", "standard error of the pooled fit"),
+            f"{name}_seed_sd": _v(dims, sd, "1", "spread of alpha over seeds"),
+            f"{name}_n_tail": _v(dims, n, "1", "intervals in the fitted tail"),
+            f"{name}_boot_std": _v(dims, bs, "1", "bootstrap spread of alpha, x_min re-chosen"),
+            **_seed_var(f"{name}_seed", dims, grids["runs"], width),
+            **_ensemble_vars(name, dims, grids["alpha"], width, "power-law exponent of P(Delta t)", replicates=True),
+            **_ensemble_vars(f"exit_ratio_{name}", dims, grids["ratio"], width,
+                             f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window")}
+
+
 def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0) -> xr.Dataset:
     """alpha versus r (at stiffness) and versus s (at rate), for each exit width."""
     groups = _group(run_paths, lambda p: (p.hopper.exit_width, p.driving.rate, p.driving.stiffness))
-    fits = {k: (fit, per_seed) for k, _, fit, per_seed, _ in _interval_fits(groups, bootstrap)}
+    fits = {k: (fit, alpha, runs) for k, _, fit, alpha, _, runs in _interval_fits(groups, bootstrap)}
     widths = sorted({k[0] for k in fits})
     rates = sorted({k[1] for k in fits if math.isclose(k[2], stiffness)})
     stiffs = sorted({k[2] for k in fits if math.isclose(k[1], rate)})
-
-    def table(axis_vals, key_of):
-        a, e, sd, n, bs = (np.full((len(widths), len(axis_vals)), np.nan) for _ in range(5))
-        for i, w in enumerate(widths):
-            for j, v in enumerate(axis_vals):
-                got = fits.get(key_of(w, v))
-                if got:
-                    fit, per_seed = got
-                    a[i, j], e[i, j], n[i, j] = fit["alpha"], fit["alpha_err"], fit["n_tail"]
-                    sd[i, j] = per_seed.std(ddof=1) if per_seed.size > 1 else np.nan
-                    bs[i, j] = fit.get("alpha_boot_std", np.nan)
-        return a, e, sd, n, bs
-
-    ar = table(rates, lambda w, r: (w, r, stiffness))
-    as_ = table(stiffs, lambda w, s: (w, rate, s))
-    dims_r, dims_s = ("exit_width", "rate"), ("exit_width", "stiffness")
+    width = max(len(v) for v in groups.values())
     return cf_dataset(xr.Dataset(
-        {"alpha_vs_rate": _v(dims_r, ar[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
-         "alpha_vs_rate_err": _v(dims_r, ar[1], "1", "standard error of the pooled fit"),
-         "alpha_vs_rate_seed_sd": _v(dims_r, ar[2], "1", "spread of alpha over seeds"),
-         "alpha_vs_rate_n_tail": _v(dims_r, ar[3], "1", "intervals in the fitted tail"),
-         "alpha_vs_rate_boot_std": _v(dims_r, ar[4], "1", "bootstrap spread of alpha, x_min re-chosen"),
-         "alpha_vs_stiffness": _v(dims_s, as_[0], "1", "power-law exponent of P(Delta t), pooled seeds"),
-         "alpha_vs_stiffness_err": _v(dims_s, as_[1], "1", "standard error of the pooled fit"),
-         "alpha_vs_stiffness_seed_sd": _v(dims_s, as_[2], "1", "spread of alpha over seeds"),
-         "alpha_vs_stiffness_n_tail": _v(dims_s, as_[3], "1", "intervals in the fitted tail"),
-         "alpha_vs_stiffness_boot_std": _v(dims_s, as_[4], "1", "bootstrap spread of alpha, x_min re-chosen")},
+        {**_alpha_axis("alpha_vs_rate", "rate", fits, widths, rates, lambda w, r: (w, r, stiffness), width),
+         **_alpha_axis("alpha_vs_stiffness", "stiffness", fits, widths, stiffs, lambda w, s: (w, rate, s), width)},
         coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
                 "rate": ("rate", np.array(rates), RATE_COORD),
                 "stiffness": ("stiffness", np.array(stiffs), STIFFNESS_COORD)},

@@ -1,5 +1,5 @@
-# The configured studies' tables as Markdown in docs/generated/ (snakemake --cores all docs; hopperflow table).
-# Not part of `all`: it runs the studies it needs.
+# The configured studies' tables and the claims ledger as Markdown in docs/generated/ (snakemake --cores all docs;
+# hopperflow table, hopperflow claims). Not part of `all`: it runs the studies and simulations it needs.
 import os
 
 # how this run was invoked, stated in every generated file
@@ -29,6 +29,23 @@ rule docs_table:
         "-o {output} > {log} 2>&1"
 
 
+rule docs_claims:
+    input:
+        [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
+    output:
+        "docs/generated/claims.md",
+    params:
+        command=DOCS_COMMAND,
+    log:
+        "logs/docs/claims.log",
+    localrule: True
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow claims {input} --markdown {output} --command {params.command:q} > {log} 2>&1"
+
+
 rule docs:
     input:
         [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
+        "docs/generated/claims.md",

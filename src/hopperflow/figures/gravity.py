@@ -1,4 +1,4 @@
-"""(a) <g> versus r with 10-90 percentile bars and fixed-g flux lines; (b) P_clog versus g."""
+"""(a) <g> versus r with 10-90 percentile bars, each seed's <g> as a dot, fixed-g flux lines; (b) P_clog versus g."""
 
 from .common import colour, marker, np, plt
 
@@ -11,6 +11,10 @@ def draw(s):
         ok = np.isfinite(m)
         a.vlines(r[ok], d.g_p10.values[ok], d.g_p90.values[ok], color=colour(w), lw=0.7)
         a.plot(r[ok], m[ok], marker(w), color=colour(w), mfc="none", label=f"compliance, w/d = {w:g}")
+        if "mean_g_per_seed" in d:  # each seed's <g>: the spread over seeds
+            per = d.mean_g_per_seed.values
+            seen = np.isfinite(per)
+            a.plot(np.broadcast_to(r[:, None], per.shape)[seen], per[seen], ".", color=colour(w), ms=2, alpha=0.5)
         f = d.fixed_flux.values
         okf = np.isfinite(f) & (f > 0)
         a.plot(f[okf], d.g.values[okf], "-", lw=2.0, color=colour(w), alpha=0.6, label=f"fixed g, w/d = {w:g}")

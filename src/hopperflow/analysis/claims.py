@@ -1,0 +1,524 @@
+"""Does the model reproduce the paper?  Each claim of the paper as a test with a verdict, decided in advance.
+
+The claims are those of Hong, Desmond, Chen & Weeks, "Clogging and
+avalanches in quasi-2D emulsion hopper flow" (Sec. "Simulation results",
+its figure captions, and the skewness of the experimental Fig. ava), read
+from the stored figure summaries (summaries.py) and their ensembles over
+seeds (ensemble.py).  Every rule and threshold lives in this module:
+
+- one confidence level, 95% (``ensemble.CONFIDENCE``) for the claims
+  together: Holm's step-down correction over every claim that could be
+  tested (``holm``);
+- each claim says beforehand what agreeing means, a band for its quantity
+  (``Band``): a quantitative claim a tolerance around the paper's value
+  wide enough for the fit method's own systematic (|alpha - 1.7| <= 0.3:
+  the x_min rule moves alpha by about that much between reasonable tails),
+  a trend the sign of a Spearman rank correlation over the sweep's points;
+- its uncertainty is the bootstrap over whole runs (``ensemble``): the
+  claim's quantity is recomputed on every bootstrap replicate (resampled
+  runs at every point it reads), and its interval is the central
+  percentile interval at the claim's Holm level;
+- the verdict: ``agrees`` if that interval lies inside the band,
+  ``disagrees`` if it lies wholly outside, ``unresolved`` otherwise, and
+  always ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point
+  the claim reads or fewer than ``ensemble.MIN_RUNS_BOOTSTRAP`` (then the
+  interval is NaN).  Nothing is ``agrees`` by default.
+
+A claim's p-value is the smallest error level at which its interval would
+be decisive: for agreement 2 max(F(low), 1 - F(high)), for disagreement
+2 min(F(high), 1 - F(low)), F the replicates' distribution; with R
+replicates, p is resolved to 1/R.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy import stats
+
+from . import ensemble
+
+CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together (Holm)
+MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
+CLAIMS_SEED = 0  # of the bootstrap replicates the claims draw from stored per-seed values
+AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
+COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
+           "tolerance", "test", "verdict", "ci_level")
+
+# tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
+ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alpha over reasonable x_min
+POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (the paper, Fig. alpha text)
+EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
+SIMILAR_RATIO = 1.25  # "similar": within this factor either way
+ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolation between fixed-g points)
+NEARLY_CONSTANT_RATIO = 1.5  # the 10-90% spread "nearly constant": within this factor between the lowest rates
+NO_TREND_RHO = 0.5  # "does not change with flux": |Spearman rho| at most this
+HIGH_RATE = 1e-2  # the paper's "r > 1e-2", where fixing g or r gives the same result
+CROSSOVER_STIFFNESS = 1e-3  # the paper's "s >= 1e-3", crossing over to exponential
+
+
+@dataclass(frozen=True)
+class Band:
+    """Where the claim's quantity must lie for ``agrees``: [low, high], either end open if flagged."""
+
+    low: float = -math.inf
+    high: float = math.inf
+    open_low: bool = False
+    open_high: bool = False
+
+    def below(self, x: np.ndarray) -> np.ndarray:
+        return x <= self.low if self.open_low else x < self.low
+
+    def above(self, x: np.ndarray) -> np.ndarray:
+        return x >= self.high if self.open_high else x > self.high
+
+    def text(self) -> str:
+        lo = f"{'(' if self.open_low else '['}{self.low:g}"
+        hi = f"{self.high:g}{')' if self.open_high else ']'}"
+        return f"{lo}, {hi}"
+
+
+POSITIVE = Band(0.0, math.inf, open_low=True)  # a rank correlation > 0: the trend the paper states
+NEGATIVE = Band(-math.inf, 0.0, open_high=True)
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it."""
+
+    value: float
+    replicates: np.ndarray
+    n: int
+
+
+def _nan_replicates() -> np.ndarray:
+    return np.full(ensemble.RUN_REPLICATES, math.nan)
+
+
+MISSING = Measured(math.nan, _nan_replicates(), 0)
+
+
+def combine(fn: Callable, *parts: Measured) -> Measured:
+    """fn of several quantities, estimate and replicates alike (fn works on numbers and on arrays)."""
+    if not parts:
+        return MISSING
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = float(fn(*(np.float64(p.value) for p in parts)))
+        reps = np.asarray(fn(*(p.replicates for p in parts)), float)
+    return Measured(value, reps, min(p.n for p in parts))
+
+
+def _ranks(a: np.ndarray) -> np.ndarray:
+    return stats.rankdata(a, axis=-1)
+
+
+def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
+    """Spearman's rank correlation of the quantities against x, estimate and replicate by replicate.
+
+    Needs 3 points; a replicate with a NaN point is NaN (so is the interval then).
+    """
+    if len(parts) < 3:
+        return Measured(math.nan, _nan_replicates(), min((p.n for p in parts), default=0))
+    x = np.asarray(x, float)
+    y = np.array([p.value for p in parts])
+    reps = np.stack([p.replicates for p in parts], axis=-1)  # (replicate, point)
+
+    def rho(v):
+        v = np.atleast_2d(v)
+        bad = ~np.isfinite(v).all(axis=-1)
+        rx, ry = _ranks(np.broadcast_to(x, v.shape)), _ranks(np.where(np.isfinite(v), v, 0.0))
+        rx, ry = rx - rx.mean(-1, keepdims=True), ry - ry.mean(-1, keepdims=True)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = (rx * ry).sum(-1) / np.sqrt((rx**2).sum(-1) * (ry**2).sum(-1))
+        r[bad] = math.nan
+        return r
+
+    return Measured(float(rho(y)[0]), rho(reps), min(p.n for p in parts))
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the ledger: what the paper says, what was measured, and the verdict."""
+
+    claim_id: str
+    figure: str
+    scene: str
+    quantity: str
+    paper_value: str
+    tolerance: str
+    test: str
+    band: Band
+    measured: Measured = field(default=MISSING, repr=False)
+    verdict: str = UNRESOLVED
+    ci_low: float = math.nan
+    ci_high: float = math.nan
+    ci_level: float = math.nan
+
+    def p_values(self) -> tuple[float, float]:
+        """(p for agreement, p for disagreement); NaN when the claim cannot be tested."""
+        r = np.asarray(self.measured.replicates, float)
+        if self.measured.n < MIN_SEEDS or r.size == 0 or not np.isfinite(r).all():
+            return math.nan, math.nan
+        below, above = self.band.below(r).mean(), self.band.above(r).mean()
+        p_agree = min(1.0, 2.0 * max(below, above))
+        p_dis = min(1.0, 2.0 * min(1.0 - below, 1.0 - above))  # wholly above high, or wholly below low
+        return float(p_agree), float(p_dis)
+
+    def row(self) -> dict:
+        return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
+                "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
+                "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
+                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level}
+
+
+def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
+    """Verdicts of claims tested together, family-wise error 1 - confidence (Holm's step-down).
+
+    Claims are taken by increasing p; the k-th of m (from 0) is decided at
+    level a/(m - k) while every earlier one was; from the first that is not,
+    every later claim is unresolved.  Each claim's interval is shown at the
+    level it was judged at (the last level reached, for those after the stop).
+    """
+    a = 1.0 - confidence
+    ps = [c.p_values() for c in claims]
+    tested = sorted((i for i, p in enumerate(ps) if math.isfinite(p[0])), key=lambda i: (min(ps[i]), i))
+    m = len(tested)
+    out = list(claims)
+    stopped = False
+    for k, i in enumerate(tested):
+        level = a / (m - k)
+        p_agree, p_dis = ps[i]
+        stopped = stopped or min(p_agree, p_dis) > level
+        verdict = UNRESOLVED if stopped else (AGREES if p_agree <= p_dis else DISAGREES)
+        lo, hi = ensemble.percentile_interval(claims[i].measured.replicates, 1.0 - level)
+        out[i] = replace(claims[i], verdict=verdict, ci_low=lo, ci_high=hi, ci_level=1.0 - level)
+        if stopped:  # later claims are shown at the level where the procedure stopped
+            a_stop = level
+            for j in tested[k + 1:]:
+                lo, hi = ensemble.percentile_interval(claims[j].measured.replicates, 1.0 - a_stop)
+                out[j] = replace(claims[j], verdict=UNRESOLVED, ci_low=lo, ci_high=hi, ci_level=1.0 - a_stop)
+            break
+    return out
+
+
+# ---- reading the stored summaries --------------------------------------------------------
+def _coord(ds, dim: str, value: float):
+    """The coordinate of ``dim`` equal to ``value`` (to rounding), or None."""
+    if dim not in ds.coords:
+        return None
+    v = ds[dim].values
+    hit = np.nonzero(np.isclose(v, value, rtol=1e-9, atol=0.0))[0]
+    return v[hit[0]] if hit.size else None
+
+
+def _n(ds, name: str, sel: dict) -> int:
+    n = float(ds[f"{name}_n_runs"].sel(sel)) if f"{name}_n_runs" in ds else math.nan
+    return int(n) if math.isfinite(n) else 0
+
+
+def pooled(ds, name: str, **sel) -> Measured:
+    """A pooled fit stored with its bootstrap replicates over runs (alpha, the broad likelihood ratio)."""
+    reps = ds[f"{name}_replicates"].sel(sel).values if f"{name}_replicates" in ds else _nan_replicates()
+    return Measured(float(ds[name].sel(sel)), np.asarray(reps, float), _n(ds, name, sel))
+
+
+def mean_of(ds, name: str, rng, **sel) -> Measured:
+    """The mean over runs of a stored per-seed value, with replicates of resampled runs."""
+    e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=rng)
+    return Measured(e.estimate, e.replicates, e.n)
+
+
+def spread_of(ds, name: str, rng, **sel) -> Measured:
+    """The standard deviation over runs of a stored per-seed value, with replicates of resampled runs."""
+    v = ds[f"{name}_per_seed"].sel(sel).values
+    v = v[np.isfinite(v)]
+    sd = float(v.std(ddof=1)) if v.size >= ensemble.MIN_RUNS_SE else math.nan
+    reps = ensemble.bootstrap_runs(list(v), lambda rs: np.std(rs, ddof=1), rng=rng)
+    return Measured(sd, reps, int(v.size))
+
+
+def _ratio(a: Measured, b: Measured) -> Measured:
+    return combine(lambda x, y: x / y, a, b)
+
+
+def _scene(**params) -> str:
+    names = {"w": "w/d", "r": "r", "s": "s", "g": "g"}
+    return ", ".join(f"{names[k]} = {float(v):g}" for k, v in params.items() if v is not None)
+
+
+def _id(base: str, w=None, r=None) -> str:
+    """A claim's id: its number in the issue, then the exit width and rate it is tested at."""
+    return base + (f"-w{float(w):g}" if w is not None else "") + (f"-r{float(r):g}" if r is not None else "")
+
+
+def _alpha_band(value: float) -> Band:
+    return Band(value - ALPHA_TOLERANCE, value + ALPHA_TOLERANCE)
+
+
+ALPHA_TOL_TEXT = f"|alpha - paper| <= {ALPHA_TOLERANCE:g}"
+POOLED = "pooled fit of all seeds' intervals (x_min by KS); interval: bootstrap over runs"
+MEAN = "mean over runs; interval: bootstrap over runs"
+
+
+def _trend(kind: str) -> str:
+    return f"sign of Spearman rho over the points ({kind}); interval: bootstrap over runs at every point"
+
+
+# ---- the claims, figure by figure ---------------------------------------------------------
+def simpic_claims(sums: Mapping, rng) -> list[Claim]:
+    """Claim 1: the simpic point (read from the alpha sweep's ensemble there when it has the point)."""
+    sp, al = sums["simpic"], sums["alpha"]
+    w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
+    alpha = Measured(float(sp.attrs["alpha"]), _nan_replicates(), 1)  # the drawn run alone
+    ratio, source = MISSING, "the simpic run alone"
+    w_, s_, r_ = _coord(al, "exit_width", w), _coord(al, "stiffness", s), _coord(al, "rate", r)
+    for name, sel, ok in (("alpha_vs_stiffness", {"stiffness": s_}, math.isclose(al.attrs["fixed_rate"], r)),
+                          ("alpha_vs_rate", {"rate": r_}, math.isclose(al.attrs["fixed_stiffness"], s))):
+        if ok and w_ is not None and None not in sel.values():
+            alpha = pooled(al, name, exit_width=w_, **sel)
+            ratio = mean_of(al, f"exit_ratio_{name}", rng, exit_width=w_, **sel)
+            source = "the alpha sweep's runs at this point"
+            break
+    scene = _scene(w=w, r=r, s=s)
+    return [
+        Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{POOLED} ({source})", _alpha_band(1.7), alpha),
+        Claim("1b", "simpic", scene, "exits in 553/r after the transient over 553 (window cut to the run)",
+              "500/553 = 0.90", f"|ratio - 0.90| <= {EXIT_RATIO_TOLERANCE:g}", f"{MEAN} ({source})",
+              Band(0.90 - EXIT_RATIO_TOLERANCE, 0.90 + EXIT_RATIO_TOLERANCE), ratio),
+    ]
+
+
+def gravtime_claims(sums: Mapping, rng) -> list[Claim]:
+    """Claim 2: sawtooth at low r, steady at high r; the two lowest rates reach similar maximal g."""
+    gt = sums["gravtime"]
+    rates = np.sort(gt.rate.values)
+    scene = _scene(w=gt.attrs["exit_width_d"], s=gt.attrs["stiffness"])
+    cv = spearman(rates, [mean_of(gt, "g_cv", rng, rate=r) for r in rates])
+    out = [Claim("2a", "gravtime", scene, "rho(r, sd(g)/<g>)", "< 0 (sawtooth at r = 1e-3, nearly steady at the "
+                 "highest rates)", "sign", _trend("rates"), NEGATIVE, cv)]
+    if rates.size >= 2:
+        mx = _ratio(mean_of(gt, "g_max", rng, rate=rates[0]), mean_of(gt, "g_max", rng, rate=rates[1]))
+        out.append(Claim("2b", "gravtime", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
+                         "max g at the lowest rate over max g at the next", "similar (ratio ~ 1)",
+                         f"ratio within a factor {SIMILAR_RATIO:g}", MEAN, Band(1 / SIMILAR_RATIO, SIMILAR_RATIO), mx))
+    return out
+
+
+def simpdf_claims(sums: Mapping, rng) -> list[Claim]:
+    """Claim 3: power law (alpha ~ 2.1) at the lowest rate, alpha ~ 6.5 in between, exponential at the highest."""
+    sd = sums["simpdf"]
+    rates = np.sort(sd.rate.values)
+    w, s = sd.attrs["exit_width_d"], sd.attrs["stiffness"]
+    out = [Claim("3a", "simpdf (c)", _scene(w=w, r=rates[0], s=s), "alpha at the lowest rate", "2.1", ALPHA_TOL_TEXT,
+                 POOLED, _alpha_band(2.1), pooled(sd, "alpha", rate=rates[0]))]
+    if rates.size >= 3:
+        mid = rates[rates.size // 2]
+        out.append(Claim("3b", "simpdf (b)", _scene(w=w, r=mid, s=s), "alpha at the middle rate",
+                         "6.5 (hard to classify)", f"alpha > {POWER_LAW_MAX:g} (the paper's crossover sign)", POOLED,
+                         Band(POWER_LAW_MAX, math.inf, open_low=True), pooled(sd, "alpha", rate=mid)))
+    if rates.size >= 2:
+        out.append(Claim("3c", "simpdf (a)", _scene(w=w, r=rates[-1], s=s),
+                         "log-likelihood ratio per interval, power law / exponential (broad sample)",
+                         "exponential (< 0)", "sign", "pooled likelihood ratio; interval: bootstrap over runs",
+                         NEGATIVE, pooled(sd, "lr_broad", rate=rates[-1])))
+    return out
+
+
+def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measured:
+    """The g that fixed-g runs need for a mean flux r: log-log interpolation of their (flux, g) curve,
+    replicate by replicate; NaN outside the measured fluxes (no extrapolation)."""
+    def interp(f):
+        f = np.asarray(f, float)
+        ok = np.isfinite(f) & (f > 0)
+        if ok.sum() < 2:
+            return math.nan
+        order = np.argsort(f[ok])
+        return float(np.exp(np.interp(math.log(r), np.log(f[ok][order]), np.log(gs[ok][order]),
+                                      left=math.nan, right=math.nan)))
+
+    value = interp([m.value for m in fluxes])
+    reps = np.stack([m.replicates for m in fluxes], axis=-1)
+    return Measured(value, np.array([interp(row) for row in reps]), min((m.n for m in fluxes), default=0))
+
+
+def _gravity_width_claims(gr, w, rng) -> list[Claim]:
+    """Claims 4, 5, 9, 10 at one exit width of the gravity sweep."""
+    rates = gr.rate.values[np.isfinite(gr.mean_g.sel(exit_width=w).values)]
+    gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
+    s = gr.attrs["stiffness"]
+    out = []
+    if not rates.size:
+        return out
+    fluxes = [mean_of(gr, "fixed_flux", rng, exit_width=w, g=g) for g in gs]
+    scene = _scene(w=w, s=s)
+    curve = "<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation)"
+    for r in rates:
+        if r != rates[0] and r <= HIGH_RATE:
+            continue
+        ratio = _ratio(mean_of(gr, "mean_g", rng, exit_width=w, rate=r), _fixed_g_at(r, gs, fluxes))
+        low = r == rates[0]
+        out.append(Claim(_id("4a", w) if low else _id("4b", w, r), "gravity (a)", _scene(w=w, r=r, s=s), curve,
+                         "above the fixed-g curve" if low else "on the fixed-g curve",
+                         f"ratio > {ON_CURVE_RATIO:g}" if low else f"ratio within a factor {ON_CURVE_RATIO:g}",
+                         MEAN, Band(ON_CURVE_RATIO, math.inf, open_low=True) if low
+                         else Band(1 / ON_CURVE_RATIO, ON_CURVE_RATIO), ratio))
+    if rates.size >= 2:
+        spread = _ratio(mean_of(gr, "g_spread", rng, exit_width=w, rate=rates[0]),
+                        mean_of(gr, "g_spread", rng, exit_width=w, rate=rates[1]))
+        out.append(Claim(_id("5", w), "gravity (a)", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
+                         "10-90% spread of g at the lowest rate over that at the next", "nearly constant (~ 1)",
+                         f"ratio within a factor {NEARLY_CONSTANT_RATIO:g}", MEAN,
+                         Band(1 / NEARLY_CONSTANT_RATIO, NEARLY_CONSTANT_RATIO), spread))
+    lr_c = [pooled(gr, "lr_broad_compliance", exit_width=w, rate=r) for r in rates]
+    lr_f = [pooled(gr, "lr_broad_fixed", exit_width=w, g=g) for g in gs]
+    if gs.size:
+        f = np.array([m.value for m in fluxes])
+        j = int(np.nanargmin(np.abs(np.log(np.where(f > 0, f, np.nan)) - math.log(rates[0])))) \
+            if np.isfinite(np.where(f > 0, f, np.nan)).any() else None
+        diff = MISSING if j is None else combine(lambda a, b: a - b, lr_c[0], lr_f[j])
+        g_match = "none" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
+        out.append(Claim(_id("9a", w), "gravity, simpdf", f"{scene}, r = {rates[0]:g} vs fixed g = {g_match}",
+                         "likelihood ratio per interval (power law / exponential, broad): compliance minus fixed g "
+                         "at matched mean flux", "fixed-g runs closer to exponential (> 0)", "sign",
+                         "pooled likelihood ratios; interval: bootstrap over runs", POSITIVE, diff))
+    out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
+                     "compliance runs change class with flux (< 0)", "sign", _trend("rates"), NEGATIVE,
+                     spearman(rates, lr_c)))
+    out.append(Claim(_id("9c", w), "gravity", _scene(w=w), "rho(g, likelihood ratio) of fixed-g runs",
+                     "fixed-g runs do not change class with flux", f"|rho| <= {NO_TREND_RHO:g}", _trend("fixed g"),
+                     Band(-NO_TREND_RHO, NO_TREND_RHO), spearman(gs, lr_f)))
+    out.append(Claim(_id("10", w), "ava (g-i)", scene, "rho(r, skewness of exits per window)",
+                     "skewness falls towards 0 as the flow becomes smooth (< 0)", "sign",
+                     _trend("rates") + " (the gravity sweep's compliance runs)", NEGATIVE,
+                     spearman(rates, [mean_of(gr, "count_skewness", rng, exit_width=w, rate=r) for r in rates])))
+    return out
+
+
+def gravity_claims(sums: Mapping, rng) -> list[Claim]:
+    """Claims 4, 5, 9, 10 per exit width; claim 6 (P_clog against g, and between widths)."""
+    gr = sums["gravity"]
+    widths = gr.exit_width.values
+    out = []
+    for w in widths:
+        out += _gravity_width_claims(gr, w, rng)
+    for w in widths:
+        gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
+        pc = [mean_of(gr, "p_clog", rng, exit_width=w, g=g) for g in gs]
+        out.append(Claim(_id("6a", w), "gravity (b)", _scene(w=w), "rho(g, P_clog)", "P_clog falls as g rises (< 0)",
+                         "sign", _trend("fixed g"), NEGATIVE, spearman(gs, pc)))
+    if widths.size >= 2 and gr.g.size:
+        narrow, wide = widths.min(), widths.max()
+
+        def total(w):
+            parts = [mean_of(gr, "p_clog", rng, exit_width=w, g=g) for g in gr.g.values]
+            return combine(lambda *p: sum(p), *parts)
+
+        out.append(Claim("6b", "gravity (b)", f"w/d = {narrow:g} / {wide:g}", "sum over g of P_clog, narrow over wide",
+                         f"higher for w/d {narrow:g} (> 1)", "ratio > 1", MEAN, Band(1.0, math.inf, open_low=True),
+                         _ratio(total(narrow), total(wide))))
+    return out
+
+
+def alpha_claims(sums: Mapping, rng) -> list[Claim]:
+    """Claims 7 and 8: alpha rises with r and with s; uncertainty near r ~ 1e-2; exponential for s >= 1e-3."""
+    al = sums["alpha"]
+    out = []
+    for w in al.exit_width.values:
+        rates = al.rate.values[np.isfinite(al.alpha_vs_rate.sel(exit_width=w).values)]
+        stiffs = al.stiffness.values[np.isfinite(al.alpha_vs_stiffness.sel(exit_width=w).values)]
+        s, r = al.attrs["fixed_stiffness"], al.attrs["fixed_rate"]
+        out.append(Claim(_id("7a", w), "alpha (a)", _scene(w=w, s=s), "rho(r, alpha)", "alpha rises with r (> 0)",
+                         "sign", _trend("rates"), POSITIVE,
+                         spearman(rates, [pooled(al, "alpha_vs_rate", exit_width=w, rate=x) for x in rates])))
+        if rates.size >= 2:
+            near = rates[np.argmin(np.abs(np.log(rates / HIGH_RATE)))]
+            if near != rates[0]:
+                sd = _ratio(spread_of(al, "alpha_vs_rate", rng, exit_width=w, rate=near),
+                            spread_of(al, "alpha_vs_rate", rng, exit_width=w, rate=rates[0]))
+                out.append(Claim(_id("7b", w), "alpha (a)", _scene(w=w, s=s) + f", r = {near:g} / {rates[0]:g}",
+                                 "spread of alpha over seeds near r = 1e-2 over that at the lowest rate",
+                                 "larger uncertainty near r ~ 1e-2 (> 1)", "ratio > 1",
+                                 "standard deviations over runs; interval: bootstrap over runs",
+                                 Band(1.0, math.inf, open_low=True), sd))
+        out.append(Claim(_id("8a", w), "alpha (b)", _scene(w=w, r=r), "rho(s, alpha)", "alpha rises with s (> 0)",
+                         "sign", _trend("stiffnesses"), POSITIVE,
+                         spearman(stiffs, [pooled(al, "alpha_vs_stiffness", exit_width=w, stiffness=x)
+                                           for x in stiffs])))
+        stiff = stiffs[stiffs >= CROSSOVER_STIFFNESS * (1 - 1e-9)]
+        if stiff.size:
+            out.append(Claim(_id("8b", w), "alpha (b)", _scene(w=w, r=r, s=stiff[0]), "alpha at the smallest s >= 1e-3",
+                             "crossing over to exponential", f"alpha > {POWER_LAW_MAX:g}", POOLED,
+                             Band(POWER_LAW_MAX, math.inf, open_low=True),
+                             pooled(al, "alpha_vs_stiffness", exit_width=w, stiffness=stiff[0])))
+    return out
+
+
+SUMMARIES = ("simpic", "gravtime", "simpdf", "gravity", "alpha")  # the stored summaries the claims read
+LEDGER = (simpic_claims, gravtime_claims, simpdf_claims, gravity_claims, alpha_claims)
+
+
+def evaluate(sums: Mapping, confidence: float = CONFIDENCE) -> list[Claim]:
+    """Every claim read from the summaries (name -> Dataset, SUMMARIES) with its Holm verdict."""
+    rng = np.random.default_rng(CLAIMS_SEED)
+    claims = [c for part in LEDGER for c in part(sums, rng)]
+    return holm(claims, confidence)
+
+
+# ---- the ledger as a table -------------------------------------------------------------
+def _cell(v) -> str:
+    if isinstance(v, float | np.floating):
+        return f"{float(v):.6g}" if math.isfinite(v) else "nan"
+    return str(v)
+
+
+def to_csv(claims: Sequence[Claim]) -> str:
+    """The ledger as CSV: one row per claim, the columns of COLUMNS."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    out = csv.writer(buf, lineterminator="\n")
+    out.writerow(COLUMNS)
+    for c in claims:
+        row = c.row()
+        out.writerow([_cell(row[k]) for k in COLUMNS])
+    return buf.getvalue()
+
+
+def _md(v, digits: int = 3) -> str:
+    return f"{float(v):.{digits}g}" if math.isfinite(float(v)) else "—"
+
+
+def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figure: str | None = None) -> str:
+    """The ledger as a Markdown page: how it was made, the rules, the counts, and the table."""
+    counts = {v: sum(c.verdict == v for c in claims) for v in (AGREES, DISAGREES, UNRESOLVED)}
+    tested = sum(math.isfinite(c.p_values()[0]) for c in claims)
+    lines = [
+        "# Does the model reproduce the paper? The claims ledger", "",
+        f"Generated by `{command}` from the stored figure summaries ({', '.join(f'`{s}`' for s in sources)}); "
+        "regenerate it rather than editing it.", "",
+        f"{len(claims)} claims: {counts[AGREES]} agree, {counts[DISAGREES]} disagree, {counts[UNRESOLVED]} "
+        f"unresolved; {tested} could be tested (at least {MIN_SEEDS} seeds and "
+        f"{ensemble.MIN_RUNS_BOOTSTRAP} runs at every point they read).", "",
+        f"Rules (hopperflow.analysis.claims): {CONFIDENCE:.0%} confidence for the claims together, Holm's "
+        "correction; each interval is a bootstrap over whole runs "
+        f"({ensemble.RUN_REPLICATES} replicates), shown at the level its claim was judged at (`level`). "
+        "`agrees`: the interval inside the tolerance band; `disagrees`: wholly outside; else `unresolved`.", "",
+    ]
+    if figure:
+        lines += [f"![the claims]({figure})", ""]
+    head = ["claim", "figure", "scene", "quantity", "estimate", "interval", "level", "n", "paper", "agrees if",
+            "verdict"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for c in claims:
+        interval = f"[{_md(c.ci_low)}, {_md(c.ci_high)}]" if math.isfinite(c.ci_low) else "—"
+        cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), interval,
+                 f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", str(c.measured.n), c.paper_value,
+                 f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
+        lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
+    lines += ["", "How each quantity is measured (`test`):", ""]
+    lines += [f"- {c.claim_id}: {c.test}" for c in claims]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,184 @@
+"""The claims ledger: verdicts on synthetic summaries (a true trend agrees, a reversed one disagrees, noise is
+unresolved), tolerance bands, one seed, Holm's order; the `hopperflow claims` command and `snakemake claims`."""
+
+import csv
+import io
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from conftest import snakemake
+
+from hopperflow import cli
+from hopperflow.analysis import claims, ensemble
+from hopperflow.analysis.claims import AGREES, DISAGREES, UNRESOLVED, Band, Claim, Measured
+
+RATES = np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2])
+STIFFNESSES = np.array([3e-5, 1e-4, 1e-3])
+
+
+def _ensemble_of(rng, mean, noise, n_runs):
+    """Per-seed values around ``mean`` and their bootstrap replicates over runs, as a summary stores them."""
+    per = rng.normal(mean, noise, n_runs)
+    return per, ensemble.mean_over_runs(per, rng=rng)
+
+
+def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0) -> xr.Dataset:
+    """A synthetic alpha summary (one exit width): alpha against r as given, against s rising to 4."""
+    rng = np.random.default_rng(seed)
+    data = {}
+    for name, axis, means in (("alpha_vs_rate", "rate", rate_means),
+                              ("alpha_vs_stiffness", "stiffness", [1.7, 2.2, 4.0])):
+        per, est, reps, n = [], [], [], []
+        for m in means:
+            p, e = _ensemble_of(rng, m, noise, n_runs)
+            per.append(p)
+            est.append(e.estimate)
+            reps.append(e.replicates)
+            n.append(e.n)
+        dims = ("exit_width", axis)
+        data[name] = (dims, [est])
+        data[f"{name}_per_seed"] = (dims + ("run",), [per])
+        data[f"{name}_replicates"] = (dims + ("replicate",), [reps])
+        data[f"{name}_n_runs"] = (dims, [n])
+    return xr.Dataset(data, coords={"exit_width": [1.4], "rate": RATES, "stiffness": STIFFNESSES},
+                      attrs={"fixed_stiffness": 1e-4, "fixed_rate": 1e-3})
+
+
+def _verdict(ds, claim_id):
+    """The verdict of one claim of the alpha ledger, judged alone."""
+    c = next(c for c in claims.alpha_claims({"alpha": ds}, np.random.default_rng(0)) if c.claim_id == claim_id)
+    return claims.holm([c])[0]
+
+
+def test_a_true_trend_agrees():
+    c = _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size)), "7a-w1.4")
+    assert c.verdict == AGREES and c.measured.value == 1.0 and c.ci_low > 0 and c.measured.n == 8
+
+
+def test_a_reversed_trend_disagrees():
+    c = _verdict(_alpha_summary(np.linspace(3.5, 1.5, RATES.size)), "7a-w1.4")
+    assert c.verdict == DISAGREES and c.measured.value == -1.0 and c.ci_high < 0
+
+
+def test_pure_noise_is_unresolved():
+    c = _verdict(_alpha_summary(np.full(RATES.size, 2.0), noise=0.5), "7a-w1.4")
+    assert c.verdict == UNRESOLVED and c.ci_low < 0 < c.ci_high
+
+
+def test_alpha_rising_with_stiffness_to_exponential_agrees():
+    ds = _alpha_summary(np.linspace(1.5, 3.5, RATES.size))
+    assert _verdict(ds, "8a-w1.4").verdict == AGREES
+    assert _verdict(ds, "8b-w1.4").verdict == AGREES  # alpha = 4 > 3 at s = 1e-3
+
+
+def _quantity(rng, centre, spread, n=8):
+    return Measured(centre, rng.normal(centre, spread, ensemble.RUN_REPLICATES), n)
+
+
+ALPHA_17 = Band(1.4, 2.0)
+
+
+@pytest.mark.parametrize("centre, spread, verdict", [(1.7, 0.05, AGREES),      # inside |alpha - 1.7| <= 0.3
+                                                     (2.6, 0.05, DISAGREES),   # wholly outside
+                                                     (2.0, 0.2, UNRESOLVED),   # straddling the band's edge
+                                                     (1.7, 1.0, UNRESOLVED)])  # wider than the band
+def test_a_quantitative_claim_against_its_tolerance(centre, spread, verdict):
+    c = Claim("q", "simpic", "", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "", ALPHA_17,
+              _quantity(np.random.default_rng(1), centre, spread))
+    got = claims.holm([c])[0]
+    assert got.verdict == verdict
+    assert got.ci_level == pytest.approx(0.95)
+    if verdict == AGREES:
+        assert 1.4 <= got.ci_low and got.ci_high <= 2.0
+    if verdict == DISAGREES:
+        assert got.ci_low > 2.0
+
+
+def test_one_seed_is_always_unresolved():
+    tight = _quantity(np.random.default_rng(2), 1.7, 0.001, n=1)
+    got = claims.holm([Claim("q", "simpic", "", "alpha", "1.7", "", "", ALPHA_17, tight)])[0]
+    assert got.verdict == UNRESOLVED and math.isnan(got.ci_low)
+
+
+def test_nothing_agrees_by_default():
+    c = Claim("q", "simpic", "", "alpha", "1.7", "", "", ALPHA_17)
+    assert c.verdict == UNRESOLVED and math.isnan(c.p_values()[0])
+    assert claims.holm([c])[0].verdict == UNRESOLVED
+    assert _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size), n_runs=3), "7a-w1.4").verdict == UNRESOLVED
+
+
+def _with_p(claim_id, k_outside):
+    """A claim inside [0, 1] but for k of its replicates below it: p for agreement = 2 k / replicates."""
+    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
+    reps[:k_outside] = -1.0
+    return Claim(claim_id, "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
+
+
+def test_holm_decides_in_order_of_p_and_stops_at_the_first_failure():
+    # p = 0.01, 0.03, 0.034 against 0.05/3, 0.05/2, 0.05: the second fails, so the third (p < 0.05) is not decided
+    got = claims.holm([_with_p("c", 17), _with_p("a", 5), _with_p("b", 15)])
+    assert [c.claim_id for c in got] == ["c", "a", "b"]  # the ledger keeps its order
+    assert {c.claim_id: c.verdict for c in got} == {"a": AGREES, "b": UNRESOLVED, "c": UNRESOLVED}
+    levels = {c.claim_id: c.ci_level for c in got}
+    assert levels["a"] == pytest.approx(1 - 0.05 / 3) and levels["b"] == levels["c"] == pytest.approx(1 - 0.05 / 2)
+    assert claims.holm([_with_p("c", 17)])[0].verdict == AGREES  # alone it would pass
+    assert [c.verdict for c in claims.holm([_with_p("a", 5), _with_p("b", 11)])] == [AGREES, AGREES]
+
+
+def test_the_table_has_the_ledgers_columns_and_every_verdict():
+    ledger = claims.holm([Claim("q", "simpic", "w/d = 1.4", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "pooled",
+                                ALPHA_17, _quantity(np.random.default_rng(3), 1.7, 0.05)), _with_p("u", 400)])
+    rows = list(csv.DictReader(io.StringIO(claims.to_csv(ledger))))
+    assert tuple(rows[0]) == claims.COLUMNS
+    assert [r["verdict"] for r in rows] == [AGREES, UNRESOLVED] and rows[0]["n_seeds"] == "8"
+    page = claims.markdown(ledger, "snakemake claims --configfile c.yaml", ["s.nc"], "claims.png")
+    assert "`snakemake claims --configfile c.yaml`" in page and "![the claims](claims.png)" in page
+    assert "| q | simpic | w/d = 1.4 | alpha |" in page and "**agrees**" in page
+
+
+# ---- the command and the workflow -----------------------------------------------------------
+def test_snakemake_claims_on_the_smoke_run_leaves_every_claim_unresolved(smoke_dir):
+    snakemake(smoke_dir, "claims", "--cores", "2", "--configfile", "config/smoke.yaml")
+    rows = list(csv.DictReader(open(smoke_dir / "results/claims.csv")))
+    ids = {r["claim_id"].split("-")[0] for r in rows}
+    assert {"1a", "1b", "2a", "3a", "4a", "5", "6a", "6b", "7a", "8a", "9a", "9b", "10"} <= ids
+    assert {r["verdict"] for r in rows} == {UNRESOLVED} and {r["n_seeds"] for r in rows} <= {"0", "1"}
+    page = (smoke_dir / "figures/claims.md").read_text()
+    assert "`snakemake claims --configfile config/smoke.yaml`" in page
+    assert (smoke_dir / "figures/claims.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for name in ("gravtime", "simpdf", "gravity", "alpha"):  # the sweeps' summaries store each point's runs
+        s = xr.load_dataset(smoke_dir / f"results/summaries/{name}.nc")
+        assert any(v.endswith("_per_seed") for v in s.data_vars) and any(v.endswith("_ci_low") for v in s.data_vars)
+        for v in s.data_vars:
+            assert "units" in s[v].attrs and "long_name" in s[v].attrs, (name, v)
+    out = snakemake(smoke_dir, "docs", "-n", "--configfile", "config/smoke.yaml", "--quiet", "rules")
+    assert "docs_claims" in out.stdout
+
+
+def _main(argv, capsys):
+    code = cli.main(argv)
+    return code, [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+
+
+def test_claims_refuses_bad_inputs_in_one_line(smoke_dir, tmp_path, capsys):
+    sums = [str(smoke_dir / f"results/summaries/{n}.nc") for n in claims.SUMMARIES]
+    run = str(next((smoke_dir / "results/runs/compliance").glob("w*.nc")))
+    out = str(tmp_path / "c.csv")
+    for argv, message in (
+        (["claims", *sums[:-1], "-o", out], "claims needs the alpha (results/summaries/alpha.nc) summary too"),
+        (["claims", *sums, run, "-o", out], "is a run file, not a summary file"),
+        (["claims", *sums, sums[0], "-o", out], "two simpic summaries"),
+        (["claims", *sums, str(tmp_path / "none.nc"), "-o", out], "does not exist"),
+        (["claims", *sums], "writes nothing without -o"),
+        (["claims", *sums, "-o", str(tmp_path)], "is a directory"),
+    ):
+        code, err = _main(argv, capsys)
+        assert code == 2 and len(err) == 1 and message in err[0], (argv, err)
+    old = tmp_path / "alpha.nc"  # a summary written before the ensembles were stored
+    ds = xr.load_dataset(sums[-1])
+    ds.drop_vars([v for v in ds.data_vars if v.endswith(("_replicates", "_per_seed", "_n_runs"))]).to_netcdf(old)
+    code, err = _main(["claims", *sums[:-1], str(old), "-o", out], capsys)
+    assert code == 2 and len(err) == 1 and "predate the ensembles" in err[0], err
+    assert not (tmp_path / "c.csv").exists()

@@ -1,0 +1,91 @@
+"""The ensemble estimator: means over runs with their standard error, pooled tail fits with a bootstrap over
+whole runs, and the rule that too few runs give no interval."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hopperflow.analysis import ensemble
+from hopperflow.analysis.tails import power_law_sample
+
+
+def test_standard_error_of_a_mean_over_runs_is_s_over_root_n():
+    e = ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0, 5.0])
+    assert e.estimate == 3.0 and e.n == 5
+    assert e.se == pytest.approx(math.sqrt(2.5 / 5), rel=1e-12)  # sample variance 2.5
+    # the bootstrap over runs spreads as the plug-in standard error, s sqrt((n - 1)/n) / sqrt(n)
+    assert e.replicates.std() == pytest.approx(math.sqrt(2.0 / 5), rel=0.08)
+
+
+def test_standard_error_of_normal_runs_matches_the_known_sigma_over_root_n():
+    rng = np.random.default_rng(1)
+    sigma, n = 2.0, 8
+    ses = [ensemble.mean_over_runs(rng.normal(5.0, sigma, n), replicates=10).se for _ in range(2000)]
+    assert np.mean(np.square(ses)) == pytest.approx(sigma**2 / n, rel=0.05)  # E[s^2/n] = sigma^2/n
+
+
+def test_runs_without_a_value_keep_their_place_but_do_not_count():
+    e = ensemble.mean_over_runs([1.0, math.nan, 3.0])
+    assert e.n == 2 and e.estimate == 2.0 and np.isnan(e.per_run[1]) and e.per_run.size == 3
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_fewer_runs_than_the_stated_minimum_give_no_interval(n):
+    assert n < ensemble.MIN_RUNS_BOOTSTRAP
+    e = ensemble.mean_over_runs(np.arange(n, dtype=float))
+    assert e.n == n and np.isnan(e.replicates).all()
+    assert all(math.isnan(x) for x in e.interval())
+    assert math.isnan(e.se) if n < ensemble.MIN_RUNS_SE else math.isfinite(e.se)
+
+
+def _runs(rng, alpha, n_runs, size):
+    return [power_law_sample(rng, alpha, 1.0, size) for _ in range(n_runs)]
+
+
+def test_the_bootstrap_over_runs_recovers_alpha_within_its_interval():
+    rng = np.random.default_rng(3)
+    fit, alpha = ensemble.pooled_alpha(_runs(rng, 2.0, 8, 400), rng=rng)
+    lo, hi = alpha.interval()
+    assert lo < 2.0 < hi and hi - lo < 0.3
+    assert alpha.estimate == fit["alpha"] and alpha.n == 8 and np.isfinite(alpha.per_run).all()
+    assert alpha.replicates.size == ensemble.RUN_REPLICATES and np.isfinite(alpha.replicates).all()
+
+
+def test_the_interval_over_runs_covers_alpha_about_as_often_as_it_says():
+    rng = np.random.default_rng(4)
+    inside = 0
+    trials = 30
+    for _ in range(trials):
+        _, alpha = ensemble.pooled_alpha(_runs(rng, 1.8, 6, 200), replicates=200, rng=rng)
+        lo, hi = alpha.interval()
+        inside += lo <= 1.8 <= hi
+    assert inside >= 0.8 * trials  # nominal 95%; a percentile bootstrap over 6 runs covers a little less
+
+
+def test_the_bootstrap_sees_runs_that_differ_where_pooled_intervals_do_not():
+    """Runs with different exponents: the interval over runs is wider than the one run's own error says."""
+    rng = np.random.default_rng(5)
+    runs = [power_law_sample(rng, a, 1.0, 500) for a in (1.6, 2.4, 1.6, 2.4, 1.6, 2.4)]
+    fit, alpha = ensemble.pooled_alpha(runs, rng=rng)
+    lo, hi = alpha.interval()
+    assert hi - lo > 2 * 1.96 * fit["alpha_err"]
+    assert np.ptp(alpha.per_run) > 0.5
+
+
+def test_the_broad_likelihood_ratio_tells_a_power_law_from_an_exponential():
+    rng = np.random.default_rng(6)
+    assert ensemble.broad_lr(power_law_sample(rng, 1.8, 1.0, 2000)) > 0
+    assert ensemble.broad_lr(rng.exponential(1.0, 2000)) < 0
+    e = ensemble.pooled_broad_lr([rng.exponential(1.0, 300) for _ in range(5)], rng=rng)
+    assert e.n == 5 and e.interval()[1] < 0
+
+
+def test_a_grid_of_ensembles_becomes_padded_arrays():
+    grid = np.full((2,), None, object)
+    grid[0] = ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0])
+    arr = ensemble.grid_arrays(grid, width=5)
+    assert arr["per_run"].shape == (2, 5) and np.isnan(arr["per_run"][0, 4]) and np.isnan(arr["per_run"][1]).all()
+    assert arr["estimate"][0] == 2.5 and np.isnan(arr["estimate"][1]) and arr["n"][0] == 4
+    assert arr["replicates"].shape == (2, ensemble.RUN_REPLICATES)
+    assert arr["ci_low"][0] < 2.5 < arr["ci_high"][0]
