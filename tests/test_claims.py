@@ -4,6 +4,7 @@ unresolved), tolerance bands, one seed, Holm's order; the `hopperflow claims` co
 import csv
 import io
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -107,6 +108,17 @@ def test_nothing_agrees_by_default():
     assert c.verdict == UNRESOLVED and math.isnan(c.p_values()[0])
     assert claims.holm([c])[0].verdict == UNRESOLVED
     assert _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size), n_runs=3), "7a-w1.4").verdict == UNRESOLVED
+
+
+def test_undefined_replicates_count_against_both_verdicts():
+    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
+    reps[:20] = np.nan  # 2% undefined: p for agreement 0.04
+    c = Claim("q", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
+    assert claims.holm([c])[0].verdict == AGREES and c.p_values()[0] == pytest.approx(0.04)
+    reps[:30] = np.nan  # 3%: p 0.06
+    assert claims.holm([replace(c, measured=Measured(0.5, reps.copy(), 8))])[0].verdict == UNRESOLVED
+    reps[:500] = np.nan  # half undefined: not tested at all
+    assert math.isnan(replace(c, measured=Measured(0.5, reps, 8)).p_values()[0])
 
 
 def _with_p(claim_id, k_outside):

@@ -22,7 +22,8 @@ seeds (ensemble.py).  Every rule and threshold lives in this module:
   ``disagrees`` if it lies wholly outside, ``unresolved`` otherwise, and
   always ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point
   the claim reads or fewer than ``ensemble.MIN_RUNS_BOOTSTRAP`` (then the
-  interval is NaN).  Nothing is ``agrees`` by default.
+  interval is NaN).  A replicate where the quantity is undefined counts
+  against both verdicts.  Nothing is ``agrees`` by default.
 
 A claim's p-value is the smallest error level at which its interval would
 be decisive: for agreement 2 max(F(low), 1 - F(high)), for disagreement
@@ -118,7 +119,7 @@ def _ranks(a: np.ndarray) -> np.ndarray:
 def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
     """Spearman's rank correlation of the quantities against x, estimate and replicate by replicate.
 
-    Needs 3 points; a replicate with a NaN point is NaN (so is the interval then).
+    Needs 3 points; a replicate with a NaN point, or with every point equal, is NaN.
     """
     if len(parts) < 3:
         return Measured(math.nan, _nan_replicates(), min((p.n for p in parts), default=0))
@@ -158,12 +159,19 @@ class Claim:
     ci_level: float = math.nan
 
     def p_values(self) -> tuple[float, float]:
-        """(p for agreement, p for disagreement); NaN when the claim cannot be tested."""
+        """(p for agreement, p for disagreement); NaN when the claim cannot be tested.
+
+        A replicate where the quantity is undefined (NaN: a fit that fails on
+        resampled runs, a flux outside the fixed-g curve, a rank correlation of
+        equal values) counts against both verdicts; with half of them undefined,
+        or an undefined estimate, the claim is not tested.
+        """
         r = np.asarray(self.measured.replicates, float)
-        if self.measured.n < MIN_SEEDS or r.size == 0 or not np.isfinite(r).all():
+        undefined = float(np.isnan(r).mean()) if r.size else 1.0
+        if self.measured.n < MIN_SEEDS or undefined >= 0.5 or math.isnan(self.measured.value):
             return math.nan, math.nan
-        below, above = self.band.below(r).mean(), self.band.above(r).mean()
-        p_agree = min(1.0, 2.0 * max(below, above))
+        below, above = self.band.below(r).mean(), self.band.above(r).mean()  # NaN is in neither
+        p_agree = min(1.0, 2.0 * (max(below, above) + undefined))
         p_dis = min(1.0, 2.0 * min(1.0 - below, 1.0 - above))  # wholly above high, or wholly below low
         return float(p_agree), float(p_dis)
 

@@ -59,12 +59,14 @@ class Ensemble:
 
 
 def percentile_interval(replicates, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The central ``confidence`` interval of bootstrap replicates; NaN if there are none or any is NaN."""
+    """The central ``confidence`` interval of bootstrap replicates, over those that are defined (not NaN;
+    +-inf is a value); NaN if half of them or more are undefined (too few runs gives all NaN)."""
     r = np.asarray(replicates, float)
-    if r.size == 0 or not np.isfinite(r).all():
+    r = r[~np.isnan(r)]
+    if r.size == 0 or 2 * r.size <= np.asarray(replicates).size:
         return math.nan, math.nan
     a = 100.0 * (1.0 - confidence) / 2.0
-    lo, hi = np.percentile(r, [a, 100.0 - a])
+    lo, hi = np.percentile(r, [a, 100.0 - a], method="linear" if np.isfinite(r).all() else "nearest")
     return float(lo), float(hi)
 
 
@@ -103,6 +105,12 @@ def bootstrap_runs(runs: Sequence, statistic: Callable[[list], float], replicate
     return np.array([statistic([runs[i] for i in row]) for row in idx], float)
 
 
+def _replicate_sd(reps: np.ndarray) -> float:
+    """The spread of the replicates that are finite (NaN if fewer than half are)."""
+    ok = reps[np.isfinite(reps)]
+    return float(np.std(ok, ddof=1)) if ok.size > 1 and 2 * ok.size > reps.size else math.nan
+
+
 def _pool(runs) -> np.ndarray:
     return np.concatenate([np.asarray(r, float) for r in runs]) if len(runs) else np.zeros(0)
 
@@ -119,7 +127,7 @@ def pooled_alpha(run_intervals: Sequence, replicates: int = RUN_REPLICATES, rng=
     fit = fit_intervals(_pool(run_intervals), rng=rng, bootstrap=bootstrap)
     per_run = np.array([fit_power_law(np.asarray(x, float))["alpha"] for x in run_intervals], float)
     reps = bootstrap_runs(list(run_intervals), _alpha, replicates, rng, min_runs)
-    se = float(np.std(reps, ddof=1)) if np.isfinite(reps).all() and reps.size > 1 else math.nan
+    se = _replicate_sd(reps)
     return fit, Ensemble(float(fit["alpha"]), per_run, reps, len(run_intervals), se)
 
 
@@ -147,8 +155,7 @@ def pooled_broad_lr(run_intervals: Sequence, replicates: int = RUN_REPLICATES, r
     runs = list(run_intervals)
     per_run = np.array([broad_lr(x) for x in runs], float)
     reps = bootstrap_runs(runs, lambda rs: broad_lr(_pool(rs)), replicates, rng, min_runs)
-    se = float(np.std(reps, ddof=1)) if np.isfinite(reps).all() and reps.size > 1 else math.nan
-    return Ensemble(broad_lr(_pool(runs)), per_run, reps, len(runs), se)
+    return Ensemble(broad_lr(_pool(runs)), per_run, reps, len(runs), _replicate_sd(reps))
 
 
 def grid_arrays(grid: np.ndarray, width: int, confidence: float = CONFIDENCE) -> dict[str, np.ndarray]:
