@@ -477,9 +477,7 @@ def evaluate(sums: Mapping, confidence: float = CONFIDENCE) -> list[Claim]:
 
 # ---- the ledger as a table -------------------------------------------------------------
 def _cell(v) -> str:
-    if isinstance(v, float | np.floating):
-        return f"{float(v):.6g}" if math.isfinite(v) else "nan"
-    return str(v)
+    return f"{float(v):.6g}" if isinstance(v, float | np.floating) else str(v)  # nan, inf as such
 
 
 def to_csv(claims: Sequence[Claim]) -> str:
@@ -497,7 +495,7 @@ def to_csv(claims: Sequence[Claim]) -> str:
 
 
 def _md(v, digits: int = 3) -> str:
-    return f"{float(v):.{digits}g}" if math.isfinite(float(v)) else "—"
+    return "—" if math.isnan(float(v)) else f"{float(v):.{digits}g}".replace("inf", "∞")
 
 
 def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figure: str | None = None) -> str:
@@ -522,7 +520,7 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
             "verdict"]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in claims:
-        interval = f"[{_md(c.ci_low)}, {_md(c.ci_high)}]" if math.isfinite(c.ci_low) else "—"
+        interval = "—" if math.isnan(c.ci_low) else f"[{_md(c.ci_low)}, {_md(c.ci_high)}]"
         cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), interval,
                  f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", str(c.measured.n), c.paper_value,
                  f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]

@@ -41,8 +41,8 @@ def draw(claims):
         ax = fig.add_axes((0.36, top - (k + 1) * height + 0.15 * height, 0.42, 0.7 * height))
         lo, hi = _view(c)
         ax.axvspan(max(c.band.low, lo), min(c.band.high, hi), color="tab:green", alpha=0.2, lw=0)
-        if math.isfinite(c.ci_low):
-            ax.plot([c.ci_low, c.ci_high], [0, 0], "-", color="k", lw=1.5)
+        if not math.isnan(c.ci_low):  # an end at +-inf runs to the edge
+            ax.plot([max(c.ci_low, lo), min(c.ci_high, hi)], [0, 0], "-", color="k", lw=1.5)
         if math.isfinite(c.measured.value):
             ax.plot([c.measured.value], [0], "o", color="k", ms=3)
         ax.set_xlim(lo, hi)
