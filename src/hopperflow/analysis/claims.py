@@ -47,7 +47,7 @@ MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unres
 CLAIMS_SEED = 0  # of the bootstrap replicates the claims draw from stored per-seed values
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level")
+           "tolerance", "test", "verdict", "ci_level", "undefined")
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
 ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alpha over reasonable x_min
@@ -77,8 +77,8 @@ class Band:
         return x >= self.high if self.open_high else x > self.high
 
     def text(self) -> str:
-        lo = f"{'(' if self.open_low else '['}{self.low:g}"
-        hi = f"{self.high:g}{')' if self.open_high else ']'}"
+        lo = "(-∞" if self.low == -math.inf else f"{'(' if self.open_low else '['}{self.low:.3g}"
+        hi = "∞)" if self.high == math.inf else f"{self.high:.3g}{')' if self.open_high else ']'}"
         return f"{lo}, {hi}"
 
 
@@ -167,7 +167,7 @@ class Claim:
         or an undefined estimate, the claim is not tested.
         """
         r = np.asarray(self.measured.replicates, float)
-        undefined = float(np.isnan(r).mean()) if r.size else 1.0
+        undefined = self.undefined
         if self.measured.n < MIN_SEEDS or undefined >= 0.5 or math.isnan(self.measured.value):
             return math.nan, math.nan
         below, above = self.band.below(r).mean(), self.band.above(r).mean()  # NaN is in neither
@@ -175,11 +175,17 @@ class Claim:
         p_dis = min(1.0, 2.0 * min(1.0 - below, 1.0 - above))  # wholly above high, or wholly below low
         return float(p_agree), float(p_dis)
 
+    @property
+    def undefined(self) -> float:
+        """The fraction of replicates where the quantity is undefined (they count against both verdicts)."""
+        r = np.asarray(self.measured.replicates, float)
+        return float(np.isnan(r).mean()) if r.size else 1.0
+
     def row(self) -> dict:
         return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
                 "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
                 "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
-                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level}
+                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined}
 
 
 def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
@@ -512,7 +518,9 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
         f"Rules (hopperflow.analysis.claims): {CONFIDENCE:.0%} confidence for the claims together, Holm's "
         "correction; each interval is a bootstrap over whole runs "
         f"({ensemble.RUN_REPLICATES} replicates), shown at the level its claim was judged at (`level`). "
-        "`agrees`: the interval inside the tolerance band; `disagrees`: wholly outside; else `unresolved`.", "",
+        "`agrees`: the interval inside the tolerance band; `disagrees`: wholly outside; else `unresolved`. "
+        "Replicates where a quantity is undefined (a refit failing on resampled runs, a flux beyond the fixed-g "
+        "curve) count against both verdicts; the interval is over the others.", "",
     ]
     if figure:
         lines += [f"![the claims]({figure})", ""]
@@ -521,6 +529,8 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in claims:
         interval = "—" if math.isnan(c.ci_low) else f"[{_md(c.ci_low)}, {_md(c.ci_high)}]"
+        if not math.isnan(c.ci_low) and c.undefined > 0:
+            interval += f" ({c.undefined:.1%} undefined)"
         cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), interval,
                  f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", str(c.measured.n), c.paper_value,
                  f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
