@@ -7,6 +7,14 @@ touches a simulation, and every fitted value lives here, not in plotting
 code.  Intervals are taken from steady-state exits only (after the run's
 transient), pooled over seeds unless stated.
 
+Every quantity over several runs (seeds) of a point comes from the one
+ensemble estimator, analysis.ensemble: alpha from one fit of the pooled
+intervals with a bootstrap over whole runs, <g>, flux and P_clog as means
+over runs with their standard error.  Each is stored with its per-seed
+values (dimension ``run``), standard error, 95% interval and number of runs
+(and, for pooled fits, the bootstrap replicates, dimension ``replicate``),
+which the claims ledger (analysis.claims) reads.
+
 Each summary carries CF-1.8 metadata as the run files do (output.py): the
 title "hopperflow figure summary", ``Conventions``, ``history`` and
 ``references``; the model's dimensionless quantities have units "1" and
@@ -56,7 +64,9 @@ def _geometry_attrs(p) -> dict:
     h = Hopper.from_params(p)
     return {"half_exit": h.half_exit, "half_channel": h.half_channel, "theta_rad": h.theta, "x_meet": h.x_meet,
             "exit_width_d": p.hopper.exit_width, "channel_width_d": p.hopper.channel_width,
-            "angle_deg": p.hopper.angle_deg, "radius_mean": p.droplets.radius_mean}
+            "angle_deg": p.hopper.angle_deg, "radius_mean": p.droplets.radius_mean,
+            # the outlet (figures draw its walls and where droplets are removed)
+            "outlet_end": h.outlet_end, "outlet_walls": int(h.outlet_walls)}
 
 
 def _attrs(figure: str, sources) -> dict:
