@@ -59,3 +59,32 @@ accuracy:
   transient_exits: 100
   clogs: 50
   max_time: 2.0e+6
+# Per-scene fidelity (snakemake study_scenes; docs/numerics.md, "Per-scene fidelity"): each scene's
+# observables under the full model (500 droplets, 20 d channel, RK4 dt 0.1 with the exact solve, fast-forward,
+# the original code's outlet) against cheaper models at probe points spanning the scene. Margins are stated
+# before running: relative to the full model's value, absolute for alpha.
+scenes_study:
+  seeds: [1, 2, 3, 4]
+  models:   # the first is the full model (over the engine above); each later one an override of it
+    - name: full
+      engine:
+        droplets: {n: 500}
+        hopper: {channel_width: 20.0, outlet_length: 5.0, outlet_walls: true}
+        integrator: {method: rk4, dt: 0.1, viscous: exact}
+        fastforward: {enabled: true}
+    - {name: no_outlet, engine: {hopper: {outlet_length: 0.0, outlet_walls: false}}}
+    - {name: lagged, engine: {integrator: {viscous: lagged}}}
+    - {name: lagged_no_outlet, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
+    - {name: n150_lagged, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0}, integrator: {viscous: lagged}}}
+    - {name: lagged_dt0.2, engine: {integrator: {viscous: lagged, dt: 0.2}}}
+  probes:
+    - {scene: gravity, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: gravity, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
+    - {scene: gravity, exit_width: 2.0, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: gravity, exit_width: 1.4, g: 0.005}
+    - {scene: gravity, exit_width: 1.4, g: 0.02}
+    - {scene: alpha, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: alpha, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
+    - {scene: simpic, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
+  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 0.25, flux: 0.05, p_clog: 0.25,
+            alpha: 0.15}

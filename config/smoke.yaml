@@ -43,3 +43,14 @@ accuracy:
   transient_exits: 3
   clogs: 2
   max_time: 3000.0
+# per-scene fidelity study (snakemake study_scenes): one scene, two probes, a tiny grid, for the tests
+scenes_study:
+  seeds: [1, 2]
+  models:   # the first is the full model; each later one an override of it
+    - {name: full, engine: {integrator: {viscous: exact}, hopper: {outlet_length: 5.0, outlet_walls: true}}}
+    - {name: lagged_no_outlet, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
+  probes:
+    - {scene: gravity, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3}
+    - {scene: gravity, exit_width: 1.4, g: 0.05}
+  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 0.25, flux: 0.05, p_clog: 0.25,
+            alpha: 0.15}

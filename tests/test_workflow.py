@@ -18,7 +18,8 @@ SUMMARY = {f: registry.FIGURES[f].reads.name for f in FIGURES}
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
 # the rule a dry run of each target must plan, where it is not a simulation
 PLANS = {"fig_chamber": "pack", "fig_stability": "stability_table", "study_stability": "stability_table",
-         "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run", "docs": "docs_table"}
+         "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run", "fig_scenes": "scenes_run",
+         "study_scenes": "scenes_run", "docs": "docs_table"}
 
 
 def test_lint_is_clean(tmp_path):
@@ -51,12 +52,13 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
     assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES}
     assert _choices("figure") == set(registry.FIGURES)
     assert _choices("summarize") == set(registry.SUMMARIES)
-    # a config without the accuracy study: no accuracy figure, target or table
+    # a config without the accuracy and scenes studies: no such figure, target or table
     cfg = yaml.safe_load((d / "config/config.yaml").read_text())
-    del cfg["accuracy"]
+    del cfg["accuracy"], cfg["scenes_study"]
     (d / "config/config.yaml").write_text(yaml.safe_dump(cfg))
     rules = set(snakemake(d, "--list-rules").stdout.split())
     assert "fig_accuracy" not in rules and "study_accuracy" not in rules and "fig_stability" in rules
+    assert "fig_scenes" not in rules and "study_scenes" not in rules
     jobs = _planned(snakemake(d, "docs", "-n").stdout)
     assert sorted(o for r, o in jobs if r == "docs_table") == ["docs/generated/stability.md"]
 

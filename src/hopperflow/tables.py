@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .analysis.comparison import OBSERVABLES, within_noise
 from .provenance import provenance
 from .stability import dt_limit
@@ -132,8 +134,28 @@ def accuracy(ds, config_text: str | None) -> list[str]:
     return lines
 
 
+def scenes(ds, config_text: str | None) -> list[str]:
+    lines = _config_block(config_text)
+    lines += [f"Equivalence: a model passes an observable at a probe when the {ds.attrs['confidence']:.0%} interval "
+              "of its difference from the full model lies inside the margin (relative to the full model's value; "
+              "absolute for alpha); a scene's chosen model is the cheapest that passes everything.", ""]
+    for scene in dict.fromkeys(str(x) for x in ds.scene.values):
+        lines += [f"### Scene {scene}: chosen {ds.attrs.get(f'chosen_{scene}', 'full')}", ""]
+        rows = []
+        for i in np.nonzero(ds.scene.values == scene)[0]:
+            x = ds.isel(row=i)
+            rows.append([str(x.model.values), str(x.probe.values), str(x.observable.values),
+                         _pm(x.full_mean, x.full_se), _pm(x.model_mean, x.model_se),
+                         f"[{_num(x.ci_low, 3)}, {_num(x.ci_high, 3)}]", _num(x.margin, 3),
+                         "yes" if int(x.passes) else "no", _num(x.cost_ratio, 3)])
+        lines += _table(["model", "probe", "observable", "full ± SE", "model ± SE", "difference, 90% interval",
+                         "margin", "passes", "CPU ratio"], rows) + [""]
+    return lines
+
+
 # study (figures.registry.STUDIES) -> (title, the body of its file)
-WRITERS = {"stability": ("Stability of the time step", stability), "accuracy": ("Speed versus accuracy", accuracy)}
+WRITERS = {"stability": ("Stability of the time step", stability), "accuracy": ("Speed versus accuracy", accuracy),
+           "scenes": ("Per-scene fidelity", scenes)}
 
 
 def markdown(name: str, ds, source: str, command: str, config_text: str | None = None) -> str:

@@ -27,10 +27,14 @@ config.update(_checked)
 validate(config, schema="../schemas/config.schema.yaml")  # fills the schema's defaults
 if config.get("accuracy"):  # imported only when configured: the study module loads the engine
     from hopperflow.studies import accuracy as ACCURACY
+if config.get("scenes_study"):
+    from hopperflow.studies import scenes as SCENES_STUDY
 try:
     sweeps.validate_points(config)
     if config.get("accuracy"):
         ACCURACY.validate(config)
+    if config.get("scenes_study"):
+        SCENES_STUDY.validate(config)
 except ConfigError as exc:
     config_error(exc)
 

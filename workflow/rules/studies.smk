@@ -113,6 +113,82 @@ if config.get("accuracy"):
             "--windows {input.windows} --results {params.results} --benchmarks benchmarks > {log} 2>&1"
 
 
+# ---- per-scene fidelity (hopperflow.studies.scenes) --------------------------------------
+if config.get("scenes_study"):
+    import os
+
+    SC_DIR = f"{RESULTS}/studies/scenes"
+
+    localrules:
+        scenes_study_config,
+        scenes_run_config,
+
+    wildcard_constraints:
+        sc_scene="[a-z]+",
+        sc_model="[A-Za-z0-9_.+-]+",
+        sc_probe="(r|g)[A-Za-z0-9_.+-]+",
+
+    rule scenes_study_config:
+        output:
+            f"{SC_DIR}/config.yaml",
+        params:
+            cfg={k: config[k] for k in ("engine", "seeds", "compliance", "fixed", "scenes", "scenes_study")},
+        log:
+            "logs/studies/scenes/config.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        script:
+            "../scripts/write_config.py"
+
+    rule scenes_run_config:
+        output:
+            f"{SC_DIR}/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.yaml",
+        params:
+            cfg=lambda w: SCENES_STUDY.run_config(config, w.sc_scene, w.sc_model, w.sc_probe, int(w.seed)),
+        log:
+            "logs/studies/scenes/configs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        script:
+            "../scripts/write_config.py"
+
+    rule scenes_run:  # each run settles its own packing (the models differ in droplets and hopper)
+        input:
+            cfg=f"{SC_DIR}/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.yaml",
+        output:
+            f"{SC_DIR}/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.nc",
+        log:
+            "logs/studies/scenes/runs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.log",
+        benchmark:
+            "benchmarks/studies/scenes/runs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.tsv"
+        threads: 1
+        resources:
+            runtime=config["resources"]["simulate_runtime_min"],
+            mem_mb=config["resources"]["mem_mb"],
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow simulate {input.cfg} -o {output} --quiet > {log} 2>&1"
+
+    rule scenes_table:
+        input:
+            cfg=f"{SC_DIR}/config.yaml",
+            runs=[f"{SC_DIR}/runs/{stem}.nc" for stem in SCENES_STUDY.run_stems(config)],
+        output:
+            nc=f"{RESULTS}/studies/scenes.nc",
+            csv=f"{RESULTS}/studies/scenes.csv",
+        params:
+            # the results directory, from where the study's config lies in it
+            results=lambda w, input: os.path.dirname(os.path.dirname(os.path.dirname(input.cfg))),
+        log:
+            "logs/studies/scenes/table.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "python -m hopperflow.studies.scenes --config {input.cfg} --results {params.results} --benchmarks benchmarks "
+            "-o {output.nc} --csv {output.csv} > {log} 2>&1"
+
+
 # Each configured study's target: its table and its figures (hopperflow.figures.registry).
 for STUDY in registry.configured_studies(config):
 

@@ -101,6 +101,40 @@ properties:
       transient_exits: {type: integer, minimum: 0}
       clogs: {type: integer, minimum: 1}
       max_time: {$ref: "#/definitions/posnum"}
+  scenes_study:
+    description: the per-scene fidelity study (snakemake study_scenes; hopperflow.studies.scenes)
+    type: object
+    additionalProperties: false
+    required: [seeds, models, probes, margins]
+    properties:
+      seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2, uniqueItems: true}
+      models:
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, engine]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_.+-]+$"}
+            engine: {$ref: "#/definitions/engine_override"}
+      probes:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [scene, exit_width]
+          properties:
+            scene: {type: string}
+            exit_width: {$ref: "#/definitions/width"}
+            rate: {$ref: "#/definitions/posnum"}
+            stiffness: {$ref: "#/definitions/posnum"}
+            g: {$ref: "#/definitions/posnum"}
+          oneOf:
+            - {required: [rate, stiffness]}
+            - {required: [g]}
+      margins: {type: object, additionalProperties: {$ref: "#/definitions/posnum"}}
   scenes:
     type: object
     additionalProperties: false

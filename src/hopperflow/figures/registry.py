@@ -145,6 +145,7 @@ SUMMARIES = {s.name: s for s in (
 STUDIES = {s.name: s for s in (
     Study("stability"),
     Study("accuracy", section="accuracy", config_file="studies/accuracy/config.yaml"),
+    Study("scenes", section="scenes_study", config_file="studies/scenes/config.yaml"),
 )}
 
 
@@ -229,6 +230,13 @@ Speed versus accuracy. Top: deterministic errors of every candidate (method x dt
 window from one flowing state, against the cost per simulated time unit. Bottom: statistical errors of full runs
 (mean g, alpha, flux, P_clog) relative to the reference, against the CPU time of a run; grey bars are twice the
 combined standard error over seeds, filled symbols are within it. Lines join the Pareto front."""),
+    Figure("scenes", STUDIES["scenes"], """\
+Per-scene fidelity: for each scene, every cheaper model's CPU (over the scene's
+probe runs) relative to the full model's, against its worst difference from the
+full model over the scene's observables and probes, in units of each
+observable's margin (the far end of the 90% interval). Filled: every interval
+inside its margin (the model passes); the chosen model, the cheapest that
+passes, is ringed."""),
 )}
 
 

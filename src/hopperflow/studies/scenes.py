@@ -1,0 +1,303 @@
+"""Per-scene fidelity, chosen by measurement: each scene's observables under the full model and cheaper ones.
+
+A scene is a figure's parameter points and the observables the figure reads
+from them (``OBSERVABLES``).  The full model is too costly at every sweep
+point, so the study compares models at probe points that span each scene
+(config section ``scenes_study``: ``seeds``; ``models``, a list whose first
+entry is the full model, each a ``name`` and an ``engine`` override (the
+full model's over the top-level engine, a candidate's over the full
+model's); ``probes``, a list of points each naming its ``scene``; and
+``margins`` per observable).  Lists, because Snakemake merges the mappings
+of config files given one after another: a list in an overlay replaces the
+whole list.
+
+"Within noise" is an equivalence test, not a failure to reject: for every
+observable at every probe, the difference candidate - full and its 90%
+confidence interval (two one-sided tests at the 5% level; standard errors
+over runs, Welch's degrees of freedom) must lie inside the observable's
+margin, stated before running (relative to the full model's value, or
+absolute for alpha).  A noisier model has a wider interval, so it passes
+less easily.  Fewer than two runs on either side never pass.  Per scene the
+cheapest candidate (CPU over the scene's probe runs) that passes everything
+is the one chosen; with none, the full model.
+
+Run with ``snakemake --cores all study_scenes``; the table is
+``results/studies/scenes.{nc,csv}`` and ``fig_scenes`` plots cost against
+the worst normalised error per scene.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import xarray as xr
+import yaml
+from scipy import stats
+
+from ..output import atomic_file, cf_dataset, write_atomic
+from ..params import ConfigError, load_params
+from ..provenance import file_attrs
+from ..runfile import SAMPLE_TIME
+from ..summaries import steady_intervals
+from ..sweeps import _merge, scene_stops
+from .accuracy import _bench_cpu
+from .accuracy import run_observables as basic_observables
+
+TITLE = "hopperflow per-scene fidelity study"
+CONFIDENCE = 0.90  # two one-sided 5% tests
+
+# what each scene's figure reads, by kind of run
+OBSERVABLES = {
+    "gravity": {"compliance": ("mean_g", "g_p10", "g_p90"), "fixed": ("flux", "p_clog")},
+    "alpha": {"compliance": ("alpha",)},
+    "simpdf": {"compliance": ("alpha",)},
+    "gravtime": {"compliance": ("mean_g", "g_p10", "g_p90", "g_max", "n_cycles")},
+    "simpic": {"compliance": ("alpha", "flux")},
+}
+ABSOLUTE = {"alpha"}  # margins in the observable's own units; the others relative to the full model's value
+
+
+def probe_label(probe: dict) -> str:
+    w = float(probe["exit_width"])
+    if "g" in probe:
+        return f"g{float(probe['g']):g}_w{w:g}"
+    return f"r{float(probe['rate']):g}_s{float(probe['stiffness']):g}_w{w:g}"
+
+
+def models(cfg: dict) -> list[str]:
+    """The models' names, the full model first."""
+    return [m["name"] for m in cfg["scenes_study"]["models"]]
+
+
+def study_scenes(cfg: dict) -> list[str]:
+    return list(dict.fromkeys(p["scene"] for p in cfg["scenes_study"]["probes"]))
+
+
+def probes(cfg: dict, scene: str) -> dict[str, dict]:
+    return {probe_label(p): p for p in cfg["scenes_study"]["probes"] if p["scene"] == scene}
+
+
+def run_stems(cfg: dict) -> list[str]:
+    """<scene>/<model>/<probe>_seed<k> of every run of the study."""
+    st = cfg["scenes_study"]
+    return [f"{scene}/{m}/{label}_seed{k}" for scene in study_scenes(cfg) for m in models(cfg)
+            for label in probes(cfg, scene) for k in st["seeds"]]
+
+
+def run_config(cfg: dict, scene: str, model: str, label: str, seed: int) -> dict:
+    """The engine config of one run: engine, then the full model, then the candidate, then the point."""
+    ms = {m["name"]: m["engine"] for m in cfg["scenes_study"]["models"]}
+    full = models(cfg)[0]
+    engine = _merge(cfg["engine"], ms[full])
+    if model != full:
+        engine = _merge(engine, ms[model])
+    probe = probes(cfg, scene)[label]
+    kind = "fixed" if "g" in probe else "compliance"
+    stop = scene_stops(cfg, scene, kind)
+    run = {"seed": int(seed), "exits": stop["exits"], "transient_exits": stop["transient_exits"],
+           "max_time": stop["max_time"]}
+    if kind == "fixed":
+        run["clogs"] = stop["clogs"]
+        driving = {"mode": "fixed", "g": float(probe["g"])}
+    else:
+        driving = {"mode": "compliance", "rate": float(probe["rate"]), "stiffness": float(probe["stiffness"])}
+    return _merge(engine, {"hopper": {"exit_width": float(probe["exit_width"])}, "driving": driving, "run": run})
+
+
+def validate(cfg: dict) -> None:
+    """Every probe, model and margin before any job runs; one line per problem."""
+    st = cfg["scenes_study"]
+    errs = []
+    for k, p in enumerate(st["probes"]):
+        scene = p["scene"]
+        if scene not in OBSERVABLES:
+            errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene with observables (one of "
+                        f"{', '.join(OBSERVABLES)})")
+            continue
+        kind = "fixed" if "g" in p else "compliance"
+        if kind not in OBSERVABLES[scene]:
+            errs.append(f"scenes_study.probes[{k}]: {probe_label(p)}: the {scene} figure reads no {kind} runs")
+    names = models(cfg)
+    if len(set(names)) != len(names):
+        errs.append(f"scenes_study.models: names repeat ({', '.join(names)})")
+    needed = {o for scene in study_scenes(cfg) if scene in OBSERVABLES for obs in OBSERVABLES[scene].values()
+              for o in obs}
+    errs += [f"scenes_study.margins: no margin for {o} (stated before running)" for o in sorted(needed - set(
+        st["margins"]))]
+    if len(st["seeds"]) < 2:
+        errs.append("scenes_study.seeds: at least 2 (the standard errors need them)")
+    if errs:
+        raise ConfigError("\n".join(errs))
+    for stem in run_stems(cfg):
+        scene, model, rest = stem.split("/")
+        label, seed = rest.rsplit("_seed", 1)
+        try:
+            load_params(run_config(cfg, scene, model, label, int(seed)))
+        except ConfigError as exc:
+            raise ConfigError(f"scenes_study model {model} at {scene} {label}: {exc}") from None
+
+
+def run_observables(ds: xr.Dataset) -> dict:
+    """Every observable a scene may read, from one finished run."""
+    out = basic_observables(ds)
+    if ds.attrs["driving_mode"] == "compliance":
+        t0 = float(ds.attrs["transient_end_time"])
+        t0 = 0.0 if not math.isfinite(t0) else t0
+        g = ds.g.values[ds[SAMPLE_TIME].values > t0]
+        quiet = _clog_quiet_time(ds)
+        out.update({"g_p10": float(np.percentile(g, 10)) if g.size else math.nan,
+                    "g_p90": float(np.percentile(g, 90)) if g.size else math.nan,
+                    "g_max": float(g.max()) if g.size else math.nan,
+                    # clog cycles: rises of g with no exit for longer than clog.quiet_time
+                    "n_cycles": float((steady_intervals(ds) > quiet).sum())})
+    return out
+
+
+def _clog_quiet_time(ds) -> float:
+    return float(yaml.safe_load(ds.attrs["config"])["clog"]["quiet_time"])
+
+
+def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
+    """Difference of means, its CONFIDENCE interval and whether that lies inside (-margin, margin)."""
+    f, c = (np.asarray(a, float)[np.isfinite(a)] for a in (full, cand))
+    out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "passes": False}
+    if f.size < 2 or c.size < 2 or not math.isfinite(margin):
+        return out
+    vf, vc = f.var(ddof=1) / f.size, c.var(ddof=1) / c.size
+    se = math.sqrt(vf + vc)
+    d = float(c.mean() - f.mean())
+    if se == 0.0:
+        lo = hi = d
+    else:
+        df = (vf + vc) ** 2 / (vf**2 / (f.size - 1) + vc**2 / (c.size - 1)) if vf + vc > 0 else f.size + c.size - 2
+        q = stats.t.ppf(0.5 + CONFIDENCE / 2, df)
+        lo, hi = d - q * se, d + q * se
+    return {"diff": d, "ci_low": lo, "ci_high": hi, "passes": bool(-margin < lo and hi < margin)}
+
+
+def _margin(cfg, obs: str, full_mean: float) -> float:
+    m = float(cfg["scenes_study"]["margins"][obs])
+    return m if obs in ABSOLUTE else m * abs(full_mean)
+
+
+def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
+    """One row per scene, probe, observable and candidate; the chosen model per scene in the attributes."""
+    base = os.path.join(results_dir, "studies", "scenes", "runs")
+    vals: dict = {}
+    cpu: dict = {}
+    for stem in run_stems(cfg):
+        scene, model, rest = stem.split("/")
+        label = rest.rsplit("_seed", 1)[0]
+        with xr.open_dataset(os.path.join(base, stem + ".nc"), engine="netcdf4") as ds:
+            obs = run_observables(ds)
+        for k, v in obs.items():
+            vals.setdefault((scene, model, label, k), []).append(v)
+        tsv = os.path.join(bench_dir, "studies", "scenes", "runs", stem + ".tsv")
+        cpu[(scene, model)] = cpu.get((scene, model), 0.0) + (_bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+    rows = []
+    chosen = {}
+    full = models(cfg)[0]
+    for scene in study_scenes(cfg):
+        passing = []
+        for model in models(cfg)[1:]:
+            ok = True
+            for label, p in probes(cfg, scene).items():
+                kind = "fixed" if "g" in p else "compliance"
+                for obs in OBSERVABLES[scene][kind]:
+                    f = np.array(vals[(scene, full, label, obs)])
+                    c = np.array(vals[(scene, model, label, obs)])
+                    fm = float(np.nanmean(f)) if np.isfinite(f).any() else math.nan
+                    margin = _margin(cfg, obs, fm)
+                    eq = equivalence(f, c, margin)
+                    ok &= eq["passes"]
+                    rows.append({"scene": scene, "probe": label, "observable": obs, "model": model,
+                                 "full_mean": fm, "full_se": _se(f), "model_mean": _mean(c), "model_se": _se(c),
+                                 "margin": margin, "n_full": int(np.isfinite(f).sum()),
+                                 "n_model": int(np.isfinite(c).sum()),
+                                 "cost_ratio": cpu[(scene, model)] / cpu[(scene, full)], **eq})
+            if ok:
+                passing.append((cpu[(scene, model)], model))
+        chosen[scene] = min(passing)[1] if passing else full
+    return _dataset(rows, chosen, cpu)
+
+
+def _mean(x) -> float:
+    x = np.asarray(x, float)
+    return float(np.nanmean(x)) if np.isfinite(x).any() else math.nan
+
+
+def _se(x) -> float:
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
+
+
+def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
+    n = len(rows)
+    col = {k: [r[k] for r in rows] for k in (rows[0] if rows else {})}
+    units = {"diff": "1", "ci_low": "1", "ci_high": "1", "full_mean": "1", "full_se": "1", "model_mean": "1",
+             "model_se": "1", "margin": "1", "cost_ratio": "1"}
+    data = {}
+    for k, v in col.items():
+        if k == "passes":
+            data[k] = ("row", np.array(v, np.int8), {"long_name": "difference's 90% interval inside the margin",
+                                                      "flag_values": np.array([0, 1], np.int8),
+                                                      "flag_meanings": "outside inside"})
+        elif k in ("n_full", "n_model"):
+            data[k] = ("row", np.array(v, np.int32), {"long_name": f"runs of the {k[2:]} model", "units": "1"})
+        elif k in units:
+            data[k] = ("row", np.array(v, float), {"long_name": k.replace("_", " "), "units": units[k]})
+        else:
+            data[k] = ("row", np.array(v, str), {"long_name": k})
+    attrs = {**file_attrs(TITLE), "confidence": CONFIDENCE,
+             **{f"chosen_{s}": m for s, m in chosen.items()},
+             **{f"cpu_s_{s}_{m}": c for (s, m), c in cpu.items()}}
+    return cf_dataset(xr.Dataset(data, coords={"row": ("row", np.arange(n, dtype=np.int32), {"long_name": "row"})},
+                                 attrs=attrs))
+
+
+def to_csv(ds: xr.Dataset) -> str:
+    cols = [v for v in ds.data_vars]
+    lines = [",".join(cols)]
+    for i in range(ds.sizes["row"]):
+        lines.append(",".join(str(ds[c].values[i]) for c in cols))
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(ds: xr.Dataset, nc, csv_path) -> None:
+    write_atomic(ds, nc)
+    with atomic_file(csv_path) as tmp, open(tmp, "w") as f:
+        f.write(to_csv(ds))
+
+
+def main(argv=None) -> int:
+    """``python -m hopperflow.studies.scenes --config C --results R --benchmarks B -o scenes.nc --csv scenes.csv``"""
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog="python -m hopperflow.studies.scenes", description=table.__doc__)
+    ap.add_argument("--config", required=True, help="the study's config (results/studies/scenes/config.yaml)")
+    ap.add_argument("--results", required=True, help="the results directory")
+    ap.add_argument("--benchmarks", required=True, help="the benchmark directory")
+    ap.add_argument("-o", "--output", required=True, help="the table (NetCDF)")
+    ap.add_argument("--csv", required=True, help="the table (CSV)")
+    args = ap.parse_args(argv)
+    with open(args.config) as f:
+        cfg = yaml.safe_load(f)
+    try:
+        validate(cfg)
+    except ConfigError as exc:
+        print(f"hopperflow: {exc}", file=sys.stderr)
+        return 2
+    ds = table(cfg, args.results, args.benchmarks)
+    write_outputs(ds, args.output, args.csv)
+    for k, v in ds.attrs.items():
+        if k.startswith("chosen_"):
+            print(f"{k[7:]}: {v}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

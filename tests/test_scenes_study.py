@@ -1,0 +1,93 @@
+"""The per-scene fidelity study (studies/scenes.py): the equivalence rule, probes, run configs, validation."""
+
+import copy
+
+import numpy as np
+import pytest
+import yaml
+
+from hopperflow.params import ConfigError, load_params
+from hopperflow.studies import scenes
+
+SMOKE = yaml.safe_load(open("config/smoke.yaml"))
+
+
+def test_equivalence_passes_only_when_the_whole_interval_is_inside_the_margin():
+    rng = np.random.default_rng(0)
+    full = 1.0 + 0.01 * rng.standard_normal(8)
+    same = 1.0 + 0.01 * rng.standard_normal(8)
+    assert scenes.equivalence(full, same, 0.05)["passes"]  # equal within a small noise: inside 5%
+    shifted = same + 0.2
+    eq = scenes.equivalence(full, shifted, 0.05)
+    assert not eq["passes"] and eq["ci_low"] > 0.05  # a real difference
+    noisy = 1.0 + 0.5 * rng.standard_normal(8)  # centred, but too noisy to show equivalence
+    eq = scenes.equivalence(full, noisy, 0.05)
+    assert not eq["passes"] and eq["ci_low"] < 0 < eq["ci_high"]
+    assert not scenes.equivalence(full, same[:1], 0.05)["passes"]  # one run: never
+
+
+def test_a_noisier_model_does_not_pass_more_easily():
+    rng = np.random.default_rng(1)
+    full = 1.0 + 0.02 * rng.standard_normal(6)
+    z = rng.standard_normal(6)
+    widths = [scenes.equivalence(full, 1.0 + s * z, 1.0)["ci_high"] - scenes.equivalence(full, 1.0 + s * z, 1.0)[
+        "ci_low"] for s in (0.01, 0.05, 0.2)]
+    assert widths == sorted(widths)
+
+
+def test_probe_runs_use_the_full_model_then_the_candidate_then_the_point():
+    cfg = SMOKE
+    st = cfg["scenes_study"]
+    scene = scenes.study_scenes(cfg)[0]
+    label = next(iter(scenes.probes(cfg, scene)))
+    full_name, model = scenes.models(cfg)[:2]
+    full = load_params(scenes.run_config(cfg, scene, full_name, label, 1))
+    cand = load_params(scenes.run_config(cfg, scene, model, label, 1))
+    assert full.digest() != cand.digest()
+    for sec, keys in st["models"][1]["engine"].items():
+        for k, v in keys.items():
+            assert getattr(getattr(cand, sec), k) == v
+    for sec, keys in st["models"][0]["engine"].items():  # the full model's keys the candidate leaves alone
+        for k, v in keys.items():
+            if k not in st["models"][1]["engine"].get(sec, {}):
+                assert getattr(getattr(cand, sec), k) == v
+    assert len(scenes.run_stems(cfg)) == len(scenes.models(cfg)) * len(st["seeds"]) * len(st["probes"])
+    scenes.validate(cfg)
+
+
+def test_validation_names_the_problem():
+    cfg = copy.deepcopy(SMOKE)
+    cfg["scenes_study"]["probes"].append({"scene": "chamber", "exit_width": 1.4, "g": 0.01})
+    cfg["scenes_study"]["probes"].append({"scene": "alpha", "exit_width": 1.4, "g": 0.01})
+    cfg["scenes_study"]["margins"].pop("mean_g", None)
+    cfg["scenes_study"]["models"].append(dict(cfg["scenes_study"]["models"][1]))
+    with pytest.raises(ConfigError) as err:
+        scenes.validate(cfg)
+    msg = str(err.value)
+    assert "scenes_study.probes[2].scene = 'chamber'" in msg and "no margin for mean_g" in msg
+    assert "the alpha figure reads no fixed runs" in msg and "names repeat" in msg
+
+
+def test_study_scenes_runs_on_the_smoke_config(tmp_path):
+    """snakemake study_scenes end to end: runs, table (NetCDF, CSV), figure, Markdown table."""
+    import subprocess
+    import sys
+
+    import xarray as xr
+    from conftest import copy_workflow
+
+    d = copy_workflow(tmp_path)
+    out = subprocess.run([sys.executable, "-m", "snakemake", "study_scenes", "--cores", "2", "--configfile",
+                          "config/smoke.yaml"], cwd=d, capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-3000:]
+    ds = xr.load_dataset(d / "results/studies/scenes.nc")
+    study = SMOKE["scenes_study"]
+    n_obs = sum(len(scenes.OBSERVABLES[p["scene"]]["fixed" if "g" in p else "compliance"]) for p in study["probes"])
+    assert ds.sizes["row"] == n_obs * (len(study["models"]) - 1)
+    assert ds.attrs["chosen_gravity"] in scenes.models(SMOKE)
+    measured = ds.observable.values != "p_clog"  # no clog in the smoke runs: P_clog has no value
+    assert (ds.n_full.values[measured] == len(study["seeds"])).all() and np.isfinite(ds.cost_ratio.values).all()
+    assert (d / "figures/scenes.pdf").exists() and (d / "results/studies/scenes.csv").read_text().count("\n") > 1
+    md = tmp_path / "scenes.md"
+    subprocess.run(["hopperflow", "table", "scenes", str(d / "results/studies/scenes.nc"), "-o", str(md)], check=True)
+    assert "### Scene gravity: chosen" in md.read_text()
