@@ -60,7 +60,7 @@ accuracy:
 # Per-scene fidelity (snakemake study_scenes; docs/numerics.md, "Per-scene fidelity"): each scene's
 # observables under the full model (500 droplets, 20 d channel, RK4 dt 0.1 with the exact solve, fast-forward,
 # the original code's outlet) against cheaper models at probe points spanning the scene. Margins are stated
-# before running: relative to the full model's value, absolute for alpha.
+# before running: relative to the full model's value, absolute for alpha and n_cycles (clog cycles per run).
 scenes_study:
   seeds: [1, 2, 3, 4]
   models:   # the first is the full model (over the engine above); each later one an override of it
@@ -84,5 +84,8 @@ scenes_study:
     - {scene: alpha, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
     - {scene: alpha, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
     - {scene: simpic, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
-  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 0.25, flux: 0.05, p_clog: 0.25,
+    - {scene: gravtime, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
+    - {scene: simpdf, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: simpdf, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-4}
+  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 2.0, flux: 0.05, p_clog: 0.25,
             alpha: 0.15}

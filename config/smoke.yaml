@@ -52,5 +52,5 @@ scenes_study:
   probes:
     - {scene: gravity, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3}
     - {scene: gravity, exit_width: 1.4, g: 0.05}
-  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 0.25, flux: 0.05, p_clog: 0.25,
+  margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 2.0, flux: 0.05, p_clog: 0.25,
             alpha: 0.15}

@@ -223,3 +223,13 @@ def test_scene_study_runs_end_to_end_on_a_tiny_hopper(monkeypatch):
     table = outlet.scenes(2, rows.append)
     assert len(rows) == 2 and table == rows[-1] and table.count("\n") == 3
     assert "nan" not in table.splitlines()[2]  # <g> is measured with and without the outlet
+
+
+def test_removals_are_recorded_when_a_run_stops_off_its_chunk_grid(small_packing):
+    p = params({**SMALL, "driving": {"mode": "fixed", "g": 0.05},
+                "run": {"exits": 10**6, "transient_exits": 0, "max_time": 1295.0, "sample_dt": 100.0}})
+    run = make_run(p, small_packing).execute()
+    e = run.e
+    assert run.stop_reason == "max_time" and e.step % run.chunk != 0
+    gone = set(run.rec.exit_id) - {int(e.ids[i]) for i in range(e.n)}
+    assert gone and gone == set(run.rec.removal_id)

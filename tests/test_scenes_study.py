@@ -91,3 +91,15 @@ def test_study_scenes_runs_on_the_smoke_config(tmp_path):
     md = tmp_path / "scenes.md"
     subprocess.run(["hopperflow", "table", "scenes", str(d / "results/studies/scenes.nc"), "-o", str(md)], check=True)
     assert "### Scene gravity: chosen" in md.read_text()
+
+
+def test_an_undefined_run_counts_against_the_model_and_p_is_the_tost_p():
+    rng = np.random.default_rng(2)
+    full = 1.0 + 0.01 * rng.standard_normal(6)
+    cand = 1.0 + 0.01 * rng.standard_normal(6)
+    ok = scenes.equivalence(full, cand, 0.05)
+    assert ok["passes"] and 0.0 <= ok["p_equivalence"] < 0.05  # inside the margin: TOST rejects non-equivalence
+    cand[2] = np.nan  # one candidate run without a value (a failed fit)
+    assert not scenes.equivalence(full, cand, 0.05)["passes"]
+    far = scenes.equivalence(full, full + 0.2, 0.05)
+    assert far["p_equivalence"] > 0.5

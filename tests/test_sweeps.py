@@ -79,3 +79,27 @@ def test_a_bad_override_is_refused_naming_the_scene_key():
     cfg = _cfg(alpha={"engine": {"droplets": {"m": 3}}})
     with pytest.raises(ConfigError, match=r"scenes\.alpha\.engine: .*droplets\.m"):
         sweeps.validate_points(cfg)
+
+
+@pytest.mark.parametrize("override, message", [
+    ({"droplets": 5}, r"scenes\.gravity\.engine\.droplets: must be a mapping"),
+    ({"hopper": None}, r"scenes\.gravity\.engine\.hopper: must be a mapping"),
+    ([1, 2], r"scenes\.gravity\.engine: must be a mapping"),
+    ({"run": {"seed": 3}}, r"scenes\.gravity\.engine\.run\.seed: set by each point"),
+    ({"driving": {"rate": 1e-3}}, r"scenes\.gravity\.engine\.driving\.rate: set by each point"),
+    ({"hopper": {"exit_width": 2.0}}, r"scenes\.gravity\.engine\.hopper\.exit_width: set by each point"),
+])
+def test_a_malformed_override_is_one_line_not_a_traceback(override, message):
+    with pytest.raises(ConfigError, match=message):
+        sweeps.validate_points(_cfg(gravity={"engine": override}))
+
+
+def test_writing_a_default_value_forks_no_run():
+    # packing.v_settle is written at its default: the same model, the same files
+    cfg = _cfg(gravity={"engine": {"packing": {"v_settle": 1.0e-4}, "hopper": {"outlet_walls": False}}})
+    assert _names(cfg) == _names(BASE) and set(sweeps.packings(cfg)) == set(sweeps.packings(BASE))
+
+
+def test_gravtime_runs_every_seed_of_its_scene():
+    cfg = _cfg(gravtime={"seeds": [1, 2, 3]})
+    assert {p.seed for p in sweeps.scene_points(cfg, "gravtime")} == {1, 2, 3}

@@ -200,6 +200,14 @@ class Run:
             self.stop_reason = "max_time"
         return self.stop_reason is not None
 
+    def _collect_removals(self):
+        """Move the engine's removals (time, id) into the records."""
+        e = self.e
+        if e.removed:
+            self.rec.removal_time.extend(t for t, _ in e.removed)
+            self.rec.removal_id.extend(did for _, did in e.removed)
+            e.removed.clear()
+
     # ---- the loop -----------------------------------------------------------
     def stops_after(self, s: int) -> list[int]:
         """The steps after ``s`` that a stretch of steps must stop at: snapshots and max_time."""
@@ -225,10 +233,12 @@ class Run:
         while not self._check_stop():
             if self.ff.active:
                 self.ff.jump(self)  # ends on a chunk boundary (or a snapshot / max_time step)
+                self._collect_removals()
             else:
                 target = self._next_boundary()
                 for t, did, R in sorted(e.advance(target - e.step)):
                     self._on_exit(t, did, R)
+                self._collect_removals()  # before any `continue`: a run may stop off the chunk grid
                 s = e.step
                 if s % self.sample_every == 0:
                     self._sample()
@@ -240,10 +250,6 @@ class Run:
                     self.check_clog()
                 if self.ff.enabled and not self.stop_reason:
                     self.ff.check_quiescent(self)
-            if e.removed:
-                self.rec.removal_time.extend(t for t, _ in e.removed)
-                self.rec.removal_id.extend(did for _, did in e.removed)
-                e.removed.clear()
             if progress:
                 progress(self)
             if checkpoint:

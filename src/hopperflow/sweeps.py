@@ -22,6 +22,7 @@ top level's, and gets ``_p<digest>`` otherwise.
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 from dataclasses import dataclass
@@ -125,8 +126,20 @@ def scene_seeds(cfg: dict, scene: str) -> list[int]:
     return list(cfg["scenes"][scene].get("seeds") or cfg["seeds"])
 
 
+@functools.lru_cache(maxsize=256)
+def _normal_text(engine_json: str) -> str:
+    return json.dumps(load_params(json.loads(engine_json)).as_dict(), sort_keys=True)
+
+
+def _normal(engine: dict) -> dict:
+    """Every engine key with its value as the engine reads it (defaults filled in, numbers as numbers),
+    so that a key written at its default value, or written differently, changes no digest."""
+    return json.loads(_normal_text(json.dumps(engine, sort_keys=True)))
+
+
 def _packing_part(engine: dict) -> dict:
-    part = {sec: dict(engine.get(sec, {})) for sec in PACKING_SECTIONS}
+    norm = _normal(engine)
+    part = {sec: dict(norm[sec]) for sec in PACKING_SECTIONS}
     for k in OUTLET_KEYS:
         part["hopper"].pop(k, None)
     return part
@@ -140,8 +153,8 @@ def packing_variant(cfg: dict, scene: str) -> str:
 
 def run_variant(cfg: dict, scene: str, kind: str) -> str:
     """"" if the scene's runs of this kind use the top level's settings, else their digest."""
-    engine, stops = scene_engine(cfg, scene), scene_stops(cfg, scene, kind)
-    if engine == _merge(cfg["engine"], {}) and stops == cfg[kind]:
+    engine, stops = _normal(scene_engine(cfg, scene)), scene_stops(cfg, scene, kind)
+    if engine == _normal(_merge(cfg["engine"], {})) and stops == cfg[kind]:
         return ""
     return _digest({"engine": engine, "stops": stops})
 
@@ -179,8 +192,7 @@ def scene_points(cfg: dict, figure: str) -> list[Point]:
     if figure in ("gravtime", "simpdf"):
         pts = []
         for r in sc["rates"]:
-            pts += _compliance(sc["exit_width"], r, sc["stiffness"], seeds[:1] if figure == "gravtime" else seeds,
-                               variant=cv)
+            pts += _compliance(sc["exit_width"], r, sc["stiffness"], seeds, variant=cv)
         return pts
     if figure == "gravity":
         pts = []
@@ -268,10 +280,34 @@ def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
     return {packing_name(*k): k for k in sorted(pk)}
 
 
+# keys a scene's points set themselves: an override of them would be overwritten (and fork the runs)
+POINT_KEYS = {"hopper": ("exit_width",), "driving": None, "run": ("seed", "exits", "transient_exits", "max_time",
+                                                                  "clogs")}
+
+
+def check_override(override, where: str, point_keys: bool = True) -> None:
+    """An engine override is a mapping of sections to mappings, without the keys its points set."""
+    if not isinstance(override, dict):
+        raise ConfigError(f"{where}: must be a mapping of engine sections (got {override!r})")
+    errs = []
+    for sec, vals in override.items():
+        if not isinstance(vals, dict):
+            errs.append(f"{where}.{sec}: must be a mapping of keys (got {vals!r})")
+            continue
+        if point_keys and sec in POINT_KEYS:
+            fixed = POINT_KEYS[sec]
+            for k in vals if fixed is None else [k for k in vals if k in fixed]:
+                errs.append(f"{where}.{sec}.{k}: set by each point of the scene (its exit widths, rates, g, seeds and "
+                            "stop rules), not by an engine override")
+    if errs:
+        raise ConfigError("\n".join(errs))
+
+
 def validate_points(cfg: dict) -> None:
     """Validate each scene's engine override and every point's engine config now, before any job runs."""
     for scene in ("chamber", *RUN_SCENES):
-        if cfg["scenes"][scene].get("engine"):
+        if cfg["scenes"][scene].get("engine") is not None:
+            check_override(cfg["scenes"][scene]["engine"], f"scenes.{scene}.engine")
             try:
                 load_params(scene_engine(cfg, scene))
             except ConfigError as exc:

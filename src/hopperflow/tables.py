@@ -147,9 +147,9 @@ def scenes(ds, config_text: str | None) -> list[str]:
             rows.append([str(x.model.values), str(x.probe.values), str(x.observable.values),
                          _pm(x.full_mean, x.full_se), _pm(x.model_mean, x.model_se),
                          f"[{_num(x.ci_low, 3)}, {_num(x.ci_high, 3)}]", _num(x.margin, 3),
-                         "yes" if int(x.passes) else "no", _num(x.cost_ratio, 3)])
+                         _num(x.p_equivalence, 2), "yes" if int(x.passes) else "no", _num(x.cost_ratio, 3)])
         lines += _table(["model", "probe", "observable", "full ± SE", "model ± SE", "difference, 90% interval",
-                         "margin", "passes", "CPU ratio"], rows) + [""]
+                         "margin", "p (TOST)", "passes", "CPU ratio"], rows) + [""]
     return lines
 
 

@@ -165,7 +165,10 @@ def main(argv=None) -> int:
         seeds = args.seeds or 3
         table, _ = drain(seeds)
         what = (f"Draining discharge rate (droplets per time unit; mean ± SE over {seeds} seeds, and the ratio "
-                f"to no outlet, seed by seed), {DRAIN_N} droplets, g = {DRAIN_G}, w/d 4, inverse walls")
+                f"to no outlet, seed by seed), {DRAIN_N} droplets, g = {DRAIN_G}, w/d 4, inverse walls, counted "
+                "by removal as the original code counts them. The first window also holds the time the first "
+                "droplets take to cross the outlet (removed at x = 5 d instead of once wholly past x = 0): "
+                "its ratio is mostly that delay, not a slower discharge; the later windows are rates")
     else:
         seeds = args.seeds or 4
         what = (f"Paper-scene observables without and with the original code's outlet (mean ± SE over {seeds} "

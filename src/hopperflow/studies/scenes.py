@@ -41,7 +41,7 @@ from ..params import ConfigError, load_params
 from ..provenance import file_attrs
 from ..runfile import SAMPLE_TIME
 from ..summaries import steady_intervals
-from ..sweeps import _merge, scene_stops
+from ..sweeps import _merge, check_override, scene_stops
 from .accuracy import _bench_cpu
 from .accuracy import run_observables as basic_observables
 
@@ -56,7 +56,9 @@ OBSERVABLES = {
     "gravtime": {"compliance": ("mean_g", "g_p10", "g_p90", "g_max", "n_cycles")},
     "simpic": {"compliance": ("alpha", "flux")},
 }
-ABSOLUTE = {"alpha"}  # margins in the observable's own units; the others relative to the full model's value
+# margins in the observable's own units (alpha; clog cycles per run, which may be 0 at steady rates); the
+# others relative to the full model's value
+ABSOLUTE = {"alpha", "n_cycles"}
 
 
 def probe_label(probe: dict) -> str:
@@ -119,6 +121,11 @@ def validate(cfg: dict) -> None:
         kind = "fixed" if "g" in p else "compliance"
         if kind not in OBSERVABLES[scene]:
             errs.append(f"scenes_study.probes[{k}]: {probe_label(p)}: the {scene} figure reads no {kind} runs")
+    for k, m in enumerate(st["models"]):
+        try:
+            check_override(m["engine"], f"scenes_study.models[{k}].engine")
+        except ConfigError as exc:
+            errs.append(str(exc))
     names = models(cfg)
     if len(set(names)) != len(names):
         errs.append(f"scenes_study.models: names repeat ({', '.join(names)})")
@@ -160,9 +167,15 @@ def _clog_quiet_time(ds) -> float:
 
 
 def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
-    """Difference of means, its CONFIDENCE interval and whether that lies inside (-margin, margin)."""
-    f, c = (np.asarray(a, float)[np.isfinite(a)] for a in (full, cand))
-    out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "passes": False}
+    """Difference of means, its CONFIDENCE interval, the two one-sided tests' p and whether it passes.
+
+    Passes when the interval lies inside (-margin, margin).  A run whose observable is undefined (a
+    fit that failed, no clog seen) counts against the model: any such run on either side fails.
+    """
+    f, c = np.asarray(full, float), np.asarray(cand, float)
+    out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan, "passes": False}
+    defined = np.isfinite(f).all() and np.isfinite(c).all()
+    f, c = f[np.isfinite(f)], c[np.isfinite(c)]
     if f.size < 2 or c.size < 2 or not math.isfinite(margin):
         return out
     vf, vc = f.var(ddof=1) / f.size, c.var(ddof=1) / c.size
@@ -170,11 +183,15 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
     d = float(c.mean() - f.mean())
     if se == 0.0:
         lo = hi = d
+        p = 0.0 if abs(d) < margin else 1.0
     else:
-        df = (vf + vc) ** 2 / (vf**2 / (f.size - 1) + vc**2 / (c.size - 1)) if vf + vc > 0 else f.size + c.size - 2
+        df = (vf + vc) ** 2 / (vf**2 / (f.size - 1) + vc**2 / (c.size - 1))
         q = stats.t.ppf(0.5 + CONFIDENCE / 2, df)
         lo, hi = d - q * se, d + q * se
-    return {"diff": d, "ci_low": lo, "ci_high": hi, "passes": bool(-margin < lo and hi < margin)}
+        # two one-sided tests: H0 d <= -margin and H0 d >= margin; p is the larger of the two
+        p = float(max(stats.t.sf((d + margin) / se, df), stats.t.cdf((d - margin) / se, df)))
+    return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p,
+            "passes": bool(defined and -margin < lo and hi < margin)}
 
 
 def _margin(cfg, obs: str, full_mean: float) -> float:
@@ -217,7 +234,8 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
                                  "margin": margin, "n_full": int(np.isfinite(f).sum()),
                                  "n_model": int(np.isfinite(c).sum()),
                                  "cost_ratio": cpu[(scene, model)] / cpu[(scene, full)], **eq})
-            if ok:
+            # chosen only if measurably cheaper than the full model (a run without a benchmark file has no cost)
+            if ok and cpu[(scene, model)] < cpu[(scene, full)]:
                 passing.append((cpu[(scene, model)], model))
         chosen[scene] = min(passing)[1] if passing else full
     return _dataset(rows, chosen, cpu)
@@ -238,7 +256,7 @@ def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
     n = len(rows)
     col = {k: [r[k] for r in rows] for k in (rows[0] if rows else {})}
     units = {"diff": "1", "ci_low": "1", "ci_high": "1", "full_mean": "1", "full_se": "1", "model_mean": "1",
-             "model_se": "1", "margin": "1", "cost_ratio": "1"}
+             "model_se": "1", "margin": "1", "cost_ratio": "1", "p_equivalence": "1"}
     data = {}
     for k, v in col.items():
         if k == "passes":
