@@ -25,15 +25,16 @@ def _ensemble_of(rng, mean, noise, n_runs):
     return per, ensemble.mean_over_runs(per, rng=rng)
 
 
-def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0) -> xr.Dataset:
-    """A synthetic alpha summary (one exit width): alpha against r as given, against s rising to 4."""
+def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None) -> xr.Dataset:
+    """A synthetic alpha summary (one exit width): alpha against r as given (spread over seeds ``rate_noise``
+    per rate, else ``noise``), against s rising to 4."""
     rng = np.random.default_rng(seed)
     data = {}
-    for name, axis, means in (("alpha_vs_rate", "rate", rate_means),
-                              ("alpha_vs_stiffness", "stiffness", [1.7, 2.2, 4.0])):
+    for name, axis, means, noises in (("alpha_vs_rate", "rate", rate_means, rate_noise),
+                                      ("alpha_vs_stiffness", "stiffness", [1.7, 2.2, 4.0], None)):
         per, est, reps, n = [], [], [], []
-        for m in means:
-            p, e = _ensemble_of(rng, m, noise, n_runs)
+        for m, sd in zip(means, [noise] * len(means) if noises is None else noises, strict=True):
+            p, e = _ensemble_of(rng, m, sd, n_runs)
             per.append(p)
             est.append(e.estimate)
             reps.append(e.replicates)
@@ -150,6 +151,52 @@ def test_the_table_has_the_ledgers_columns_and_every_verdict():
     assert "| q | simpic | w/d = 1.4 | alpha |" in page and "**agrees**" in page
 
 
+def _bootstrap(n, k=1):
+    """k bootstrap claims well inside [0, 1] (every replicate at 0.5) resting on n runs."""
+    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
+    return [Claim(f"b{i}", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, n)) for i in range(k)]
+
+
+def test_a_bootstrap_claim_with_too_few_runs_for_its_level_is_unresolved():
+    # alone at 95%: the tail 2.5% is more than the chance of a one-run resample of 4 runs (1.6%)
+    assert claims.holm(_bootstrap(4))[0].verdict == AGREES
+    # three together: the first is judged at 1 - 0.05/3, a tail of 0.83% that 4 runs cannot resolve
+    got = claims.holm(_bootstrap(4, 3))
+    assert {c.verdict for c in got} == {UNRESOLVED} and got[0].p_values()[0] == pytest.approx(2 * 4.0**-3)
+    assert not got[0].measured.resolves(got[0].ci_level)
+    assert " †" in claims.markdown(got, "x", [])
+    assert {c.verdict for c in claims.holm(_bootstrap(6, 3))} == {AGREES}  # 6 runs resolve 0.013%
+    # a mean's t interval has no such floor: four runs far inside the band agree at any Holm step
+    t = Measured(0.5, np.full(ensemble.RUN_REPLICATES, np.nan), 4, ensemble.StudentT(0.5, 0.01, 3.0))
+    means = [replace(c, measured=t) for c in _bootstrap(4, 3)]
+    assert {c.verdict for c in claims.holm(means)} == {AGREES} and means[0].measured.method == "Student t"
+
+
+def test_means_in_the_ledger_get_t_intervals():
+    ds = xr.Dataset({"x_per_seed": (("rate", "run"), [[1.0, 2.0, 3.0, 4.0], [2.0, 2.2, 2.4, 2.6]])},
+                    coords={"rate": [1e-3, 1e-2]})
+    m = claims.mean_of(ds, "x", np.random.default_rng(0), rate=1e-3)
+    assert m.method == "Student t" and m.interval(0.95) == pytest.approx(
+        ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0]).interval(0.95))
+    ratio = claims._ratio(m, claims.mean_of(ds, "x", np.random.default_rng(0), rate=1e-2))
+    assert ratio.method == "Student t" and ratio.value == pytest.approx(2.5 / 2.3)
+
+
+def _spread_claim(ds):
+    return next(c for c in claims.alpha_claims({"alpha": ds}, np.random.default_rng(0)) if c.claim_id == "7b-w1.4")
+
+
+def test_the_spread_near_1e_2_has_an_f_interval_that_can_resolve_at_four_runs():
+    wide_near = [0.05, 0.05, 0.05, 0.05, 1.0]  # the seeds spread 20 times more at r = 1e-2
+    c = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=4, rate_noise=wide_near))])[0]
+    assert c.measured.method == "F" and c.measured.n == 4 and c.verdict == AGREES
+    assert 1.0 < c.ci_low < c.measured.value < c.ci_high < math.inf  # never [0, inf] as the bootstrap was
+    same = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=4))])[0]
+    assert same.verdict == UNRESOLVED and 0 < same.ci_low < 1 < same.ci_high < math.inf
+    one = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=1, rate_noise=wide_near))])[0]
+    assert one.verdict == UNRESOLVED and one.measured.n == 1 and math.isnan(one.ci_low)
+
+
 # ---- the command and the workflow -----------------------------------------------------------
 def test_snakemake_claims_on_the_smoke_run_leaves_every_claim_unresolved(smoke_dir):
     snakemake(smoke_dir, "claims", "--cores", "2", "--configfile", "config/smoke.yaml")
@@ -158,7 +205,7 @@ def test_snakemake_claims_on_the_smoke_run_leaves_every_claim_unresolved(smoke_d
     assert {"1a", "1b", "2a", "3a", "4a", "5", "6a", "6b", "7a", "8a", "9a", "9b", "10"} <= ids
     assert {r["verdict"] for r in rows} == {UNRESOLVED} and {r["n_seeds"] for r in rows} <= {"0", "1"}
     page = (smoke_dir / "figures/claims.md").read_text()
-    assert "`snakemake claims --configfile config/smoke.yaml`" in page
+    assert "`snakemake claims --cores 2 --configfile config/smoke.yaml`" in page  # the command as typed
     assert (smoke_dir / "figures/claims.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for name in ("gravtime", "simpdf", "gravity", "alpha"):  # the sweeps' summaries store each point's runs
         s = xr.load_dataset(smoke_dir / f"results/summaries/{name}.nc")

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from hopperflow.analysis import ensemble
 from hopperflow.analysis.tails import power_law_sample
@@ -31,12 +32,80 @@ def test_runs_without_a_value_keep_their_place_but_do_not_count():
 
 
 @pytest.mark.parametrize("n", [1, 2, 3])
-def test_fewer_runs_than_the_stated_minimum_give_no_interval(n):
+def test_fewer_runs_than_the_stated_minimum_give_no_bootstrap(n):
     assert n < ensemble.MIN_RUNS_BOOTSTRAP
     e = ensemble.mean_over_runs(np.arange(n, dtype=float))
     assert e.n == n and np.isnan(e.replicates).all()
-    assert all(math.isnan(x) for x in e.interval())
+    assert all(math.isnan(x) for x in ensemble.percentile_interval(e.replicates))
+    assert all(math.isnan(x) for x in ensemble.pooled_broad_lr([np.arange(1.0, 50.0)] * n).interval())
+    # a mean's t interval needs only a standard error (2 runs)
+    defined = [math.isfinite(x) for x in e.interval()]
+    assert defined == [n >= ensemble.MIN_RUNS_SE] * 2
     assert math.isnan(e.se) if n < ensemble.MIN_RUNS_SE else math.isfinite(e.se)
+
+
+def test_a_mean_over_runs_has_the_t_interval():
+    e = ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0])
+    t = stats.t.ppf(0.975, 3)
+    assert e.method == "Student t over runs" and e.t_dof == 3
+    assert e.interval() == pytest.approx((2.5 - t * e.se, 2.5 + t * e.se), rel=1e-12)
+
+
+def _misses(rng, n, confidence, trials, interval):
+    """How often the interval of a mean of n normal runs misses the true mean, with its binomial sd."""
+    miss = 0
+    for _ in range(trials):
+        lo, hi = interval(rng.normal(3.0, 2.0, n), confidence)
+        miss += not lo <= 3.0 <= hi
+    nominal = 1.0 - confidence
+    return miss / trials, math.sqrt(nominal * (1 - nominal) / trials)
+
+
+@pytest.mark.parametrize("n", [4, 8])
+@pytest.mark.parametrize("confidence", [0.95, 1.0 - 0.05 / 4])  # alone, and at a Holm step of four
+def test_the_t_interval_of_a_mean_covers_at_its_nominal_level(n, confidence):
+    rng = np.random.default_rng(100 + n)
+    miss, sd = _misses(rng, n, confidence, 3000,
+                       lambda v, c: ensemble.mean_over_runs(v, replicates=1, rng=rng).interval(c))
+    assert abs(miss - (1.0 - confidence)) < 3.5 * sd, miss
+
+
+def test_the_percentile_bootstrap_of_a_mean_over_four_runs_does_not():
+    """The defect the t interval fixes: 4 runs, 95% percentile bootstrap of the mean misses far more than 5%."""
+    rng = np.random.default_rng(7)
+
+    def boot(v, c):
+        return ensemble.percentile_interval(ensemble.mean_over_runs(v, replicates=400, rng=rng).replicates, c)
+
+    assert _misses(rng, 4, 0.95, 400, boot)[0] > 0.10
+
+
+def test_what_a_bootstrap_over_n_runs_can_resolve():
+    assert ensemble.one_run_resample(4) == pytest.approx(4.0**-3)  # 4 * 4**-4 = 1.6%
+    assert ensemble.bootstrap_resolves(4, 0.95) and not ensemble.bootstrap_resolves(3, 0.95)
+    assert not ensemble.bootstrap_resolves(4, 1 - 0.05 / 3)  # tail 0.83% < 1.6%
+    assert ensemble.min_runs_bootstrap(0.95) == ensemble.MIN_RUNS_BOOTSTRAP == 4
+    assert ensemble.min_runs_bootstrap(1 - 0.05 / 10) == 5 and ensemble.min_runs_bootstrap(1 - 0.05 / 32) == 6
+
+
+def test_the_delta_method_of_a_ratio_and_a_sum_of_means():
+    a, b = ensemble.StudentT(2.0, 0.1, 3.0), ensemble.StudentT(4.0, 0.2, 7.0)
+    s = ensemble.delta_t(lambda x, y: x + y, [a, b])
+    assert s.loc == 6.0 and s.scale == pytest.approx(math.sqrt(0.05), rel=1e-6)
+    assert s.dof == pytest.approx(0.05**2 / (0.01**2 / 3 + 0.04**2 / 7), rel=1e-6)  # Welch-Satterthwaite
+    r = ensemble.delta_t(lambda x, y: x / y, [a, b])
+    assert r.loc == 0.5 and r.scale == pytest.approx(math.hypot(0.1 / 4, 2 * 0.2 / 16), rel=1e-6)
+    assert ensemble.delta_t(lambda x, y: math.nan * x, [a, b]) is None
+
+
+def test_the_f_interval_of_a_ratio_of_spreads_covers_at_its_nominal_level():
+    rng = np.random.default_rng(8)
+    miss, trials = 0, 2000
+    for _ in range(trials):
+        lo, hi = ensemble.dist_interval(ensemble.sd_ratio(rng.normal(0, 3.0, 4), rng.normal(0, 1.0, 5)), 0.95)
+        miss += not lo <= 3.0 <= hi
+    assert abs(miss / trials - 0.05) < 3.5 * math.sqrt(0.05 * 0.95 / trials)
+    assert ensemble.sd_ratio([1.0, 2.0], [3.0]) is None
 
 
 def _runs(rng, alpha, n_runs, size):

@@ -190,11 +190,12 @@ def _ensemble_vars(name, dims, grid, width: int, long_name: str, units: str = "1
                    replicates: bool = False, estimate: str | None = None) -> dict:
     """The stored ensemble of one quantity over a grid of points (``grid``: Ensemble or None per point):
     ``<name>_per_seed`` (one value per run, NaN-padded), ``_se``, the 95% interval ``_ci_low``/``_ci_high``
-    (bootstrap over runs; NaN below ensemble.MIN_RUNS_BOOTSTRAP runs), ``_n_runs``; with ``replicates``
+    (Student t over runs for a mean, NaN below 2 runs; bootstrap over runs for a pooled fit, NaN below
+    ensemble.MIN_RUNS_BOOTSTRAP runs), ``_n_runs``; with ``replicates``
     the bootstrap replicates, from which the claims compute functions of several points; with
     ``estimate`` (its long name) the estimate itself as ``<name>``."""
     arr = ensemble.grid_arrays(grid, width)
-    level = f"{ensemble.CONFIDENCE:.0%} bootstrap over runs"
+    level = f"{ensemble.CONFIDENCE:.0%} {ensemble.grid_method(grid)}"
     out = {f"{name}_per_seed": _v(dims + (RUN_DIM,), arr["per_run"], units, f"{long_name}, each run", scale),
            f"{name}_se": _v(dims, arr["se"], units, f"standard error over runs of {long_name}", scale),
            f"{name}_ci_low": _v(dims, arr["ci_low"], units, f"{long_name}: lower end of the {level}", scale),

@@ -1,34 +1,34 @@
 """Does the model reproduce the paper?  Each claim of the paper as a test with a verdict, decided in advance.
 
-The claims are those of Hong, Desmond, Chen & Weeks, "Clogging and
-avalanches in quasi-2D emulsion hopper flow" (Sec. "Simulation results",
-its figure captions, and the skewness of the experimental Fig. ava), read
-from the stored figure summaries (summaries.py) and their ensembles over
-seeds (ensemble.py).  Every rule and threshold lives in this module:
+The claims are those of Hong, Desmond, Chen & Weeks, "Clogging and avalanches in quasi-2D emulsion hopper
+flow" (Sec. "Simulation results", its figure captions, and the skewness of the experimental Fig. ava), read
+from the stored figure summaries (summaries.py) and their ensembles over seeds (ensemble.py).  Every rule
+and threshold lives in this module:
 
-- one confidence level, 95% (``ensemble.CONFIDENCE``) for the claims
-  together: Holm's step-down correction over every claim that could be
-  tested (``holm``);
-- each claim says beforehand what agreeing means, a band for its quantity
-  (``Band``): a quantitative claim a tolerance around the paper's value
-  wide enough for the fit method's own systematic (|alpha - 1.7| <= 0.3:
-  the x_min rule moves alpha by about that much between reasonable tails),
-  a trend the sign of a Spearman rank correlation over the sweep's points;
-- its uncertainty is the bootstrap over whole runs (``ensemble``): the
-  claim's quantity is recomputed on every bootstrap replicate (resampled
-  runs at every point it reads), and its interval is the central
-  percentile interval at the claim's Holm level;
-- the verdict: ``agrees`` if that interval lies inside the band,
-  ``disagrees`` if it lies wholly outside, ``unresolved`` otherwise, and
-  always ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point
-  the claim reads or fewer than ``ensemble.MIN_RUNS_BOOTSTRAP`` (then the
-  interval is NaN).  A replicate where the quantity is undefined counts
-  against both verdicts.  Nothing is ``agrees`` by default.
+- one confidence level, 95% (``ensemble.CONFIDENCE``) for the claims together: Holm's step-down
+  correction over every claim that could be tested (``holm``);
+- each claim says beforehand what agreeing means, a band for its quantity (``Band``): a quantitative claim
+  a tolerance around the paper's value wide enough for the fit method's own systematic (|alpha - 1.7| <=
+  0.3: the x_min rule moves alpha by about that much between reasonable tails), a trend the sign of a
+  Spearman rank correlation over the sweep's points;
+- its uncertainty comes from whole runs (``ensemble``), its interval at the claim's Holm level: a mean over
+  runs (<g>, the flux, P_clog, the exit ratio) by Student's t at n - 1 degrees of freedom, a smooth
+  function of independent means (a ratio, a sum, the fixed-g interpolation) by the delta method with
+  Welch-Satterthwaite degrees of freedom; the ratio of two spreads over seeds (claim 7b) by the F
+  distribution of the variance ratio; what only a bootstrap gives (a pooled tail fit, a rank correlation,
+  a difference of pooled fits) by the central percentiles of the quantity recomputed on every bootstrap
+  replicate (resampled runs at every point it reads);
+- a bootstrap over n runs cannot resolve a tail smaller than the chance of a resample of one run
+  repeated, n**(1 - n) (``ensemble.bootstrap_resolves``): a bootstrap claim whose Holm level asks for a
+  smaller tail is ``unresolved``, and its p-value is never below 2 n**(1 - n);
+- the verdict: ``agrees`` if that interval lies inside the band, ``disagrees`` if it lies wholly outside,
+  ``unresolved`` otherwise, and always ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point the
+  claim reads, or for a bootstrap fewer than ``ensemble.MIN_RUNS_BOOTSTRAP`` (then the interval is NaN).
+  A replicate where the quantity is undefined counts against both verdicts.  Nothing agrees by default.
 
-A claim's p-value is the smallest error level at which its interval would
-be decisive: for agreement 2 max(F(low), 1 - F(high)), for disagreement
-2 min(F(high), 1 - F(low)), F the replicates' distribution; with R
-replicates, p is resolved to 1/R.
+A claim's p-value is the smallest error level at which its interval would be decisive: for agreement
+2 max(F(low), 1 - F(high)), for disagreement 2 min(F(high), 1 - F(low)), F the quantity's t or F
+distribution, or the replicates' distribution (then p is resolved to 1/R with R replicates).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unres
 CLAIMS_SEED = 0  # of the bootstrap replicates the claims draw from stored per-seed values
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level", "undefined")
+           "tolerance", "test", "verdict", "ci_level", "undefined", "ci_method")
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
 ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alpha over reasonable x_min
@@ -88,11 +88,27 @@ NEGATIVE = Band(-math.inf, 0.0, open_high=True)
 
 @dataclass(frozen=True)
 class Measured:
-    """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it."""
+    """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it,
+    and its distribution where one is known (``ensemble.StudentT``, ``ensemble.SdRatio``): then the interval
+    and the p-values come from it, not from the replicates."""
 
     value: float
     replicates: np.ndarray
     n: int
+    dist: object = None
+
+    @property
+    def method(self) -> str:
+        return self.dist.method if self.dist is not None else "bootstrap"
+
+    def interval(self, confidence: float) -> tuple[float, float]:
+        if self.dist is not None:
+            return ensemble.dist_interval(self.dist, confidence)
+        return ensemble.percentile_interval(self.replicates, confidence)
+
+    def resolves(self, confidence: float) -> bool:
+        """Whether the interval can deliver ``confidence``: a bootstrap needs enough runs for its tail."""
+        return self.dist is not None or ensemble.bootstrap_resolves(self.n, confidence)
 
 
 def _nan_replicates() -> np.ndarray:
@@ -103,13 +119,17 @@ MISSING = Measured(math.nan, _nan_replicates(), 0)
 
 
 def combine(fn: Callable, *parts: Measured) -> Measured:
-    """fn of several quantities, estimate and replicates alike (fn works on numbers and on arrays)."""
+    """fn of several quantities, estimate and replicates alike (fn works on numbers and on arrays); of means
+    (Student t) also by the delta method, which then gives the interval."""
     if not parts:
         return MISSING
     with np.errstate(divide="ignore", invalid="ignore"):
         value = float(fn(*(np.float64(p.value) for p in parts)))
         reps = np.asarray(fn(*(p.replicates for p in parts)), float)
-    return Measured(value, reps, min(p.n for p in parts))
+    dist = None
+    if all(isinstance(p.dist, ensemble.StudentT) for p in parts):
+        dist = ensemble.delta_t(fn, [p.dist for p in parts])
+    return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None)
 
 
 def _ranks(a: np.ndarray) -> np.ndarray:
@@ -166,18 +186,28 @@ class Claim:
         equal values) counts against both verdicts; with half of them undefined,
         or an undefined estimate, the claim is not tested.
         """
-        r = np.asarray(self.measured.replicates, float)
+        m = self.measured
+        if m.n < MIN_SEEDS or math.isnan(m.value):
+            return math.nan, math.nan
+        if m.dist is not None:  # a known distribution: no replicates, no floor
+            below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
+            return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
+        r = np.asarray(m.replicates, float)
         undefined = self.undefined
-        if self.measured.n < MIN_SEEDS or undefined >= 0.5 or math.isnan(self.measured.value):
+        if undefined >= 0.5:
             return math.nan, math.nan
         below, above = self.band.below(r).mean(), self.band.above(r).mean()  # NaN is in neither
-        p_agree = min(1.0, 2.0 * (max(below, above) + undefined))
-        p_dis = min(1.0, 2.0 * min(1.0 - below, 1.0 - above))  # wholly above high, or wholly below low
+        floor = 2.0 * ensemble.one_run_resample(m.n)  # the smallest two-sided level the bootstrap resolves
+        p_agree = min(1.0, max(floor, 2.0 * (max(below, above) + undefined)))
+        p_dis = min(1.0, max(floor, 2.0 * min(1.0 - below, 1.0 - above)))  # wholly above high, or below low
         return float(p_agree), float(p_dis)
 
     @property
     def undefined(self) -> float:
-        """The fraction of replicates where the quantity is undefined (they count against both verdicts)."""
+        """The fraction of replicates where the quantity is undefined (they count against both verdicts); NaN
+        where the interval is not a bootstrap."""
+        if self.measured.dist is not None:
+            return math.nan
         r = np.asarray(self.measured.replicates, float)
         return float(np.isnan(r).mean()) if r.size else 1.0
 
@@ -185,7 +215,8 @@ class Claim:
         return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
                 "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
                 "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
-                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined}
+                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined,
+                "ci_method": self.measured.method}
 
 
 def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
@@ -193,8 +224,11 @@ def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]
 
     Claims are taken by increasing p; the k-th of m (from 0) is decided at
     level a/(m - k) while every earlier one was; from the first that is not,
-    every later claim is unresolved.  Each claim's interval is shown at the
-    level it was judged at (the last level reached, for those after the stop).
+    every later claim is unresolved.  A bootstrap claim whose level asks for
+    a tail its runs cannot resolve (``Measured.resolves``) is not decided
+    there either (its p-value's floor already says so).  Each claim's
+    interval is shown at the level it was judged at (the last level reached,
+    for those after the stop).
     """
     a = 1.0 - confidence
     ps = [c.p_values() for c in claims]
@@ -205,14 +239,14 @@ def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]
     for k, i in enumerate(tested):
         level = a / (m - k)
         p_agree, p_dis = ps[i]
-        stopped = stopped or min(p_agree, p_dis) > level
+        stopped = stopped or min(p_agree, p_dis) > level or not claims[i].measured.resolves(1.0 - level)
         verdict = UNRESOLVED if stopped else (AGREES if p_agree <= p_dis else DISAGREES)
-        lo, hi = ensemble.percentile_interval(claims[i].measured.replicates, 1.0 - level)
+        lo, hi = claims[i].measured.interval(1.0 - level)
         out[i] = replace(claims[i], verdict=verdict, ci_low=lo, ci_high=hi, ci_level=1.0 - level)
         if stopped:  # later claims are shown at the level where the procedure stopped
             a_stop = level
             for j in tested[k + 1:]:
-                lo, hi = ensemble.percentile_interval(claims[j].measured.replicates, 1.0 - a_stop)
+                lo, hi = claims[j].measured.interval(1.0 - a_stop)
                 out[j] = replace(claims[j], verdict=UNRESOLVED, ci_low=lo, ci_high=hi, ci_level=1.0 - a_stop)
             break
     return out
@@ -240,18 +274,22 @@ def pooled(ds, name: str, **sel) -> Measured:
 
 
 def mean_of(ds, name: str, rng, **sel) -> Measured:
-    """The mean over runs of a stored per-seed value, with replicates of resampled runs."""
+    """The mean over runs of a stored per-seed value: its t distribution, and replicates of resampled runs
+    (for a rank correlation over points)."""
     e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=rng)
-    return Measured(e.estimate, e.replicates, e.n)
+    t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
+    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None)
 
 
-def spread_of(ds, name: str, rng, **sel) -> Measured:
-    """The standard deviation over runs of a stored per-seed value, with replicates of resampled runs."""
-    v = ds[f"{name}_per_seed"].sel(sel).values
-    v = v[np.isfinite(v)]
-    sd = float(v.std(ddof=1)) if v.size >= ensemble.MIN_RUNS_SE else math.nan
-    reps = ensemble.bootstrap_runs(list(v), lambda rs: np.std(rs, ddof=1), rng=rng)
-    return Measured(sd, reps, int(v.size))
+def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
+    """The standard deviation over runs of a stored per-seed value at ``sel_a`` over that at ``sel_b``, with
+    its F interval (``ensemble.SdRatio``; no bootstrap: a resample of one run repeated has spread 0)."""
+    a, b = (ds[f"{name}_per_seed"].sel(sel).values for sel in (sel_a, sel_b))
+    n = int(min(np.isfinite(a).sum(), np.isfinite(b).sum()))
+    dist = ensemble.sd_ratio(a, b)
+    if dist is None:
+        return Measured(math.nan, _nan_replicates(), n)
+    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None)
 
 
 def _ratio(a: Measured, b: Measured) -> Measured:
@@ -274,7 +312,7 @@ def _alpha_band(value: float) -> Band:
 
 ALPHA_TOL_TEXT = f"|alpha - paper| <= {ALPHA_TOLERANCE:g}"
 POOLED = "pooled fit of all seeds' intervals (x_min by KS); interval: bootstrap over runs"
-MEAN = "mean over runs; interval: bootstrap over runs"
+MEAN = "mean over runs; interval: Student t over runs (delta method for a function of means)"
 
 
 def _trend(kind: str) -> str:
@@ -343,9 +381,8 @@ def simpdf_claims(sums: Mapping, rng) -> list[Claim]:
 
 def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measured:
     """The g that fixed-g runs need for a mean flux r: log-log interpolation of their (flux, g) curve,
-    replicate by replicate; NaN outside the measured fluxes (no extrapolation)."""
+    replicate by replicate and by the delta method; NaN outside the measured fluxes (no extrapolation)."""
     def interp(f):
-        f = np.asarray(f, float)
         ok = np.isfinite(f) & (f > 0)
         if ok.sum() < 2:
             return math.nan
@@ -353,9 +390,11 @@ def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measure
         return float(np.exp(np.interp(math.log(r), np.log(f[ok][order]), np.log(gs[ok][order]),
                                       left=math.nan, right=math.nan)))
 
-    value = interp([m.value for m in fluxes])
-    reps = np.stack([m.replicates for m in fluxes], axis=-1)
-    return Measured(value, np.array([interp(row) for row in reps]), min((m.n for m in fluxes), default=0))
+    def curve(*fs):  # each flux a number or an array of replicates
+        rows = np.stack(np.broadcast_arrays(*(np.asarray(f, float) for f in fs)), axis=-1)
+        return np.array([interp(row) for row in rows.reshape(-1, len(fs))]).reshape(rows.shape[:-1])
+
+    return combine(curve, *fluxes)
 
 
 def _gravity_width_claims(gr, w, rng) -> list[Claim]:
@@ -450,12 +489,13 @@ def alpha_claims(sums: Mapping, rng) -> list[Claim]:
         if rates.size >= 2:
             near = rates[np.argmin(np.abs(np.log(rates / HIGH_RATE)))]
             if near != rates[0]:
-                sd = _ratio(spread_of(al, "alpha_vs_rate", rng, exit_width=w, rate=near),
-                            spread_of(al, "alpha_vs_rate", rng, exit_width=w, rate=rates[0]))
+                sd = spread_ratio(al, "alpha_vs_rate", {"exit_width": w, "rate": near},
+                                  {"exit_width": w, "rate": rates[0]})
                 out.append(Claim(_id("7b", w), "alpha (a)", _scene(w=w, s=s) + f", r = {near:g} / {rates[0]:g}",
                                  "spread of alpha over seeds near r = 1e-2 over that at the lowest rate",
                                  "larger uncertainty near r ~ 1e-2 (> 1)", "ratio > 1",
-                                 "standard deviations over runs; interval: bootstrap over runs",
+                                 "standard deviations over runs (of each run's own alpha); interval: F "
+                                 "distribution of the variance ratio (normal per-run alpha)",
                                  Band(1.0, math.inf, open_low=True), sd))
         out.append(Claim(_id("8a", w), "alpha (b)", _scene(w=w, r=r), "rho(s, alpha)", "alpha rises with s (> 0)",
                          "sign", _trend("stiffnesses"), POSITIVE,
@@ -508,31 +548,46 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
     """The ledger as a Markdown page: how it was made, the rules, the counts, and the table."""
     counts = {v: sum(c.verdict == v for c in claims) for v in (AGREES, DISAGREES, UNRESOLVED)}
     tested = sum(math.isfinite(c.p_values()[0]) for c in claims)
+    first = 1.0 - (1.0 - CONFIDENCE) / max(tested, 1)  # the strictest level Holm asks for
     lines = [
         "# Does the model reproduce the paper? The claims ledger", "",
         f"Generated by `{command}` from the stored figure summaries ({', '.join(f'`{s}`' for s in sources)}); "
         "regenerate it rather than editing it.", "",
         f"{len(claims)} claims: {counts[AGREES]} agree, {counts[DISAGREES]} disagree, {counts[UNRESOLVED]} "
-        f"unresolved; {tested} could be tested (at least {MIN_SEEDS} seeds and "
-        f"{ensemble.MIN_RUNS_BOOTSTRAP} runs at every point they read).", "",
+        f"unresolved; {tested} could be tested (at least {MIN_SEEDS} seeds at every point they read, and "
+        f"{ensemble.MIN_RUNS_BOOTSTRAP} for a bootstrap).", "",
         f"Rules (hopperflow.analysis.claims): {CONFIDENCE:.0%} confidence for the claims together, Holm's "
-        "correction; each interval is a bootstrap over whole runs "
-        f"({ensemble.RUN_REPLICATES} replicates), shown at the level its claim was judged at (`level`). "
+        "correction; each interval is shown at the level its claim was judged at (`level`), made as `method` "
+        "says: `Student t` for a mean over runs (s/√n, t at n − 1 degrees of freedom) and, by the delta method "
+        "(Welch–Satterthwaite degrees of freedom), for a ratio or sum of means; `F` for the ratio of two "
+        "spreads over seeds (claim 7b: the variance ratio's F distribution, for normal per-run values); "
+        f"`bootstrap` over whole runs ({ensemble.RUN_REPLICATES} replicates, central percentiles) for pooled "
+        "tail fits, their differences and rank correlations. "
         "`agrees`: the interval inside the tolerance band; `disagrees`: wholly outside; else `unresolved`. "
         "Replicates where a quantity is undefined (a refit failing on resampled runs, a flux beyond the fixed-g "
         "curve) count against both verdicts; the interval is over the others.", "",
+        "A bootstrap over n runs cannot resolve a tail (1 − level)/2 smaller than the chance of a resample made "
+        "of one run repeated, n · n^−n (4 runs: 1.6%, 5: 0.16%, 6: 0.013%): its interval is then just "
+        "[least run, largest run]. A bootstrap claim judged at such a level is `unresolved` (marked † "
+        "beside its interval), and its p-value is never taken below 2 n^(1 − n). So a bootstrap needs at "
+        f"least {ensemble.MIN_RUNS_BOOTSTRAP} runs (one claim alone at {CONFIDENCE:.0%}), and "
+        f"{ensemble.min_runs_bootstrap(first)} runs at every point for Holm's first step here "
+        f"({tested} claims, level {first:.4g}); t and F intervals need {MIN_SEEDS} runs.", "",
     ]
     if figure:
         lines += [f"![the claims]({figure})", ""]
-    head = ["claim", "figure", "scene", "quantity", "estimate", "interval", "level", "n", "paper", "agrees if",
-            "verdict"]
+    head = ["claim", "figure", "scene", "quantity", "estimate", "interval", "level", "method", "n", "paper",
+            "agrees if", "verdict"]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in claims:
         interval = "—" if math.isnan(c.ci_low) else f"[{_md(c.ci_low)}, {_md(c.ci_high)}]"
         if not math.isnan(c.ci_low) and c.undefined > 0:
             interval += f" ({c.undefined:.1%} undefined)"
+        if not math.isnan(c.ci_low) and not c.measured.resolves(c.ci_level):
+            interval += " †"
         cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), interval,
-                 f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", str(c.measured.n), c.paper_value,
+                 f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", c.measured.method, str(c.measured.n),
+                 c.paper_value,
                  f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     lines += ["", "How each quantity is measured (`test`):", ""]

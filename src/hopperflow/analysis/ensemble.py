@@ -4,23 +4,36 @@ Samples within one run are correlated (g drifts slowly, avalanches cluster
 exits), runs with different seeds are not; so every uncertainty here comes
 from the spread between whole runs, never from the samples of one run:
 
+- <g>, the flux, P_clog (one number per run): the mean over runs, its
+  standard error s/sqrt(n) and its Student-t interval (t at n - 1 degrees
+  of freedom, ``StudentT``); a smooth function of independent means (a
+  ratio, a sum) by the delta method with Welch-Satterthwaite degrees of
+  freedom (``delta_t``).  Bootstrap replicates of the mean (resampled runs)
+  are kept too, for what only a bootstrap can give (a rank correlation over
+  points).
 - alpha (and any statistic of the exit intervals): the intervals of all runs
   pooled into one fit (``tails.fit_intervals``, x_min chosen by KS); its
   interval from a bootstrap over whole runs: draw n runs from the n with
   replacement, pool their intervals, refit (x_min re-chosen), ``replicates``
-  times; the 2.5th and 97.5th percentiles of the refits are the 95%
-  interval.  Each run's own fit is kept as the spread over seeds.
-- <g>, the flux, P_clog (one number per run): the mean over runs, its
-  standard error s/sqrt(n), and bootstrap replicates of the mean made the
-  same way (resampled runs), so that any function of several means (a
-  ratio, a rank correlation over points) gets its interval by applying the
-  function replicate by replicate.
+  times; the central percentiles of the refits.  Each run's own fit is kept
+  as the spread over seeds.
+- the ratio of the spreads (standard deviations) over runs at two points:
+  the F distribution of the variance ratio (``SdRatio``), exact for normal
+  per-run values; a bootstrap cannot give it (a resample of one run
+  repeated has spread 0, the ratio 0 or inf).
 
-A bootstrap over n runs can only be as good as the n runs: with 2 runs it
-has 3 distinct resamples, with 3 runs 10.  Below ``MIN_RUNS_BOOTSTRAP`` (4,
-35 distinct resamples) the replicates are NaN, so the interval is NaN and a
-claim resting on it is unresolved (analysis.claims).  A standard error needs
-``MIN_RUNS_SE`` (2) runs.  n is always returned with the estimate.
+A bootstrap over n runs can only be as good as the n runs.  A resample made
+of one run repeated has probability n * n**-n = n**(1 - n)
+(``one_run_resample``), and such resamples are the bootstrap's extremes, so
+a percentile interval whose tail (1 - confidence)/2 is smaller than that is
+just [least run, largest run] and does not deliver its confidence
+(``bootstrap_resolves``).  ``MIN_RUNS_BOOTSTRAP`` = 4 is the fewest runs
+whose bootstrap resolves one 95% interval (4**-3 = 1.6% < 2.5%; 3 runs:
+11%); a stricter level needs more (``min_runs_bootstrap``: 6 runs down to a
+two-sided 0.026%).  Below it the replicates are NaN, so the interval is NaN
+and a claim resting on it is unresolved (analysis.claims).  A standard
+error and a t interval need ``MIN_RUNS_SE`` (2) runs.  n is always returned
+with the estimate.
 """
 
 from __future__ import annotations
@@ -30,13 +43,119 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import stats
 
 from .tails import CLASS_RULE, _broad_comparison, fit_intervals, fit_power_law
 
 CONFIDENCE = 0.95  # of every interval the study states
-MIN_RUNS_BOOTSTRAP = 4  # fewest runs a bootstrap over runs is made from (35 distinct resamples)
-MIN_RUNS_SE = 2  # fewest runs a standard error over runs is stated for
+MIN_RUNS_BOOTSTRAP = 4  # fewest runs a bootstrap over runs is made from (resolves one 95% interval)
+MIN_RUNS_SE = 2  # fewest runs a standard error (and a t interval) over runs is stated for
 RUN_REPLICATES = 1000  # resamples of the bootstrap over runs (p-values down to 1e-3 for Holm's steps)
+
+
+def one_run_resample(n: int) -> float:
+    """The probability that a resample of n runs is one run repeated, n * n**-n (1 for n <= 1)."""
+    return 1.0 if n <= 1 else float(n) ** (1 - n)
+
+
+def bootstrap_resolves(n: int, confidence: float) -> bool:
+    """Whether a percentile bootstrap over n runs can deliver a two-sided ``confidence`` interval: its tail
+    (1 - confidence)/2 is at least the probability of a resample of one run repeated."""
+    return n >= MIN_RUNS_BOOTSTRAP and (1.0 - confidence) / 2.0 >= one_run_resample(n)
+
+
+def min_runs_bootstrap(confidence: float) -> int:
+    """The fewest runs whose bootstrap resolves a two-sided ``confidence`` interval."""
+    n = MIN_RUNS_BOOTSTRAP
+    while not bootstrap_resolves(n, confidence):
+        n += 1
+    return n
+
+
+@dataclass(frozen=True)
+class StudentT:
+    """A mean over runs (or a smooth function of independent means): loc + scale T, T Student's t at ``dof``
+    degrees of freedom; its quantiles are the t interval, its cdf gives the claims their p-values."""
+
+    loc: float
+    scale: float
+    dof: float
+    method = "Student t"
+
+    def cdf(self, x):
+        x = np.asarray(x, float)
+        if self.scale == 0:
+            return (x >= self.loc).astype(float)
+        return stats.t.cdf((x - self.loc) / self.scale, self.dof)
+
+    def ppf(self, q: float) -> float:
+        return float(self.loc + self.scale * stats.t.ppf(q, self.dof)) if self.scale else float(self.loc)
+
+    def defined(self) -> bool:
+        return all(math.isfinite(v) for v in (self.loc, self.scale, self.dof)) and self.dof > 0
+
+
+@dataclass(frozen=True)
+class SdRatio:
+    """sigma_a / sigma_b from the standard deviations of two independent sets of runs, s_a / s_b = ``ratio``:
+    (s_a/s_b)^2 / (sigma_a/sigma_b)^2 is F(dof_a, dof_b) for normal values (dof = runs - 1)."""
+
+    ratio: float
+    dof_a: int
+    dof_b: int
+    method = "F"
+
+    def cdf(self, x):
+        x = np.asarray(x, float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return stats.f.sf(self.ratio**2 / x**2, self.dof_a, self.dof_b)
+
+    def ppf(self, q: float) -> float:
+        with np.errstate(divide="ignore"):
+            return float(self.ratio / math.sqrt(stats.f.isf(q, self.dof_a, self.dof_b)))
+
+    def defined(self) -> bool:
+        return math.isfinite(self.ratio) and self.dof_a > 0 and self.dof_b > 0
+
+
+def dist_interval(dist, confidence: float = CONFIDENCE) -> tuple[float, float]:
+    """The central ``confidence`` interval of a StudentT or SdRatio."""
+    a = (1.0 - confidence) / 2.0
+    return dist.ppf(a), dist.ppf(1.0 - a)
+
+
+def sd_ratio(a, b) -> SdRatio | None:
+    """The SdRatio of the spreads of the values ``a`` over those of ``b`` (NaN values dropped); None if
+    either has fewer than MIN_RUNS_SE values."""
+    a, b = (np.asarray(v, float) for v in (a, b))
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    if min(a.size, b.size) < MIN_RUNS_SE:
+        return None
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return SdRatio(float(np.float64(a.std(ddof=1)) / b.std(ddof=1)), a.size - 1, b.size - 1)
+
+
+def delta_t(fn: Callable, parts: Sequence[StudentT]) -> StudentT | None:
+    """fn of independent means by the delta method: its standard error from the gradient (central
+    differences), degrees of freedom by Welch-Satterthwaite; None where fn or its gradient is undefined."""
+    x = np.array([p.loc for p in parts], float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = float(fn(*x))
+        var = np.zeros(len(parts))
+        for i, p in enumerate(parts):
+            if p.scale == 0:
+                continue
+            h = 1e-6 * (abs(x[i]) + p.scale)
+            up, dn = x.copy(), x.copy()
+            up[i] += h
+            dn[i] -= h
+            var[i] = ((float(fn(*up)) - float(fn(*dn))) / (2 * h) * p.scale) ** 2
+    if not (math.isfinite(value) and np.isfinite(var).all()):
+        return None
+    dofs = np.array([p.dof for p in parts], float)
+    total = float(var.sum())
+    dof = total**2 / float((var**2 / dofs).sum()) if total > 0 else float(dofs.min())
+    return StudentT(value, math.sqrt(total), dof)
 
 
 @dataclass(frozen=True)
@@ -45,7 +164,9 @@ class Ensemble:
 
     ``replicates`` has one value per resample of the runs (NaN throughout
     when n < MIN_RUNS_BOOTSTRAP); ``se`` is the standard error over runs for
-    a mean, the replicates' standard deviation for a pooled fit.
+    a mean, the replicates' standard deviation for a pooled fit; ``t_dof``
+    (n - 1 for a mean, NaN for a pooled fit) makes the interval Student t
+    rather than the bootstrap's percentiles.
     """
 
     estimate: float
@@ -53,8 +174,16 @@ class Ensemble:
     replicates: np.ndarray
     n: int
     se: float
+    t_dof: float = math.nan
+
+    @property
+    def method(self) -> str:
+        return "Student t over runs" if math.isfinite(self.t_dof) else "bootstrap over runs"
 
     def interval(self, confidence: float = CONFIDENCE) -> tuple[float, float]:
+        if math.isfinite(self.t_dof):
+            t = StudentT(self.estimate, self.se, self.t_dof)
+            return dist_interval(t, confidence) if t.defined() else (math.nan, math.nan)
         return percentile_interval(self.replicates, confidence)
 
 
@@ -81,8 +210,8 @@ def _rng(rng):
 
 def mean_over_runs(values, replicates: int = RUN_REPLICATES, rng=None,
                    min_runs: int = MIN_RUNS_BOOTSTRAP) -> Ensemble:
-    """The mean of one value per run, its standard error and bootstrap replicates; a run without a value
-    (NaN) keeps its place in ``per_run`` but does not count."""
+    """The mean of one value per run, its standard error (t interval at n - 1 degrees of freedom) and
+    bootstrap replicates; a run without a value (NaN) keeps its place in ``per_run`` but does not count."""
     every = np.asarray(values, float)
     v = every[np.isfinite(every)]
     n = v.size
@@ -92,7 +221,7 @@ def mean_over_runs(values, replicates: int = RUN_REPLICATES, rng=None,
         reps = v[resample_indices(n, replicates, _rng(rng))].mean(axis=1)
     else:
         reps = np.full(replicates, math.nan)
-    return Ensemble(est, every, reps, n, se)
+    return Ensemble(est, every, reps, n, se, float(n - 1) if n >= MIN_RUNS_SE else math.nan)
 
 
 def bootstrap_runs(runs: Sequence, statistic: Callable[[list], float], replicates: int = RUN_REPLICATES,
@@ -175,3 +304,8 @@ def grid_arrays(grid: np.ndarray, width: int, confidence: float = CONFIDENCE) ->
         out["estimate"][idx], out["se"][idx], out["n"][idx] = e.estimate, e.se, e.n
         out["ci_low"][idx], out["ci_high"][idx] = e.interval(confidence)
     return out
+
+
+def grid_method(grid: np.ndarray) -> str:
+    """How the intervals of a grid of Ensembles are made (those of one grid are all of one kind)."""
+    return next((e.method for e in grid.flat if e is not None), "bootstrap over runs")
