@@ -106,6 +106,8 @@ def test_the_f_interval_of_a_ratio_of_spreads_covers_at_its_nominal_level():
         miss += not lo <= 3.0 <= hi
     assert abs(miss / trials - 0.05) < 3.5 * math.sqrt(0.05 * 0.95 / trials)
     assert ensemble.sd_ratio([1.0, 2.0], [3.0]) is None
+    d = ensemble.sd_ratio([1.0, 3.0], [1.0, 2.0])  # ratio 2
+    assert d.ratio == pytest.approx(2.0) and d.cdf(-math.inf) == d.cdf(0.0) == 0.0 and d.cdf(math.inf) == 1.0
 
 
 def _runs(rng, alpha, n_runs, size):

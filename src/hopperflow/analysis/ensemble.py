@@ -108,7 +108,7 @@ class SdRatio:
     def cdf(self, x):
         x = np.asarray(x, float)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return stats.f.sf(self.ratio**2 / x**2, self.dof_a, self.dof_b)
+            return np.where(x > 0, stats.f.sf(self.ratio**2 / x**2, self.dof_a, self.dof_b), 0.0)
 
     def ppf(self, q: float) -> float:
         with np.errstate(divide="ignore"):
