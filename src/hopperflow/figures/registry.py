@@ -108,7 +108,8 @@ def caption_context(cfg: dict) -> dict:
     data = (f"user data in {data_dir}" if data_dir
             else "the compliance runs of the gravity and alpha scenes, with those scenes' engine settings "
                  "(each run one experiment; labelled simulation)")
-    return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data}
+    return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data,
+            "chamber_engine": load_params(sweeps.scene_engine(cfg, "chamber")).as_dict()}  # with its own override
 
 
 # ---- summaries --------------------------------------------------------------------------
@@ -153,9 +154,9 @@ STUDIES = {s.name: s for s in (
 FIGURES = {f.name: f for f in (
     Figure("chamber", SUMMARIES["chamber"], """\
 The simulated hopper, drawn from the configuration: funnel walls at
-{engine[hopper][angle_deg]:g}° to the flow axis, exit width
+{chamber_engine[hopper][angle_deg]:g}° to the flow axis, exit width
 w/d = {scenes[chamber][exit_width]}, channel width
-W/d = {engine[hopper][channel_width]:g}, with the settled packing
+W/d = {chamber_engine[hopper][channel_width]:g}, with the settled packing
 (exit closed) that the runs at this width start from. Counterpart of the paper's
 sample-chamber schematic (Methods)."""),
     Figure("simpic", SUMMARIES["simpic"], """\
