@@ -1,5 +1,7 @@
 # Config loading and validation, and the helpers that turn config into file lists.
 # The logic lives in hopperflow.sweeps and hopperflow.figures.registry; this file only wires it to Snakemake.
+import os
+import shlex
 import sys
 
 from snakemake.utils import validate
@@ -76,3 +78,13 @@ def packing_config(wildcards):
 
 def point_packing(wildcards):
     return packing_file(POINTS[wildcards.point].packing)
+
+
+def _invocation(target):
+    """The snakemake command line this run was started with, as typed (what the ledger's files say made
+    them); where the workflow was not started from that command line, the target and its config files."""
+    exe = os.path.basename(sys.argv[0]) if sys.argv else ""
+    if exe == "snakemake" or sys.argv[0].endswith(os.path.join("snakemake", "__main__.py")):
+        return shlex.join(["snakemake", *sys.argv[1:]])
+    files = workflow.overwrite_configfiles or workflow.configfiles
+    return f"snakemake {target} --configfile " + " ".join(os.path.relpath(f) for f in files)

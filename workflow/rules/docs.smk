@@ -35,7 +35,7 @@ rule docs_claims:
     output:
         "docs/generated/claims.md",
     params:
-        command=_invocation("docs"),  # the command line that ran, as typed (claims.smk)
+        command=_invocation("docs"),  # the command line that ran, as typed (common.smk)
     log:
         "logs/docs/claims.log",
     localrule: True
