@@ -1,5 +1,6 @@
-# Four seeds per sweep point: the fewest from which the claims' bootstrap over whole runs gives an interval
-# (hopperflow.analysis.ensemble.MIN_RUNS_BOOTSTRAP; docs/reproduction.md). An overlay:
+# Four seeds per sweep point: the fewest from which a bootstrap over whole runs can resolve one claim at 95%
+# (hopperflow.analysis.ensemble.MIN_RUNS_BOOTSTRAP); the ledger's first Holm step needs 6 (docs/reproduction.md).
+# An overlay:
 #   snakemake --cores all claims --configfile config/config.yaml config/studies/seeds4.yaml
-# simpic, intervala and gravtime still draw the first seed only.
+# simpic and intervala run the first seed only; gravtime runs every seed and draws the first.
 seeds: [1, 2, 3, 4]
