@@ -111,6 +111,20 @@ def _push(h, R, law):
     return F0 * (1.0 / hh - 1.0 / R)
 
 
+@njit(cache=True, inline="always")
+def _point_push(dx, dy, R, law, along_x):
+    """Push of a point obstacle (an exit corner, an outlet wall's end) at offset -(dx, dy) from a droplet
+    of radius R: (fx, fy, whether it touches).  A droplet centred on the point is pushed along x by
+    ``along_x`` (-1: back into the hopper, +1: on out of the outlet)."""
+    dist = math.sqrt(dx * dx + dy * dy)
+    if not dist < R:
+        return 0.0, 0.0, False
+    f = _push(dist, R, law)
+    if dist > 0.0:
+        return f * dx / dist, f * dy / dist, True
+    return along_x * f, 0.0, True
+
+
 # Explicit fast-math flags, those of forces.contact_and_driving_forces (its caller in every step): numba
 # lets a callee inherit its caller's fastmath unless the callee sets it, and keeps the first compilation,
 # so without them the rounding of the wall force (1e-16, which a chaotic run grows) depended on which
@@ -139,16 +153,10 @@ def _outlet_wall_force(x, y, R, geom):
                 fy += -_push(h, R, law) * sgn
                 side |= 1 if sgn > 0 else 2
             continue
-        dx = x - xo
-        dy = ys - hw
-        dist = math.sqrt(dx * dx + dy * dy)
-        if dist < R:
-            f = _push(dist, R, law)
-            if dist > 0.0:
-                fx += f * dx / dist
-                fy += f * dy / dist * sgn
-            else:
-                fx += f
+        px, py, touch = _point_push(x - xo, ys - hw, R, law, 1.0)
+        if touch:
+            fx += px
+            fy += py * sgn
             side |= 1 if sgn > 0 else 2
     if geom[G_BLOCKED] != 0.0:
         fx -= _push(-x, R, law)
@@ -163,8 +171,7 @@ def wall_force(x, y, R, geom):
     bit 2 = touches a lower one (used to find arches).
     """
     if geom[G_OUTWALLS] != 0.0 and x >= 0.0:
-        # past the exit line only the outlet walls (and the gate) can touch: a branch of its own
-        # keeps the hopper's code, and so its rounding, as it was before the outlet existed
+        # past the exit line only the outlet walls (and the gate) can touch
         return _outlet_wall_force(x, y, R, geom)
     hw = geom[G_HW]
     hch = geom[G_HCH]
@@ -197,16 +204,10 @@ def wall_force(x, y, R, geom):
                 fy += -f * sgn
                 side |= 1 if sgn > 0 else 2
         if not touching_funnel:
-            dx = x
-            dy = ys - hw
-            dist = math.sqrt(dx * dx + dy * dy)
-            if dist < R:
-                f = _push(dist, R, law)
-                if dist > 0.0:
-                    fx += f * dx / dist
-                    fy += f * dy / dist * sgn
-                else:
-                    fx -= f
+            px, py, touch = _point_push(x, ys - hw, R, law, -1.0)
+            if touch:
+                fx += px
+                fy += py * sgn
                 side |= 1 if sgn > 0 else 2
     if geom[G_BLOCKED] != 0.0 and x > -R:
         fx -= _push(-x, R, law)
