@@ -261,14 +261,20 @@ class Run:
 
 
 def make_run(p, packing=None, on_chunk=None) -> Run:
-    """A fresh run from a packing (or one settled now from the same seed; ``on_chunk`` as make_packing's)."""
-    pk = make_packing(p, on_chunk) if packing is None else load_packing(packing, p)
+    """A fresh run from a packing: a file, one in memory from make_packing (a dict), or None to settle one
+    now from the same seed (``on_chunk`` as make_packing's)."""
+    if packing is None:
+        pk, source = make_packing(p, on_chunk), f"generated from seed {p.run.seed}"
+    elif isinstance(packing, dict):
+        pk, source = packing, "settled in memory"
+    else:
+        pk, source = load_packing(packing, p), str(packing)
     if not pk["settled"]:
-        warn(f"the packing {'settled now' if packing is None else packing} did not settle: largest speed "
+        warn(f"the packing {'settled now' if packing is None else source} did not settle: largest speed "
              f"above packing.v_settle = {p.packing.v_settle:g} at packing.max_time = {p.packing.max_time:g}")
     rng = np.random.default_rng([p.run.seed, 1])
     run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], rng))
-    run.packing_source = str(packing) if packing is not None else f"generated from seed {p.run.seed}"
+    run.packing_source = source
     return run
 
 

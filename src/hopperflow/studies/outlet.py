@@ -31,10 +31,9 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.clogging import clog_probability
-from ..engine import Engine
 from ..packing import make_packing
 from ..params import load_params
-from ..run import Run
+from ..run import make_run
 
 OUTLETS = {  # name -> hopper keys
     "none": {"outlet_length": 0.0, "outlet_walls": False},
@@ -71,7 +70,7 @@ def drain(seeds: int) -> tuple[str, dict]:
     for seed in range(1, seeds + 1):
         pk = make_packing(drain_params(seed, OUTLETS["none"]))  # the outlet keys do not change a packing
         for name, outlet in OUTLETS.items():
-            run = _run_from(drain_params(seed, outlet), pk)
+            run = make_run(drain_params(seed, outlet), pk)
             run.execute()
             clogged[name] += run.stop_reason == "clogged"
             rates[name].append(window_rates(run.rec.removal_time, DRAIN_N))
@@ -87,13 +86,6 @@ def drain(seeds: int) -> tuple[str, dict]:
             cells.append(f"{m:.4g} ± {se:.2g} ({ratio:.2f}×)")
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {clogged[name]} of {seeds} |")
     return "\n".join(lines), {k: np.array(v) for k, v in rates.items()}
-
-
-def _run_from(p, pk):
-    """A run from an in-memory packing (make_run reads files)."""
-    run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([p.run.seed, 1])))
-    run.packing_source = f"settled at g = {p.packing.g:g} from seed {p.run.seed}"
-    return run
 
 
 def _mean_se(x) -> tuple[float, float]:
@@ -140,7 +132,7 @@ def scenes(seeds: int, on_row=None) -> str:
             pk = make_packing(load_params(base))
             for name in vals:
                 cfg = {**base, "hopper": {**base["hopper"], **OUTLETS[name]}}
-                run = _run_from(load_params(cfg), pk)
+                run = make_run(load_params(cfg), pk)
                 run.execute()
                 vals[name].append(_observable(run))
         a, b = (np.array(v) for v in vals.values())
