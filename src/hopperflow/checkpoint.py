@@ -20,7 +20,8 @@ from pathlib import Path
 
 from .output import atomic_file
 
-FORMAT = 3  # 2: the fast-forward control saved as its own state; 3: the hopper speed and removal times
+FORMAT = 4  # 2: the fast-forward control saved as its own state; 3: the hopper speed and removal times;
+# 4: the adaptive steps' counters and controller state
 # the run's rule state (run.py) that a resumed run needs
 RULE_FIELDS = ("transient_end", "transient_end_exit", "last_event", "exits_since_clog", "steady_exits",
                "stop_reason", "wall_seconds", "snap_steps")

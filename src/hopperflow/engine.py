@@ -35,11 +35,12 @@ from .integrate import (
     RET_REMOVE,
     RET_RUNAWAY,
     advance,
+    advance_adaptive,
     control_array,
 )
 from .neighbours import build_neighbours
 from .placement import fresh_droplet, place_at_back
-from .stability import check_dt, dt_limit
+from .stability import check_dt, dt_limit, step_cap
 from .state import (
     C_DT,
     C_SIZE,
@@ -47,12 +48,14 @@ from .state import (
     I_ERR_DROPLET,
     I_ERR_VALUE,
     I_G,
+    I_LEVEL,
     I_NEED,
     I_VHOP,
     I_VMAX,
     M_PAIRS,
     M_VALID,
     M_WALL,
+    TICKS_PER_DT,
     check_layout,
     grown_contacts,
     grown_pairs,
@@ -109,7 +112,11 @@ class Engine:
         self.hopper = Hopper.from_params(p, blocked=blocked)
         self.geom = check_layout("geom", self.hopper.as_array(), G_SIZE)
         self.drive = check_layout("drive", drive_array(p, 0.0, blocked=self.hopper.blocked), D_SIZE)
-        self.ctrl = check_layout("ctrl", control_array(p), C_SIZE)
+        self.adaptive = p.integrator.step == "adaptive"
+        self.ctrl = check_layout("ctrl", control_array(p, step_cap(p, rad)), C_SIZE)
+        # the clock: ticks of ctrl[C_DT]; with adaptive steps dt / TICKS_PER_DT, so the run's grids (whole
+        # multiples of dt) are ticks too
+        self.ticks_per_dt = TICKS_PER_DT if self.adaptive else 1
         n = pos.shape[0]
         self.cap = max(n, 1)
         self.drops = new_droplets(self.cap)
@@ -125,6 +132,7 @@ class Engine:
         self.nb = new_neighbour_list(self.cap)
         self.work = new_work(self.cap)
         self.counters = new_counters(self.cap)
+        self.info[I_LEVEL] = TICKS_PER_DT // 2  # adaptive: the first pair's long step is integrator.dt
         self.iwork = None  # the implicit step's scratch and list, made on its first use
         self.inb = None
 
@@ -139,7 +147,12 @@ class Engine:
 
     @property
     def dt(self) -> float:
+        """The clock's tick: integrator.dt with fixed steps, dt / TICKS_PER_DT with adaptive ones."""
         return self.ctrl[C_DT]
+
+    def grid_ticks(self, t: float) -> int:
+        """The tick of time ``t`` rounded to a whole number of integrator.dt (where the run's grids lie)."""
+        return self.ticks_per_dt * int(round(t / self.p.integrator.dt))
 
     @property
     def time(self) -> float:
@@ -158,14 +171,16 @@ class Engine:
 
     # ---- stepping -----------------------------------------------------------
     def advance(self, nsteps: int) -> list[tuple[float, int, float]]:
-        """Step ``nsteps`` times; return the exits [(time, id, radius)] in that stretch."""
+        """Advance the clock by ``nsteps`` ticks (fixed steps: ``nsteps`` steps); return the exits
+        [(time, id, radius)] in that stretch."""
         exits = []
         c = self.counters
         left = nsteps
+        kernel = advance_adaptive if self.adaptive else advance
         while left > 0:
             self._sync_removed()
-            code, taken = advance(self.drops, self.n, self.step, left, self.geom, self.drive, self.ctrl,
-                                  self.work, self.nb, c)
+            code, taken = kernel(self.drops, self.n, self.step, left, self.geom, self.drive, self.ctrl,
+                                 self.work, self.nb, c)
             self.step += taken
             left -= taken
             k = int(c.exit_count[0])
@@ -296,7 +311,8 @@ class Engine:
         rmin = float(self.rad[: self.n].min()) if self.n else p.droplets.radius_mean
         limit = dt_limit(p.integrator.method, rmin, p.hopper.wall_force)
         hint = (
-            f"dt = {self.dt:g} is above the {p.integrator.method} stability limit {limit:.3g} for the smallest "
+            "adaptive steps: check integrator.error_tol (try a tenth) and the driving strength" if self.adaptive
+            else f"dt = {self.dt:g} is above the {p.integrator.method} stability limit {limit:.3g} for the smallest "
             f"droplet (R = {rmin:.3g}, {p.hopper.wall_force} walls): reduce integrator.dt"
             if self.dt > limit
             else "check integrator.dt (try half) and the driving strength"

@@ -26,43 +26,72 @@ from .hopper import removable
 from .neighbours import build_neighbours, max_displacement2
 from .state import (
     C_DT,
+    C_ERRTOL,
     C_MAXIT,
     C_METHOD,
+    C_ORDER,
     C_SIZE,
     C_SKIN,
+    C_SPAN,
     C_TOL,
     C_VISCOUS,
     I_ERR_DROPLET,
     I_ERR_VALUE,
     I_G,
+    I_LEVEL,
     I_NEED,
     I_VHOP,
     I_VMAX,
     M_PAIRS,
     M_VALID,
     M_WALL,
+    S_ESTIMATES,
+    S_FLOORED,
     S_ITERS,
     S_MAXITERS,
     S_REBUILDS,
     S_REDOS,
+    S_REJECTS,
     S_SOLVES,
     S_STEPS,
+    TICKS_PER_DT,
 )
 from .viscous import exact_velocities, lagged_velocities
 
 METHODS = {"euler": 0, "rk2": 1, "rk4": 2}
+ORDERS = {"euler": 1, "rk2": 2, "rk4": 4}
 VISCOUS = {"exact": 0, "lagged": 1}
+MAX_SPAN = 2**20  # the longest step pair in ticks, whatever the cap
+STABLE_FRACTION = 0.9  # of the stability limit: the longest accepted step (so it still damps the stiffest mode)
 
 # return codes of advance()
 (RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP,
- RET_CONTACTS) = range(9)
+ RET_CONTACTS, RET_ALIGN) = range(10)
 
 
-def control_array(p) -> np.ndarray:
-    """The integrator's settings as the kernels read them (layout C_* in state.py)."""
+def control_array(p, step_cap: float = math.inf) -> np.ndarray:
+    """The integrator's settings as the kernels read them (layout C_* in state.py).
+
+    ``step_cap``: adaptive steps' longest accepted step (stability.step_cap);
+    the longest pair is the largest power of two of ticks whose half is at
+    most STABLE_FRACTION of it.  A pair's long step, only an error estimate,
+    may then be unstable for the stiffest modes: it over-estimates their
+    error (never under-estimates it), so the controller stays safe.
+    The error's order p: the method's with the exact solve; 1 with lagged
+    velocities, whose one Jacobi sweep per stage over the previous stage's
+    velocities lags by a first-order error whatever the method.
+    """
     ig = p.integrator
     ctrl = np.zeros(C_SIZE)
-    ctrl[C_DT] = ig.dt
+    adaptive = ig.step == "adaptive"
+    ctrl[C_DT] = ig.dt / TICKS_PER_DT if adaptive else ig.dt
+    if adaptive:
+        ctrl[C_ERRTOL] = ig.error_tol * p.droplets.radius_mean
+        ctrl[C_ORDER] = 1 if ig.viscous == "lagged" else ORDERS[ig.method]
+        span = 2
+        while span < MAX_SPAN and span * ctrl[C_DT] <= STABLE_FRACTION * step_cap:
+            span *= 2
+        ctrl[C_SPAN] = span
     ctrl[C_METHOD] = METHODS[ig.method]
     ctrl[C_VISCOUS] = VISCOUS[ig.viscous]
     ctrl[C_TOL] = ig.tol
@@ -131,11 +160,16 @@ def _stage_positions(n, xs, pos, k, h, ref_pos):
 
 
 @njit(cache=True, inline="always")
-def take_step(d, n, step, geom, drive, ctrl, nb, w, c):
-    """One step from ``d.pos`` at time step*dt into ``w.xnew`` (containers: state.py).
+def take_step(pos, vel, rad, n, tick, m, geom, drive, ctrl, nb, w, c, have_k1=False):
+    """One step of m ticks from ``pos`` (velocities ``vel``) at tick ``tick`` into ``w.xnew``.
+
+    ``have_k1``: w.k[0] already holds the first stage (a step pair's steps
+    from the same state share it).
 
     Returns 0, an error code, or -1 if a stage left the neighbour list's
-    safe region (the caller rebuilds and redoes the step).
+    safe region (the caller rebuilds and redoes the step).  Times are
+    (tick + c m) x tick length, so fixed steps (m = 1) compute exactly what
+    step x dt did.
 
     Initial guesses of the exact solve, from velocities already known
     (linear extrapolation in time where it helps): k1 <- the previous step's
@@ -143,18 +177,21 @@ def take_step(d, n, step, geom, drive, ctrl, nb, w, c):
     k4 <- 2 k3 - k1; rk2: k2 <- 2 k1 - k2(previous step).  A guess only
     changes the iteration count, never the tolerance met.
     """
-    pos, rad, k, xs, xnew = d.pos, d.rad, w.k, w.xs, w.xnew
-    dt = ctrl[C_DT]
+    k, xs, xnew = w.k, w.xs, w.xnew
+    q = ctrl[C_DT]
+    mf = float(m)
+    dt = mf * q
     method = int(ctrl[C_METHOD])
     exact = int(ctrl[C_VISCOUS]) == 0
     half_skin2 = (0.5 * ctrl[C_SKIN]) ** 2
-    t = step * dt
+    t = tick * q
     # stage 1 at (t, pos)
-    if exact:
-        _lincomb(n, k[0], d.vel, 1.0, d.vel, 0.0)
-    code = velocity(pos, rad, n, t, geom, drive, ctrl, nb, w, d.vel, k[0], c)
-    if code != 0:
-        return code
+    if not have_k1:
+        if exact:
+            _lincomb(n, k[0], vel, 1.0, vel, 0.0)
+        code = velocity(pos, rad, n, t, geom, drive, ctrl, nb, w, vel, k[0], c)
+        if code != 0:
+            return code
     if method == 0:
         _lincomb(n, xnew, pos, 1.0, k[0], dt)
         return 0
@@ -170,7 +207,7 @@ def take_step(d, n, step, geom, drive, ctrl, nb, w, c):
                 _lincomb(n, k[2], k[1], 1.0, k[1], 0.0)
             else:
                 _lincomb(n, k[3], k[2], 2.0, k[0], -1.0)
-        code = velocity(xs, rad, n, (step + cs) * dt, geom, drive, ctrl, nb, w, k[s], k[s + 1], c)
+        code = velocity(xs, rad, n, (tick + cs * mf) * q, geom, drive, ctrl, nb, w, k[s], k[s + 1], c)
         if code != 0:
             return code
     if method == 1:
@@ -199,8 +236,8 @@ def _rebuild(d, n, ctrl, geom, nb, c):
 
 
 @njit(cache=True)
-def _step_check(d, n, xnew, dt, info):
-    """0 if every droplet moved by less than its radius, else the error code.
+def _step_check(pos, rad, n, xnew, dt, info):
+    """0 if every droplet moved from ``pos`` to ``xnew`` by less than its radius, else the error code.
 
     info[I_VMAX] = the largest speed; info[I_VHOP] = the largest of droplets
     not wholly past the exit line at the step's start (without an outlet,
@@ -209,16 +246,16 @@ def _step_check(d, n, xnew, dt, info):
     vmax = 0.0
     vhop = 0.0
     for i in range(n):
-        dx = xnew[i, 0] - d.pos[i, 0]
-        dy = xnew[i, 1] - d.pos[i, 1]
+        dx = xnew[i, 0] - pos[i, 0]
+        dy = xnew[i, 1] - pos[i, 1]
         d2 = dx * dx + dy * dy
-        if not (d2 < d.rad[i] * d.rad[i]):
+        if not (d2 < rad[i] * rad[i]):
             info[I_ERR_DROPLET] = i
             info[I_ERR_VALUE] = math.sqrt(d2) / dt
             return RET_NONFINITE if not math.isfinite(d2) else RET_RUNAWAY
         if d2 > vmax:
             vmax = d2
-        if d2 > vhop and d.pos[i, 0] - d.rad[i] <= 0.0:
+        if d2 > vhop and pos[i, 0] - rad[i] <= 0.0:
             vhop = d2
     info[I_VMAX] = math.sqrt(vmax) / dt
     info[I_VHOP] = math.sqrt(vhop) / dt
@@ -226,33 +263,35 @@ def _step_check(d, n, xnew, dt, info):
 
 
 @njit(cache=True)
-def _update(d, n, step, dt, blocked, last, geom, w, nb, c):
-    """The step's end in one pass: exits (centre crossing x = 0, interpolated), positions, velocities.
+def _update(d, n, tick, m, q, blocked, xnew, vnew, geom, nb, c):
+    """The end of a step of m ticks from ``tick`` in one pass: exits (centre crossing x = 0, interpolated),
+    positions ``xnew``, velocities ``vnew``.
 
     Returns (whether some droplet is now to be removed: wholly past the exit
     and past the outlet's end, the largest squared displacement since the
     list was built).
     """
-    pos, rad, k = d.pos, d.rad, w.k
+    pos, rad = d.pos, d.rad
     exit_t, exit_slot, exit_count = c.exit_t, c.exit_slot, c.exit_count
+    mf = float(m)
     remove = False
     disp2 = 0.0
     for i in range(n):
         x0 = pos[i, 0]
-        x1 = w.xnew[i, 0]
-        y1 = w.xnew[i, 1]
+        x1 = xnew[i, 0]
+        y1 = xnew[i, 1]
         if d.exited[i] == 0 and x0 < 0.0 and x1 >= 0.0 and not blocked:
-            q = exit_count[0]
-            exit_t[q] = (step + (-x0) / (x1 - x0)) * dt
-            exit_slot[q] = d.ids[i]
-            exit_count[0] = q + 1
+            qe = exit_count[0]
+            exit_t[qe] = (tick + mf * ((-x0) / (x1 - x0))) * q
+            exit_slot[qe] = d.ids[i]
+            exit_count[0] = qe + 1
             d.exited[i] = 1
         pos[i, 0] = x1
         pos[i, 1] = y1
         if removable(x1, rad[i], geom):
             remove = True
-        d.vel[i, 0] = k[last, i, 0]
-        d.vel[i, 1] = k[last, i, 1]
+        d.vel[i, 0] = vnew[i, 0]
+        d.vel[i, 1] = vnew[i, 1]
         dx = x1 - nb.ref[i, 0]
         dy = y1 - nb.ref[i, 1]
         d2 = dx * dx + dy * dy
@@ -292,7 +331,7 @@ def advance(d, n, step0, max_steps, geom, drive, ctrl, w, nb, c):
         while True:
             if need and not _rebuild(d, n, ctrl, geom, nb, c):
                 return RET_NBCAP, s
-            code = take_step(d, n, step, geom, drive, ctrl, nb, w, c)
+            code = take_step(d.pos, d.vel, d.rad, n, step, 1, geom, drive, ctrl, nb, w, c)
             if code == -1:
                 # a stage left the safe region: rebuild and redo; if even a fresh
                 # list is not enough, droplets move more than skin/2 per step, so
@@ -310,11 +349,153 @@ def advance(d, n, step0, max_steps, geom, drive, ctrl, w, nb, c):
         if code != 0:
             return code, s
         # sanity: finite, and no droplet moving by more than its radius per step
-        code = _step_check(d, n, w.xnew, dt, c.info)
+        code = _step_check(d.pos, d.rad, n, w.xnew, dt, c.info)
         if code != 0:
             return code, s
-        remove, disp2 = _update(d, n, step, dt, blocked, last, geom, w, nb, c)
+        remove, disp2 = _update(d, n, step, 1, dt, blocked, w.xnew, w.k[last], geom, nb, c)
         c.stats[S_STEPS] += 1
         if remove:
             return RET_REMOVE, s + 1
     return RET_DONE, max_steps
+
+
+@njit(cache=True)
+def _copy_rows(n, out, a):
+    for i in range(n):
+        out[i, 0] = a[i, 0]
+        out[i, 1] = a[i, 1]
+
+
+@njit(cache=True)
+def _largest_gap(n, a, b):
+    """max_i |a_i - b_i|; inf if any entry is not finite (a blown-up long step is simply a large error)."""
+    best = 0.0
+    for i in range(n):
+        dx = a[i, 0] - b[i, 0]
+        dy = a[i, 1] - b[i, 1]
+        d2 = dx * dx + dy * dy
+        if not math.isfinite(d2):
+            return math.inf
+        if d2 > best:
+            best = d2
+    return math.sqrt(best)
+
+
+@njit(cache=True, inline="always")
+def _step_pair(d, n, tick, m, geom, drive, ctrl, nb, w, c, last):
+    """Step doubling over 2m ticks: one step of 2m into w.xbig, then two of m (w.xmid, w.vmid; w.xnew, w.k).
+
+    Returns (code, error estimate): code 0, an error code, or -1 (a stage
+    left the list's safe region).  The estimate is max |x(two steps) -
+    x(one step)| / (2^p - 1), Richardson's for a local error of order
+    h^(p+1) (p = ctrl[C_ORDER]).  The long step sees everything the short
+    ones do, the lagged scheme's first-order lag included (its stages read
+    the previous stage's velocities, over twice the interval), which an
+    embedded pair of the same lagged stages would not.
+    """
+    pos, vel, rad = d.pos, d.vel, d.rad
+    code = take_step(pos, vel, rad, n, tick, 2 * m, geom, drive, ctrl, nb, w, c)
+    if code != 0 and code != -1:
+        return code, 0.0  # the first stage failed: the short steps share it
+    # the long step may go beyond the stability limit of the stiffest contact modes (the short ones may not,
+    # see control_array): leaving the list's safe region or blowing up is then only a large error
+    if code == -1:
+        return 0, math.inf
+    _copy_rows(n, w.xbig, w.xnew)
+    c.stats[S_ESTIMATES] += 1
+    code = take_step(pos, vel, rad, n, tick, m, geom, drive, ctrl, nb, w, c, True)
+    if code != 0:
+        return code, 0.0
+    _copy_rows(n, w.xmid, w.xnew)
+    _copy_rows(n, w.vmid, w.k[last])
+    code = take_step(w.xmid, w.vmid, rad, n, tick + m, m, geom, drive, ctrl, nb, w, c)
+    if code != 0:
+        return code, 0.0
+    return 0, _largest_gap(n, w.xnew, w.xbig) / (2.0 ** ctrl[C_ORDER] - 1.0)
+
+
+@njit(cache=True)
+def advance_adaptive(d, n, tick0, nticks, geom, drive, ctrl, w, nb, c):
+    """Adaptive steps from tick ``tick0`` over ``nticks`` ticks (ctrl[C_DT] each); return (code, ticks taken).
+
+    Steps are m ticks, m a power of two, taken in pairs by step doubling
+    (``_step_pair``): a pair is accepted when its error estimate is at most
+    ctrl[C_ERRTOL] (or m is already one tick: counted in S_FLOORED), else
+    redone with m halved.  After an accepted pair m doubles if the estimate,
+    scaled by 2^(p+1), would still pass with a margin.  The pair's span 2m
+    is capped by ctrl[C_SPAN] (the stability bound of the run's smallest
+    droplet, or integrator.dt_max), by a quarter of the neighbour skin per
+    pair at the last speed, and by alignment: a pair starts at a multiple of
+    its span and ends by ``tick0 + nticks``, so every grid point of the run
+    (whole multiples of integrator.dt) is a step's end.  The state of the
+    controller (m) is info[I_LEVEL].  Exits are interpolated within the
+    short step that carries them.  Everything is a function of the state,
+    so a resumed run retraces the same steps.  On error the state is that
+    before the failed pair, or between its two steps.
+    """
+    q = ctrl[C_DT]
+    tol = ctrl[C_ERRTOL]
+    span_max = int(ctrl[C_SPAN])
+    grow = 2.0 ** (ctrl[C_ORDER] + 1.0)
+    nstage = 4 if int(ctrl[C_METHOD]) == 2 else int(ctrl[C_METHOD]) + 1
+    last = nstage - 1
+    blocked = drive[D_BLOCKED] != 0.0
+    disp2 = -1.0
+    tick = tick0
+    end = tick0 + nticks
+    info, stats = c.info, c.stats
+    while tick < end:
+        if c.exit_count[0] > c.exit_t.shape[0] - 2 * n:  # room for every droplet exiting in both steps
+            return RET_EXITBUF, tick - tick0
+        level = int(info[I_LEVEL])
+        m = level
+        while m > 1 and (2 * m > span_max or 2 * m * q * info[I_VMAX] > 0.25 * ctrl[C_SKIN]
+                         or tick % (2 * m) != 0 or tick + 2 * m > end):
+            m //= 2
+        if tick % 2 != 0 or tick + 2 > end:
+            return RET_ALIGN, tick - tick0  # the grid is whole dt: never happens, but never step past it
+        half_skin = 0.5 * ctrl[C_SKIN]
+        need = nb.meta[M_VALID] == 0
+        if not need:
+            dist = math.sqrt(disp2 if disp2 >= 0.0 else max_displacement2(d.pos, nb.ref, n))
+            need = dist + 2.0 * (2 * m) * q * info[I_VMAX] >= half_skin
+        redo = 0
+        while True:
+            if need and not _rebuild(d, n, ctrl, geom, nb, c):
+                return RET_NBCAP, tick - tick0
+            code, err = _step_pair(d, n, tick, m, geom, drive, ctrl, nb, w, c, last)
+            if code == -1:
+                if redo > 0:
+                    ctrl[C_SKIN] *= 2.0
+                    half_skin = 0.5 * ctrl[C_SKIN]
+                    if redo > 30:
+                        return RET_RUNAWAY, tick - tick0
+                redo += 1
+                need = True
+                stats[S_REDOS] += 1
+                continue
+            break
+        if code != 0:
+            return code, tick - tick0
+        if err > tol and m > 1:
+            stats[S_REJECTS] += 1
+            info[I_LEVEL] = m // 2
+            continue
+        if err > tol:
+            stats[S_FLOORED] += 1
+        # accept both steps: the first from d.pos to xmid, the second from xmid to xnew
+        code = _step_check(d.pos, d.rad, n, w.xmid, m * q, info)
+        if code != 0:
+            return code, tick - tick0
+        remove, disp2 = _update(d, n, tick, m, q, blocked, w.xmid, w.vmid, geom, nb, c)
+        code = _step_check(d.pos, d.rad, n, w.xnew, m * q, info)
+        if code != 0:
+            return code, tick + m - tick0
+        remove2, disp2 = _update(d, n, tick + m, m, q, blocked, w.xnew, w.k[last], geom, nb, c)
+        stats[S_STEPS] += 2
+        tick += 2 * m
+        if m == level and 2 * level < span_max and err * grow * 1.25 <= tol:
+            info[I_LEVEL] = 2 * level
+        if remove or remove2:
+            return RET_REMOVE, tick - tick0
+    return RET_DONE, tick - tick0

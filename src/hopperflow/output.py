@@ -31,7 +31,7 @@ import xarray as xr
 from .errors import OutputError
 from .provenance import file_attrs, provenance
 from .runfile import SAMPLE_TIME
-from .state import S_ITERS, S_REBUILDS, S_REDOS, S_SOLVES, S_STEPS
+from .state import S_ESTIMATES, S_FLOORED, S_ITERS, S_REBUILDS, S_REDOS, S_REJECTS, S_SOLVES, S_STEPS
 
 TITLE = "hopperflow simulation run"
 # the scale of a dimensionless model quantity, said in its long_name (its units are "1")
@@ -154,6 +154,11 @@ def run_dataset(run) -> xr.Dataset:
         "n_steps": _n((), st[S_STEPS], "n_steps", "time steps taken"),
         "n_neighbour_rebuilds": _n((), st[S_REBUILDS], "n_neighbour_rebuilds", "neighbour-list rebuilds"),
         "n_step_redos": _n((), st[S_REDOS], "n_step_redos", "steps redone after a stage left the skin"),
+        "n_error_estimates": _n((), st[S_ESTIMATES], "n_error_estimates",
+                                "adaptive steps: double-length steps taken to estimate the error"),
+        "n_rejected_pairs": _n((), st[S_REJECTS], "n_rejected_pairs", "adaptive steps: step pairs rejected"),
+        "n_floored_pairs": _n((), st[S_FLOORED], "n_floored_pairs",
+                              "adaptive steps: pairs accepted above error_tol at the shortest step"),
         "mean_solver_iterations": _v((), float(st[S_ITERS]) / solves if solves else 0.0, "1",
                                      "mean conjugate-gradient iterations per viscous solve (exact only)"),
         "final_time": _t((), e.time, "simulated time at the end of the run"),

@@ -100,6 +100,12 @@ SPEC: dict[str, dict[str, Key]] = {
         "skin": Key("float", 0.3, _between(1e-3, 5), "in [1e-3, 5] (units of radius_mean; a skin the step outruns "
                     "is doubled at most 30 times)"),
         "allow_unstable_dt": Key("bool", False),
+        # adaptive steps (integrate.advance_adaptive): dt is then the first step only
+        "step": Key("str", "fixed", choices=("fixed", "adaptive")),
+        "error_tol": Key("float", 1.0e-3, _between(1e-9, 1), "in [1e-9, 1] (units of radius_mean: the largest "
+                         "position error of a step pair, estimated by step doubling; adaptive steps only)"),
+        "dt_max": Key("float", INF, _gt(0), "> 0 or .inf (adaptive steps: the longest step; .inf = the stability "
+                      "limit of the smallest droplet)", inf_ok=True),
     },
     "clog": {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
@@ -335,7 +341,19 @@ def _cross_checks(p: dict) -> list[str]:
         errs.append(f"fastforward.min_jump = {ff['min_jump']!r}: must be <= fastforward.max_jump ({ff['max_jump']})")
     if r["sample_dt"] < integ["dt"]:
         errs.append(f"run.sample_dt = {r['sample_dt']!r}: must be >= integrator.dt ({integ['dt']})")
+    errs += _adaptive(integ)
     return errs + _step_counts(p) + _free_motion(p) + _compliance(p)
+
+
+def _adaptive(integ: dict) -> list[str]:
+    """The adaptive steps' keys mean nothing with fixed steps: setting one there is a mistake worth naming."""
+    if integ["step"] == "fixed":
+        return [f"integrator.{k} = {integ[k]!r}: read only with integrator.step: adaptive (the step is fixed)"
+                for k, default in (("error_tol", SPEC["integrator"]["error_tol"].default), ("dt_max", INF))
+                if integ[k] != default]
+    if integ["dt_max"] < integ["dt"]:
+        return [f"integrator.dt_max = {integ['dt_max']!r}: must be >= integrator.dt ({integ['dt']}), the first step"]
+    return []
 
 
 MAX_S_A0 = 10.0  # g = ln(1 + s a0 k) after k droplets of excess area: at s a0 = 10 one droplet gives g = 2.4
@@ -380,7 +398,10 @@ MAX_STEPS = 1e15  # time steps a time may span: far beyond any run (1e15 steps o
 def _step_counts(p: dict) -> list[str]:
     """Times the run counts in steps of dt (stop, samples, snapshots, jumps) must be whole numbers of steps
     it can count: at most MAX_STEPS (beyond it, or at t / dt = inf, there is no step count)."""
+    from .state import TICKS_PER_DT
+
     dt, r = p["integrator"]["dt"], p["run"]
+    tick = dt / TICKS_PER_DT if p["integrator"]["step"] == "adaptive" else dt
     times = {"run.sample_dt": r["sample_dt"], "packing.max_time": p["packing"]["max_time"]}
     if r["transient_snapshots"]:
         times["run.transient_snapshot_dt"] = r["transient_snapshot_dt"]
@@ -390,8 +411,9 @@ def _step_counts(p: dict) -> list[str]:
         times["run.max_time"] = r["max_time"]
     if r["snapshot_times"]:
         times["run.snapshot_times"] = max(r["snapshot_times"])
-    return [f"{k} = {t!r}: {t / dt:.3g} steps of integrator.dt = {dt!r}, more than {MAX_STEPS:g} (a shorter time "
-            "or a longer dt)" for k, t in times.items() if not t / dt <= MAX_STEPS]
+    unit = "steps of integrator.dt" if tick == dt else f"clock ticks (integrator.dt / {TICKS_PER_DT}) of integrator.dt"
+    return [f"{k} = {t!r}: {t / tick:.3g} {unit} = {dt!r}, more than {MAX_STEPS:g} (a shorter time "
+            "or a longer dt)" for k, t in times.items() if not t / tick <= MAX_STEPS]
 
 
 def parse_override(text: str) -> tuple[str, Any]:

@@ -81,11 +81,12 @@ class Run:
         self.p = p
         self.e = engine
         self.rec = Records()
-        dt = p.integrator.dt
-        self.sample_every = max(1, int(round(p.run.sample_dt / dt)))
-        self.chunk = min(self.sample_every, CHUNK_STEPS_MAX)
-        self.snap_steps = [int(round(t / dt)) for t in p.run.snapshot_times]
-        self.max_step = _steps(p.run.max_time, dt) if math.isfinite(p.run.max_time) else None
+        # the grids, in the engine's clock ticks (fixed steps: steps of dt; adaptive: TICKS_PER_DT per dt)
+        dt, unit = p.integrator.dt, engine.ticks_per_dt
+        self.sample_every = unit * max(1, int(round(p.run.sample_dt / dt)))
+        self.chunk = min(self.sample_every, unit * CHUNK_STEPS_MAX)
+        self.snap_steps = [engine.grid_ticks(t) for t in p.run.snapshot_times]
+        self.max_step = unit * _steps(p.run.max_time, dt) if math.isfinite(p.run.max_time) else None
         self.fixed = p.driving.mode == "fixed"
         self.transient_end = None if (p.run.transient_exits > 0 or not self.fixed) else 0.0
         self.transient_end_exit = 0 if self.transient_end == 0.0 else None
@@ -141,8 +142,9 @@ class Run:
         """Snapshots from the end of the transient on, every transient_snapshot_dt."""
         run = self.p.run
         if run.transient_snapshots:
-            every = max(1, int(round(run.transient_snapshot_dt / self.p.integrator.dt)))
-            first = self.e.step + 1
+            unit = self.e.ticks_per_dt
+            every = unit * max(1, int(round(run.transient_snapshot_dt / self.p.integrator.dt)))
+            first = (self.e.step // unit + 1) * unit
             self.snap_steps = sorted(set(self.snap_steps) | {first + k * every for k in range(run.transient_snapshots)})
 
     def _sample(self):

@@ -11,6 +11,8 @@ oscillates; it need not blow up.
 
 from __future__ import annotations
 
+import math
+
 from .hopper import F0
 from .viscous import B_PLATE
 
@@ -52,3 +54,22 @@ def check_dt(p, radii) -> None:
             f"{limit:.4g} for the smallest droplet (R = {rmin:.3g}, {p.hopper.wall_force} walls: relaxation "
             f"rate {wall_relaxation_rate(rmin, p.hopper.wall_force):.3g}); use dt <= {limit:.4g} "
             f"(or integrator.allow_unstable_dt: true to run anyway)")
+
+
+def step_cap(p, radii) -> float:
+    """Adaptive steps: the longest step (a pair's double-length step included) for this run.
+
+    The stability limit of the smallest droplet (as ``check_dt``), or
+    integrator.dt_max if smaller.  With integrator.allow_unstable_dt a
+    finite dt_max alone caps it.
+    """
+    from .radii import smallest_radius
+
+    ig = p.integrator
+    rmin = smallest_radius(p.droplets.radius_mean, p.droplets.polydispersity)
+    if len(radii):
+        rmin = min(rmin, float(min(radii)))
+    limit = dt_limit(ig.method, rmin, p.hopper.wall_force)
+    if ig.allow_unstable_dt and math.isfinite(ig.dt_max):
+        return ig.dt_max
+    return min(limit, ig.dt_max)

@@ -31,14 +31,22 @@ IMPLICIT_VECTORS = 7  # backward Euler's work vectors: R, d, r, z, p, q, F1 (imp
 JACOBIAN_WALL_BLOCK = 4  # a wall's 2x2 force Jacobian, row-major (implicit.py)
 CONTACT_BLOCK = 3  # a contact's symmetric 2x2 Jacobian block: xx, xy, yy (implicit.py)
 
-# ctrl: the integrator's settings (float array)
-C_DT, C_METHOD, C_VISCOUS, C_TOL, C_MAXIT, C_SKIN, C_SIZE = range(7)
-# stats: what the kernels count (int64 array)
-S_STEPS, S_REBUILDS, S_ITERS, S_SOLVES, S_MAXITERS, S_REDOS, S_SIZE = range(7)
+# adaptive steps: the clock's tick is dt / TICKS_PER_DT, so steps down to dt / 16 keep an integer clock (time =
+# ticks x tick, never accumulated) and every multiple of dt, where the run's grids lie, is a tick
+TICKS_PER_DT = 16
+# ctrl: the integrator's settings (float array).  C_DT is the clock's tick: dt with fixed steps, dt /
+# TICKS_PER_DT with adaptive ones; C_ERRTOL (a length), C_SPAN (the longest step pair in ticks)
+# and C_ORDER (the error's order in the step) are read by the adaptive steps only
+C_DT, C_METHOD, C_VISCOUS, C_TOL, C_MAXIT, C_SKIN, C_ERRTOL, C_SPAN, C_ORDER, C_SIZE = range(10)
+# stats: what the kernels count (int64 array); S_STEPS counts accepted steps (two per accepted pair with
+# adaptive steps), S_ESTIMATES the pairs' extra double-length steps, S_REJECTS rejected pairs and
+# S_FLOORED pairs accepted above the tolerance because the step was already the shortest
+S_STEPS, S_REBUILDS, S_ITERS, S_SOLVES, S_MAXITERS, S_REDOS, S_ESTIMATES, S_REJECTS, S_FLOORED, S_SIZE = range(10)
 # info: what the kernels report back (float array)
 # I_VHOP: the largest speed of droplets not wholly past the exit line at the step's start (the clog rule
 # and fast-forward's entry read it: droplets drifting through an outlet do not count)
-I_VMAX, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VHOP, I_SIZE = range(7)
+# I_LEVEL: the adaptive controller's step in ticks (its state: checkpointed with the counters)
+I_VMAX, I_ERR_DROPLET, I_ERR_VALUE, I_G, I_NEED, I_VHOP, I_LEVEL, I_SIZE = range(8)
 # NeighbourList.meta (int64): pairs listed, wall candidates, whether the list is valid
 M_PAIRS, M_WALL, M_VALID, M_SIZE = range(4)
 # ImplicitWork.out (float): Newton iterations, force-evaluation units, largest growth rate
@@ -87,6 +95,9 @@ class Work(NamedTuple):
     k    (MAX_STAGES, cap + 1, 2) the Runge-Kutta stages' velocities
     xs   (cap, 2)               stage positions
     xnew (cap, 2)               the step's end positions
+    xbig (cap, 2)               adaptive steps: the end of the pair's double-length step
+    xmid (cap, 2)               adaptive steps: the end of the pair's first step
+    vmid (cap + 1, 2)           adaptive steps: the velocities of the pair's first step
     F    (cap + 1, 2)           forces
     nc   (cap,) int64           contacts per droplet
     ell  (cap + 1, width) int64 each droplet's contacts, padded with cap (forces.py)
@@ -98,6 +109,9 @@ class Work(NamedTuple):
     k: np.ndarray
     xs: np.ndarray
     xnew: np.ndarray
+    xbig: np.ndarray
+    xmid: np.ndarray
+    vmid: np.ndarray
     F: np.ndarray
     nc: np.ndarray
     ell: np.ndarray
@@ -109,9 +123,10 @@ class Work(NamedTuple):
 class Counters(NamedTuple):
     """What the kernels count and report, and the exits of a stretch of steps.
 
-    stats      (S_SIZE,) int64  steps, rebuilds, solver iterations, solves, most iterations, redos
+    stats      (S_SIZE,) int64  steps, rebuilds, solver iterations, solves, most iterations, redos,
+                                    and the adaptive steps' estimates, rejections and floored pairs
     info       (I_SIZE,)        largest speed, failing droplet, failing value, last g, pairs needed,
-                                    largest speed in the hopper (I_VHOP)
+                                    largest speed in the hopper (I_VHOP), the adaptive step (I_LEVEL)
     exit_t     (E,)             exit times (centre crossings) since the caller last emptied the buffer
     exit_slot  (E,) int64       the exiting droplets' ids
     exit_count (1,) int64       entries in use
@@ -175,6 +190,7 @@ def grown_pairs(nb: NeighbourList, need: int) -> NeighbourList:
 
 def new_work(cap: int) -> Work:
     return Work(k=np.zeros((MAX_STAGES, cap + 1, 2)), xs=np.zeros((cap, 2)), xnew=np.zeros((cap, 2)),
+                xbig=np.zeros((cap, 2)), xmid=np.zeros((cap, 2)), vmid=np.zeros((cap + 1, 2)),
                 F=np.zeros((cap + 1, 2)), nc=np.zeros(cap, np.int64),
                 ell=np.zeros((cap + 1, MAX_CONTACTS), np.int64), S=np.zeros((cap + 1, 2)),
                 cg=tuple(np.zeros((cap + 1, 2)) for _ in range(CG_VECTORS)), dinv=np.zeros(cap))

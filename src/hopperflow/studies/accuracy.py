@@ -155,7 +155,7 @@ def _warm_state(cfg, scene, seed, packing):
     p = load_params(eng)
     pk = load_packing(packing, p)
     e = Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([seed, 1]))
-    e.advance(int(round(acc["warmup"] / p.integrator.dt)))
+    e.advance(e.grid_ticks(acc["warmup"]))
     g, a_exc, _ = e.driving()
     return eng, e, g, a_exc
 
@@ -180,7 +180,7 @@ def _window(eng: dict, state, c: dict, window: float, spacing: float):
     e = Engine(p, pos, rad, ids, np.random.default_rng(0))
     e.a_removed = a_removed
     e.next_id = next_id
-    every = int(round(spacing / p.integrator.dt))
+    every = e.grid_ticks(spacing)
     g = [e.driving()[0]]
     t0 = time.process_time()
     for _ in range(int(round(window / spacing))):
