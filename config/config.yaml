@@ -48,11 +48,12 @@ accuracy:
   dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]   # cut at each method's stability bound
   viscous: [exact, lagged]
   tols: [1.0e-6, 1.0e-8]
-  fastforward: [rk4_dt0.1_lagged]
+  adaptive: [{viscous: lagged, error_tol: 1.0e-3}, {viscous: lagged, error_tol: 1.0e-4}]   # first step dt 0.1
+  fastforward: [rk4_dt0.1_lagged, rk4_adaptive0.001_lagged]
   window: 48.0       # time units; a multiple of the sampling interval common to every dt (4.0 here)
   warmup: 200.0
   statistical: [rk4_dt0.1_exact_tol1e-08, rk4_dt0.1_lagged, rk4_dt0.2_lagged, rk2_dt0.1_lagged,
-                euler_dt0.05_lagged, rk4_dt0.1_lagged_ff]
+                euler_dt0.05_lagged, rk4_dt0.1_lagged_ff, rk4_adaptive0.001_lagged_ff]
   exits: 60
   transient_exits: 30
   clogs: 10

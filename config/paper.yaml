@@ -50,11 +50,13 @@ accuracy:
   dts: [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
   viscous: [exact, lagged]
   tols: [1.0e-6, 1.0e-8]
-  fastforward: [rk4_dt0.1_lagged, rk4_dt0.1_exact_tol1e-08]
+  adaptive: [{viscous: lagged, error_tol: 1.0e-3}, {viscous: lagged, error_tol: 1.0e-4}]   # first step dt 0.1
+  fastforward: [rk4_dt0.1_lagged, rk4_dt0.1_exact_tol1e-08, rk4_adaptive0.001_lagged, rk4_adaptive0.0001_lagged]
   window: 48.0
   warmup: 500.0
   statistical: [rk4_dt0.1_exact_tol1e-08, rk4_dt0.1_exact_tol1e-08_ff, rk4_dt0.1_lagged, rk4_dt0.1_lagged_ff,
-                rk4_dt0.2_lagged, rk2_dt0.1_lagged, euler_dt0.05_lagged]
+                rk4_dt0.2_lagged, rk2_dt0.1_lagged, euler_dt0.05_lagged, rk4_adaptive0.001_lagged_ff,
+                rk4_adaptive0.0001_lagged_ff]
   exits: 300
   transient_exits: 100
   clogs: 50

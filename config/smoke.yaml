@@ -35,10 +35,11 @@ accuracy:
   dts: [0.1, 0.2]
   viscous: [exact, lagged]
   tols: [1.0e-6]
+  adaptive: [{viscous: lagged, error_tol: 1.0e-3}]   # adaptive steps (first step dt 0.1)
   fastforward: [rk4_dt0.1_lagged]
   window: 20.0
   warmup: 50.0
-  statistical: [rk4_dt0.1_lagged, rk4_dt0.1_lagged_ff]
+  statistical: [rk4_dt0.1_lagged, rk4_dt0.1_lagged_ff, rk4_adaptive0.001_lagged]
   exits: 12
   transient_exits: 3
   clogs: 2

@@ -40,6 +40,17 @@ def test_candidates_stop_at_each_methods_stability_bound():
     assert {"rk4_dt0.1_exact_tol1e-06", "rk4_dt0.1_exact_tol1e-08", "rk4_dt0.1_lagged"} <= set(names)
 
 
+def test_adaptive_candidates_are_named_by_tolerance_and_run_adaptive_steps():
+    cfg = _cfg(adaptive=[{"viscous": "lagged", "error_tol": 1e-3}, {"viscous": "exact", "error_tol": 1e-5}],
+               fastforward=["rk4_dt0.1_lagged", "rk4_adaptive0.001_lagged"])
+    names = accuracy.by_name(cfg)
+    assert {"rk4_adaptive0.001_lagged", "rk4_adaptive1e-05_exact_tol1e-08", "rk4_adaptive0.001_lagged_ff"} <= set(names)
+    eng = accuracy.run_config(cfg, "g0.005", "rk4_adaptive0.001_lagged_ff", 1)
+    assert eng["integrator"]["step"] == "adaptive" and eng["integrator"]["error_tol"] == 1e-3
+    assert eng["fastforward"]["enabled"] is True
+    accuracy.validate(cfg)
+
+
 def test_unknown_statistical_candidate_is_refused_with_the_known_ones():
     with pytest.raises(ConfigError, match=r"accuracy.statistical: 'rk5_dt0.1_lagged' is not a candidate .*rk4_dt0.1"):
         accuracy.validate(_cfg(statistical=["rk5_dt0.1_lagged"]))

@@ -73,6 +73,17 @@ def test_bench_exits_runs_and_reports_every_rate_and_mode(capsys):
     assert {kv.split("=")[0] for kv in last.split()[1:]} == {"0.03:fixed", "0.03:ff", "0.01:fixed", "0.01:ff"}
 
 
+def test_bench_exits_sets_fixed_against_adaptive_steps_side_by_side(capsys):
+    from hopperflow import bench_exits
+
+    assert bench_exits.main(["--n", "30", "--exits", "3", "--rates", "1e-2", "--g", "0.02", "--ff", "on",
+                             "--steps", "fixed", "adaptive", "--repeats", "1"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert {kv.split("=")[0] for kv in out[-1].split()[1:]} == {
+        "0.01:ff", "0.01:ff:adaptive", "g0.02:ff", "g0.02:ff:adaptive"}
+    assert sum("fixed steps / adaptive steps" in ln for ln in out) == 2
+
+
 def test_fixed_g_fast_forward_finds_the_same_clog_in_fewer_steps(small_packing):
     """At fixed g implicit steps cover the creep between a clog's last exit and its detection.
 

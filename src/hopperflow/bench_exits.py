@@ -1,18 +1,22 @@
-"""Benchmark the wall time per exit against the flux, with and without fast-forward.
+"""Benchmark the CPU time per exit against the flux: fixed or fast-forward, fixed or adaptive steps.
 
-    python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4] [--repeats 3]
+    python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4] [--g 0.002]
+                                     [--ff off on] [--steps fixed] [--error-tol 1e-3] [--repeats 3]
 
 The compliance scene of the speed/accuracy study (w/d 1.4, s = 1e-4, RK4
-dt = 0.1, viscous lagged) at each rate, from one settled packing: every run
-starts at g = 0 and goes to ``--exits`` exits (the ramp from g = 0 included,
-since fast-forward must cover it too), once with fixed steps and once with
-fast-forward (``fastforward.enabled``, defaults otherwise).  Fixed-step runs
-at rates below 1e-3 stop at ``--max-time`` instead (their cost per exit is
-flat in time, so a part measures it).  Each run is repeated ``--repeats``
-times (same seed: the same run, so only the timing varies) and the median
-kept.  Prints wall seconds per exit and the ratios between rates, all
-measured side by side in this process; the final line is
-``bench_exits: <rate>:<ff|fixed>=<s per exit> ...``.
+with dt = 0.1, viscous lagged) at each rate, and the fixed-g scene at each
+``--g``, all from one settled packing: a compliance run starts at g = 0 and
+goes to ``--exits`` exits (the ramp from g = 0 included, since
+fast-forward must cover it too); a fixed-g run goes to ``--exits`` exits,
+its clogs cleared by the clog rule as in the study.  Each runs once per
+combination of ``--ff`` (fast-forward off or on) and ``--steps`` (fixed
+dt = 0.1, or adaptive with ``--error-tol``).  Runs without fast-forward at
+rates below 1e-3 stop at ``--max-time`` instead (their cost per exit is flat
+in time, so a part measures it).  Each run is repeated ``--repeats`` times
+(same seed: the same run, so only the timing varies) and the median of the
+process's CPU time kept.  Prints CPU seconds per exit, the ratios between
+rates and between step modes, all measured side by side in this process;
+the final line is ``bench_exits: <scene>:<ff|fixed>[:adaptive]=<s per exit> ...``.
 """
 
 from __future__ import annotations
@@ -29,23 +33,29 @@ from .params import load_params
 from .run import Run
 
 
-def scene(n: int, rate: float, exits: int, ff: bool, max_time: float):
+def scene(n: int, rate: float | None, exits: int, ff: bool, max_time: float, g: float | None = None,
+          step: str = "fixed", error_tol: float | None = None):
+    """The benchmark's parameters: compliance at ``rate``, or fixed ``g``."""
+    drive = ({"mode": "fixed", "g": g} if g is not None else {"mode": "compliance", "rate": rate, "stiffness": 1e-4})
+    integ = {"method": "rk4", "dt": 0.1, "viscous": "lagged", "step": step}
+    if step == "adaptive" and error_tol is not None:
+        integ["error_tol"] = error_tol
     return load_params({
         "droplets": {"n": n}, "hopper": {"exit_width": 1.4, "channel_width": 10.0 if n <= 200 else 20.0},
-        "integrator": {"method": "rk4", "dt": 0.1, "viscous": "lagged"},
-        "driving": {"mode": "compliance", "rate": rate, "stiffness": 1e-4},
+        "integrator": integ, "driving": drive,
         "run": {"exits": exits, "transient_exits": 0, "max_time": max_time, "seed": 1},
         "fastforward": {"enabled": ff},
     })
 
 
-def wall_per_exit(p, pk) -> tuple[float, int, float]:
+def cpu_per_exit(p, pk) -> tuple[float, int, float]:
+    """(CPU seconds per exit, exits, simulated time) of one run from the packing."""
     run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([1, 1])))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     run.execute()
-    wall = time.perf_counter() - t0
+    cpu = time.process_time() - t0
     k = len(run.rec.exit_time)
-    return wall / max(k, 1), k, run.e.time
+    return cpu / max(k, 1), k, run.e.time
 
 
 def main(argv=None) -> int:
@@ -53,29 +63,45 @@ def main(argv=None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=150)
     ap.add_argument("--exits", type=int, default=40)
-    ap.add_argument("--rates", type=float, nargs="+", default=[1e-2, 1e-4])
-    ap.add_argument("--max-time", type=float, default=2e5, help="cap of fixed-step runs below r = 1e-3")
+    ap.add_argument("--rates", type=float, nargs="*", default=[1e-2, 1e-4])
+    ap.add_argument("--g", type=float, nargs="*", default=[], help="fixed-g scenes")
+    ap.add_argument("--ff", choices=("off", "on"), nargs="+", default=["off", "on"])
+    ap.add_argument("--steps", choices=("fixed", "adaptive"), nargs="+", default=["fixed"])
+    ap.add_argument("--error-tol", type=float, default=None, help="adaptive steps' integrator.error_tol")
+    ap.add_argument("--max-time", type=float, default=2e5, help="cap of runs without fast-forward below r = 1e-3")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
-    pk = make_packing(scene(args.n, args.rates[0], args.exits, False, np.inf))
+    scenes = [(f"{r:g}", r, None) for r in args.rates] + [(f"g{g:g}", None, g) for g in args.g]
+    if not scenes:
+        ap.error("give at least one of --rates and --g")
+    pk = make_packing(scene(args.n, 1e-2, args.exits, False, np.inf))
     # compile everything once, outside the timings
-    wall_per_exit(scene(args.n, 1e-2, 2, True, 2e3), pk)
+    for step in args.steps:
+        cpu_per_exit(scene(args.n, 1e-2, 2, True, 2e3, step=step), pk)
     res = {}
-    print(f"{'rate':>8} {'mode':>6} {'exits':>6} {'sim time':>10} {'s/exit':>9}")
-    for r in args.rates:
-        for ff in (False, True):
-            cap = args.max_time if (r < 1e-3 and not ff) else np.inf
-            p = scene(args.n, r, args.exits, ff, cap)
-            timed = [wall_per_exit(p, pk) for _ in range(args.repeats)]
-            s = statistics.median(x[0] for x in timed)
-            _, k, t = timed[0]
-            res[(r, ff)] = s
-            print(f"{r:>8g} {'ff' if ff else 'fixed':>6} {k:>6d} {t:>10.4g} {s:>9.4f}")
-    hi, lo = max(args.rates), min(args.rates)
-    for ff in (False, True):
-        print(f"{'ff' if ff else 'fixed'}: s/exit at r = {lo:g} is {res[(lo, ff)] / res[(hi, ff)]:.1f} x that at "
-              f"r = {hi:g}")
-    print("bench_exits: " + " ".join(f"{r:g}:{'ff' if ff else 'fixed'}={s:.4f}" for (r, ff), s in res.items()))
+    print(f"{'scene':>8} {'ff':>6} {'steps':>9} {'exits':>6} {'sim time':>10} {'cpu s/exit':>11}")
+    for label, r, g in scenes:
+        for ff in (m == "on" for m in args.ff):
+            for step in args.steps:
+                cap = args.max_time if (r is not None and r < 1e-3 and not ff) else np.inf
+                p = scene(args.n, r, args.exits, ff, cap, g=g, step=step, error_tol=args.error_tol)
+                timed = [cpu_per_exit(p, pk) for _ in range(args.repeats)]
+                s = statistics.median(x[0] for x in timed)
+                _, k, t = timed[0]
+                key = f"{label}:{'ff' if ff else 'fixed'}" + (":adaptive" if step == "adaptive" else "")
+                res[key] = s
+                print(f"{label:>8} {'on' if ff else 'off':>6} {step:>9} {k:>6d} {t:>10.4g} {s:>11.4f}", flush=True)
+    rates = sorted(args.rates)
+    if len(rates) > 1:
+        lo, hi = f"{rates[0]:g}", f"{rates[-1]:g}"
+        for key in [k for k in res if k.startswith(hi + ":")]:
+            tail = key[len(hi):]
+            print(f"{tail[1:]}: s/exit at r = {lo} is {res[lo + tail] / res[key]:.1f} x that at r = {hi}")
+    if "adaptive" in args.steps and "fixed" in args.steps:
+        for key in [k for k in res if k.endswith(":adaptive")]:
+            base = key[: -len(":adaptive")]
+            print(f"{base}: fixed steps / adaptive steps = {res[base] / res[key]:.2f}")
+    print("bench_exits: " + " ".join(f"{k}={s:.4f}" for k, s in res.items()))
     return 0
 
 

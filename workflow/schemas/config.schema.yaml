@@ -93,6 +93,19 @@ properties:
       dts: {$ref: "#/definitions/rates"}
       viscous: {type: array, items: {enum: [exact, lagged]}, minItems: 1}
       tols: {$ref: "#/definitions/rates"}
+      adaptive:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [viscous, error_tol]
+          properties:
+            method: {enum: [rk4, rk2, euler]}
+            dt: {type: number, exclusiveMinimum: 0}
+            viscous: {enum: [exact, lagged]}
+            error_tol: {type: number, exclusiveMinimum: 0}
+            tol: {type: number, exclusiveMinimum: 0}
+            fastforward: {type: boolean}
       fastforward: {type: array, items: {type: string}}
       window: {$ref: "#/definitions/posnum"}
       warmup: {$ref: "#/definitions/posnum"}

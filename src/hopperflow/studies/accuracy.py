@@ -54,7 +54,10 @@ DIVERGENCE_SAMPLE = 1.0  # g is compared at multiples of this (the shortest comm
 
 # ---- candidates -------------------------------------------------------------
 def candidate_name(c: dict) -> str:
-    name = f"{c['method']}_dt{c['dt']:g}_{c['viscous']}"
+    if c.get("step") == "adaptive":
+        name = f"{c['method']}_adaptive{c['error_tol']:g}_{c['viscous']}"
+    else:
+        name = f"{c['method']}_dt{c['dt']:g}_{c['viscous']}"
     if c["viscous"] == "exact":
         name += f"_tol{c['tol']:g}"
     return name + ("_ff" if c.get("fastforward") else "")
@@ -79,6 +82,13 @@ def candidates(cfg: dict) -> list[dict]:
             c = {"method": m, "dt": float(dt), "viscous": v, "tol": tol, "fastforward": False}
             if candidate_name(c) != candidate_name(ref):
                 out.append(c)
+    # adaptive steps (integrator.step: adaptive): each {method, viscous, error_tol, tol, fastforward}, first step
+    # the reference grid's dt = 0.1
+    for a in acc.get("adaptive", []):
+        c = {"method": a.get("method", "rk4"), "dt": float(a.get("dt", 0.1)), "viscous": a["viscous"],
+             "tol": a.get("tol", acc["tols"][-1]) if a["viscous"] == "exact" else None, "step": "adaptive",
+             "error_tol": float(a["error_tol"]), "fastforward": bool(a.get("fastforward", False))}
+        out.append(c)
     for name in acc.get("fastforward", []):
         base = next(c for c in out if candidate_name(c) == name)
         out.append({**base, "fastforward": True})
@@ -92,6 +102,8 @@ def by_name(cfg: dict) -> dict[str, dict]:
 def overrides(c: dict) -> dict:
     o = {"integrator": {"method": c["method"], "dt": c["dt"], "viscous": c["viscous"]},
          "fastforward": {"enabled": bool(c.get("fastforward"))}}
+    if c.get("step") == "adaptive":
+        o["integrator"].update(step="adaptive", error_tol=c["error_tol"])
     if c["viscous"] == "exact":
         o["integrator"]["tol"] = c["tol"]
     return o
@@ -239,6 +251,10 @@ def _candidate_vars(cands):
         "viscous": ("candidate", [c["viscous"] for c in cands], {"long_name": "viscous scheme"}),
         "tol": ("candidate", np.array([c["tol"] if c["tol"] is not None else np.nan for c in cands], float),
                 {"units": "1", "long_name": "viscous solver tolerance (NaN: none)"}),
+        "step": ("candidate", [c.get("step", "fixed") for c in cands], {"long_name": "time steps: fixed or adaptive"}),
+        "error_tol": ("candidate", np.array([c.get("error_tol", np.nan) for c in cands], float),
+                      {"units": "1", "long_name": "adaptive steps' error tolerance (units of radius_mean; NaN: "
+                       "fixed steps)"}),
         "fastforward": ("candidate", np.array([int(bool(c.get("fastforward"))) for c in cands], np.int8),
                         {"units": "1", "long_name": "fast-forward on (1) or off (0)",
                          "flag_values": np.array([0, 1], np.int8), "flag_meanings": "off on"}),
