@@ -56,6 +56,12 @@ def test_per_exit_costs_come_from_fast_forward_compliance_runs_only():
             run("compliance", True, 1e-3, 20.0, 100), run("compliance", False, 1e-3, 1e3, 100),
             run("fixed", True, 1e-3, 1e3, 100), run("compliance", True, 1e-2, 5.0, 50)]
     assert measured_cost_per_droplet_exit(runs) == {1e-3: pytest.approx(20.0 / 1e4), 1e-2: pytest.approx(1e-3)}
+    # adaptive steps are their own cost model: neither kind of run costs the other
+    adaptive = dict(run("compliance", True, 1e-3, 4.0, 100), p=load_params(
+        {"droplets": {"n": 100}, "driving": {"mode": "compliance", "rate": 1e-3}, "fastforward": {"enabled": True},
+         "integrator": {"step": "adaptive"}}))
+    assert measured_cost_per_droplet_exit(runs + [adaptive]) == measured_cost_per_droplet_exit(runs)
+    assert measured_cost_per_droplet_exit(runs + [adaptive], "adaptive") == {1e-3: pytest.approx(4.0 / 1e4)}
 
 
 def test_points_measured_with_another_seed_are_costed_at_their_measured_cpu():

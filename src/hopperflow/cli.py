@@ -237,11 +237,12 @@ def _run_estimate_cost(args) -> int:
     factor = args.viscous_factor
     if factor is None:
         factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
-    per_exit = measured_cost_per_droplet_exit(runs)
+    step = cfg.get("engine", {}).get("integrator", {}).get("step", "fixed")
+    per_exit = measured_cost_per_droplet_exit(runs, step)
     est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs))
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
     if per_exit:
-        print("measured, fast-forward compliance runs: core-microseconds per droplet-exit "
+        print(f"measured, fast-forward compliance runs with {step} steps: core-microseconds per droplet-exit "
               + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in per_exit.items()))
     print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours "
           f"(viscous {want}, factor {factor:g}); largest runs:")
@@ -255,6 +256,9 @@ def _run_estimate_cost(args) -> int:
               "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
               "fixed step, an upper bound")
         print("  fixed-g runs are costed at fixed step up to max_time, an upper bound")
+    if step == "adaptive" and est["measured_points"] < est["runs"]:
+        print("  integrator.step adaptive: runs without a measurement of their kind are costed at fixed step, "
+              "an upper bound")
     return 0
 
 

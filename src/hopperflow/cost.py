@@ -13,9 +13,12 @@ took implicit (fast-forward) steps are left out of c.
 With fast-forward a compliance run's cost follows its exits, not its
 simulated time, so a planned one is costed per exit instead: e(r) x N x
 (exits + transient_exits), e(r) the median core-seconds per droplet-exit of
-the measured fast-forward compliance runs at rate r (linear in log r between
+the measured fast-forward compliance runs at rate r with the config's kind
+of steps (integrator.step: fixed or adaptive; linear in log r between
 measured rates, the nearest one beyond them), never more than its
-fixed-step cost.  Fixed-g runs stay at fixed step up to max_time, an upper
+fixed-step cost.  Adaptive steps have no step count to plan, so c comes
+from fixed-step runs only, and an adaptive run without a per-exit or
+per-point measurement is costed at fixed step, an upper bound.  Fixed-g runs stay at fixed step up to max_time, an upper
 bound: their flowing stretches get no fast-forward.
 
 A planned run whose parameters equal a measured run's but for the seed (and
@@ -85,8 +88,8 @@ def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[floa
     vals, schemes = [], set()
     for r in measured_runs(bench_dir, runs_dir) if runs is None else runs:
         # short runs are dominated by start-up; fast-forwarded ones spent CPU on implicit steps,
-        # which n_steps (explicit steps) does not count
-        if r["steps"] > 1000 and r["jumped"] == 0.0:
+        # which n_steps (explicit steps) does not count; adaptive ones on their error estimates
+        if r["steps"] > 1000 and r["jumped"] == 0.0 and r["p"].integrator.step == "fixed":
             vals.append(r["cpu"] / (r["steps"] * r["p"].droplets.n))
             schemes.add(r["p"].integrator.viscous)
     if not vals:
@@ -94,12 +97,14 @@ def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[floa
     return _median(vals), len(vals), ",".join(sorted(schemes))
 
 
-def measured_cost_per_droplet_exit(runs) -> dict[float, float]:
-    """Fast-forward compliance runs: median core-seconds per droplet-exit, by rate."""
+def measured_cost_per_droplet_exit(runs, step: str = "fixed") -> dict[float, float]:
+    """Fast-forward compliance runs with ``step`` steps (integrator.step): median core-seconds per
+    droplet-exit, by rate."""
     by = {}
     for r in runs:
         p = r["p"]
-        if p.driving.mode == "compliance" and p.fastforward.enabled and r["exits"] > 0:
+        if (p.driving.mode == "compliance" and p.fastforward.enabled and r["exits"] > 0
+                and p.integrator.step == step):
             by.setdefault(float(p.driving.rate), []).append(r["cpu"] / (r["exits"] * p.droplets.n))
     return {rate: _median(v) for rate, v in sorted(by.items())}
 
