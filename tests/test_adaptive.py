@@ -155,7 +155,8 @@ def test_fixed_steps_are_what_they_were(small_packing):
     ({"integrator.error_tol": 1e-4}, "integrator.error_tol = 0.0001: read only with integrator.step: adaptive"),
     ({"integrator.dt_max": 0.5}, "integrator.dt_max = 0.5: read only with integrator.step: adaptive"),
     ({"integrator.step": "adaptive", "integrator.dt_max": 0.05}, "integrator.dt_max = 0.05: must be >= integrator.dt"),
-    ({"integrator.step": "adaptive", "integrator.error_tol": 0.0}, "integrator.error_tol = 0.0: out of range: allowed in [1e-9, 1]"),
+    ({"integrator.step": "adaptive", "integrator.error_tol": 0.0},
+     "integrator.error_tol = 0.0: out of range: allowed in [1e-9, 1]"),
     ({"integrator.step": "adapt"}, "integrator.step"),
 ])
 def test_bad_adaptive_settings_are_refused_by_name(over, words):

@@ -230,3 +230,9 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, what: str = "output") 
     """Write to a temporary file beside ``path``, then rename over it."""
     with atomic_file(path, what) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4")
+
+
+def write_text_atomic(text: str, path: str | os.PathLike, what: str = "table") -> None:
+    """A text file (a generated Markdown table) written like the NetCDF outputs: whole or not at all."""
+    with atomic_file(path, what) as tmp, open(tmp, "w") as f:
+        f.write(text)

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 from pathlib import Path
 
@@ -31,6 +30,7 @@ import xarray as xr
 import yaml
 
 from ..analysis.comparison import two_sample_p
+from ..output import write_text_atomic
 from .accuracy import _bench_cpu, run_observables, run_samples
 from .scenes import ABSOLUTE, equivalence
 
@@ -141,10 +141,7 @@ def main(argv=None) -> int:
         ap.error(f"no run files present in both {args.reference}/runs and {args.candidate}/runs")
     text = markdown(rows, args.title)
     if args.markdown:
-        args.markdown.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.markdown.with_name(args.markdown.name + ".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, args.markdown)
+        write_text_atomic(text, args.markdown)
     print(text, end="")
     return 0
 

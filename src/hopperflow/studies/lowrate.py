@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import glob
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +27,7 @@ import xarray as xr
 
 from ..analysis.ensemble import bootstrap_runs, pooled_alpha
 from ..analysis.tails import power_law_alpha
+from ..output import write_text_atomic
 from ..summaries import steady_intervals
 
 QUANTILES = (50, 70, 80, 90, 95)
@@ -127,10 +127,7 @@ def main(argv=None) -> int:
         f"--group '{s}'" for s in args.group) + "".join(f" --compare '{a}' '{b}'" for a, b in args.compare)
     text = markdown(groups, [tuple(c) for c in args.compare], command)
     if args.markdown:
-        args.markdown.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.markdown.with_name(args.markdown.name + ".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, args.markdown)
+        write_text_atomic(text, args.markdown)
     print(text, end="")
     return 0
 
