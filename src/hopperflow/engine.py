@@ -173,6 +173,9 @@ class Engine:
     def advance(self, nsteps: int) -> list[tuple[float, int, float]]:
         """Advance the clock by ``nsteps`` ticks (fixed steps: ``nsteps`` steps); return the exits
         [(time, id, radius)] in that stretch."""
+        if self.adaptive and nsteps % 2:
+            raise ValueError(f"adaptive steps advance by an even number of ticks (asked for {nsteps}): use "
+                             "grid_ticks(t) for a time t")
         exits = []
         c = self.counters
         left = nsteps
