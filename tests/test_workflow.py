@@ -236,3 +236,26 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     base["engine"]["integrator"].update(over["engine"]["integrator"])
     eng = engine_config(base, all_points(base)[0])
     assert eng["integrator"]["viscous"] == "exact" and eng["fastforward"]["enabled"] is True
+
+
+def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(tmp_path):
+    """config/studies/ensemble8.yaml: the paper's sweep with 8 seeds (the single-run illustrations simpic and
+    intervala keep one), under results_ensemble8/, adaptive steps and the ensemble's stop counts."""
+    d = copy_workflow(tmp_path)
+    out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/ensemble8.yaml")
+    sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
+    assert len(sim) == 8 * 41 + 2 and all(o.startswith("results_ensemble8/runs/") for o in sim), out.stdout[-2000:]
+    assert sum("_seed8.nc" in o for o in sim) == 41
+    from hopperflow.sweeps import all_points, engine_config
+
+    def deep(a, b):  # as Snakemake merges config files given one after another
+        for k, v in b.items():
+            a[k] = deep(a[k], v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return a
+
+    cfg = {}
+    for f in ("config/config.yaml", "config/paper.yaml", "config/studies/ensemble8.yaml"):
+        cfg = deep(cfg, yaml.safe_load(open(d / f)))
+    fixed = next(pt for pt in all_points(cfg) if pt.kind == "fixed")
+    eng = engine_config(cfg, fixed)
+    assert eng["integrator"]["step"] == "adaptive" and eng["run"]["clogs"] == 30 and eng["run"]["max_time"] == 5e5
