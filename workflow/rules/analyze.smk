@@ -12,7 +12,7 @@ rule summary:
     wildcard_constraints:
         summary="|".join(registry.SUMMARIES),
     log:
-        "logs/summaries/{summary}.log",
+        f"{LOGS}/summaries/{{summary}}.log",
     localrule: True
     conda:
         "../envs/hopperflow.yaml"

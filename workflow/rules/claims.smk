@@ -17,7 +17,7 @@ rule claims:
     params:
         command=CLAIMS_COMMAND,
     log:
-        "logs/claims.log",
+        f"{LOGS}/claims.log",
     localrule: True
     conda:
         "../envs/hopperflow.yaml"

@@ -46,6 +46,10 @@ try:  # a configured data directory must exist and hold data before anything run
 except (OSError, ValueError) as exc:
     config_error(exc)
 FIGDIR = config["figures_dir"]
+# per-job logs and Snakemake benchmark files: logs/ and benchmarks/ beside the default results/, inside any
+# other results_dir (an overlay with its own results must not overwrite the base config's CPU records)
+LOGS, BENCH = ("logs", "benchmarks") if os.path.normpath(RESULTS) == "results" else (
+    os.path.join(RESULTS, "logs"), os.path.join(RESULTS, "benchmarks"))
 POINTS = {p.name: p for p in sweeps.all_points(config)}
 PACKINGS = sweeps.packings(config)  # name -> (exit width, seed, packing variant)
 

@@ -20,7 +20,7 @@ rule docs_table:
     wildcard_constraints:
         study="|".join(registry.STUDIES),
     log:
-        "logs/docs/{study}.log",
+        f"{LOGS}/docs/{{study}}.log",
     localrule: True
     conda:
         "../envs/hopperflow.yaml"
@@ -37,7 +37,7 @@ rule docs_claims:
     params:
         command=_invocation("docs"),  # the command line that ran, as typed (common.smk)
     log:
-        "logs/docs/claims.log",
+        f"{LOGS}/docs/claims.log",
     localrule: True
     conda:
         "../envs/hopperflow.yaml"

@@ -15,7 +15,7 @@ for FIG in registry.configured_figures(config):
             figure=FIG.name,
             caption=FIG.render_caption(config),
         log:
-            f"logs/figures/{FIG.name}.log",
+            f"{LOGS}/figures/{FIG.name}.log",
         localrule: True
         conda:
             "../envs/hopperflow.yaml"

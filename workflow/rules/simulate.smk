@@ -13,7 +13,7 @@ rule point_config:
     params:
         cfg=point_config,
     log:
-        "logs/configs/{point}.log",
+        f"{LOGS}/configs/{{point}}.log",
     conda:
         "../envs/hopperflow.yaml"
     script:
@@ -26,7 +26,7 @@ rule packing_config:
     params:
         cfg=packing_config,
     log:
-        "logs/configs/packings/{packing}.log",
+        f"{LOGS}/configs/packings/{{packing}}.log",
     conda:
         "../envs/hopperflow.yaml"
     script:
@@ -41,9 +41,9 @@ rule pack:
     params:
         engine=ENGINE_VERSION,
     log:
-        "logs/pack/{packing}.log",
+        f"{LOGS}/pack/{{packing}}.log",
     benchmark:
-        "benchmarks/pack/{packing}.tsv"
+        f"{BENCH}/pack/{{packing}}.tsv"
     threads: 1
     resources:
         runtime=config["resources"]["pack_runtime_min"],
@@ -63,9 +63,9 @@ rule simulate:
     params:
         engine=ENGINE_VERSION,
     log:
-        "logs/simulate/{point}.log",
+        f"{LOGS}/simulate/{{point}}.log",
     benchmark:
-        "benchmarks/simulate/{point}.tsv"
+        f"{BENCH}/simulate/{{point}}.tsv"
     threads: 1
     resources:
         runtime=config["resources"]["simulate_runtime_min"],

@@ -6,9 +6,9 @@ rule stability_table:
         nc=f"{RESULTS}/studies/stability.nc",
         csv=f"{RESULTS}/studies/stability.csv",
     log:
-        "logs/studies/stability.log",
+        f"{LOGS}/studies/stability.log",
     benchmark:
-        "benchmarks/studies/stability.tsv"
+        f"{BENCH}/studies/stability.tsv"
     conda:
         "../envs/hopperflow.yaml"
     shell:
@@ -39,7 +39,7 @@ if config.get("accuracy"):
         params:
             cfg={k: config[k] for k in ("engine", "seeds", "compliance", "fixed", "scenes", "accuracy")},
         log:
-            "logs/studies/accuracy/config.log",
+            f"{LOGS}/studies/accuracy/config.log",
         conda:
             "../envs/hopperflow.yaml"
         script:
@@ -54,7 +54,7 @@ if config.get("accuracy"):
         params:
             seed=ACC["seeds"][0],
         log:
-            "logs/studies/accuracy/window_{scene}.log",
+            f"{LOGS}/studies/accuracy/window_{{scene}}.log",
         conda:
             "../envs/hopperflow.yaml"
         shell:
@@ -67,7 +67,7 @@ if config.get("accuracy"):
         params:
             cfg=lambda w: ACCURACY.run_config(config, w.scene, w.candidate, int(w.seed)),
         log:
-            "logs/studies/accuracy/configs/{scene}/{candidate}_seed{seed}.log",
+            f"{LOGS}/studies/accuracy/configs/{{scene}}/{{candidate}}_seed{{seed}}.log",
         conda:
             "../envs/hopperflow.yaml"
         script:
@@ -80,9 +80,9 @@ if config.get("accuracy"):
         output:
             f"{ACC_DIR}/runs/{{scene}}/{{candidate}}_seed{{seed}}.nc",
         log:
-            "logs/studies/accuracy/runs/{scene}/{candidate}_seed{seed}.log",
+            f"{LOGS}/studies/accuracy/runs/{{scene}}/{{candidate}}_seed{{seed}}.log",
         benchmark:
-            f"benchmarks/studies/accuracy/runs/{{scene}}/{{candidate}}_seed{{seed}}.tsv"
+            f"{BENCH}/studies/accuracy/runs/{{scene}}/{{candidate}}_seed{{seed}}.tsv"
         threads: 1
         resources:
             runtime=config["resources"]["simulate_runtime_min"],
@@ -104,13 +104,14 @@ if config.get("accuracy"):
         params:
             # the results directory, from where the study's config lies in it
             results=lambda w, input: os.path.dirname(os.path.dirname(os.path.dirname(input.cfg))),
+            bench=BENCH,
         log:
-            "logs/studies/accuracy/table.log",
+            f"{LOGS}/studies/accuracy/table.log",
         conda:
             "../envs/hopperflow.yaml"
         shell:
             "hopperflow study accuracy-table -o {output.nc} --csv {output.csv} --config {input.cfg} "
-            "--windows {input.windows} --results {params.results} --benchmarks benchmarks > {log} 2>&1"
+            "--windows {input.windows} --results {params.results} --benchmarks {params.bench} > {log} 2>&1"
 
 
 # ---- per-scene fidelity (hopperflow.studies.scenes) --------------------------------------
@@ -134,7 +135,7 @@ if config.get("scenes_study"):
         params:
             cfg={k: config[k] for k in ("engine", "seeds", "compliance", "fixed", "scenes", "scenes_study")},
         log:
-            "logs/studies/scenes/config.log",
+            f"{LOGS}/studies/scenes/config.log",
         conda:
             "../envs/hopperflow.yaml"
         script:
@@ -146,7 +147,7 @@ if config.get("scenes_study"):
         params:
             cfg=lambda w: SCENES_STUDY.run_config(config, w.sc_scene, w.sc_model, w.sc_probe, int(w.seed)),
         log:
-            "logs/studies/scenes/configs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.log",
+            f"{LOGS}/studies/scenes/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.log",
         conda:
             "../envs/hopperflow.yaml"
         script:
@@ -158,9 +159,9 @@ if config.get("scenes_study"):
         output:
             f"{SC_DIR}/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.nc",
         log:
-            "logs/studies/scenes/runs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.log",
+            f"{LOGS}/studies/scenes/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.log",
         benchmark:
-            "benchmarks/studies/scenes/runs/{sc_scene}/{sc_model}/{sc_probe}_seed{seed}.tsv"
+            f"{BENCH}/studies/scenes/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.tsv"
         threads: 1
         resources:
             runtime=config["resources"]["simulate_runtime_min"],
@@ -180,13 +181,14 @@ if config.get("scenes_study"):
         params:
             # the results directory, from where the study's config lies in it
             results=lambda w, input: os.path.dirname(os.path.dirname(os.path.dirname(input.cfg))),
+            bench=BENCH,
         log:
-            "logs/studies/scenes/table.log",
+            f"{LOGS}/studies/scenes/table.log",
         conda:
             "../envs/hopperflow.yaml"
         shell:
-            "python -m hopperflow.studies.scenes --config {input.cfg} --results {params.results} --benchmarks benchmarks "
-            "-o {output.nc} --csv {output.csv} > {log} 2>&1"
+            "python -m hopperflow.studies.scenes --config {input.cfg} --results {params.results} "
+            "--benchmarks {params.bench} -o {output.nc} --csv {output.csv} > {log} 2>&1"
 
 
 # Each configured study's target: its table and its figures (hopperflow.figures.registry).
