@@ -15,7 +15,8 @@ running; relative margins but α's, which is absolute); the distributions of
 the steady exit intervals and, under compliance, of g where clogs break are
 compared by the run-permutation test (analysis.comparison.two_sample_p).
 CPU per point comes from the Snakemake benchmark files beside each folder
-(``<folder>/../benchmarks`` or ``--benchmarks``).
+(``<folder>/../benchmarks``, or ``--reference-benchmarks`` and
+``--candidate-benchmarks``), summed over the seeds both sides have one for.
 """
 
 from __future__ import annotations
@@ -56,15 +57,15 @@ def _cpu(folder: Path, bench: Path | None, rel: str) -> float:
 
 
 def _side(folder: Path, bench: Path | None, rels: list[str]):
-    obs, samples, cpu = [], [], 0.0
+    obs, samples, cpu = [], [], []
     for rel in rels:
         with xr.open_dataset(folder / rel, engine="netcdf4") as ds:
             quiet = float(yaml.safe_load(ds.attrs["config"])["clog"]["quiet_time"])
             obs.append(run_observables(ds))
             samples.append(run_samples(ds, quiet))
             mode = ds.attrs["driving_mode"]
-        cpu += _cpu(folder, bench, rel)
-    return obs, samples, cpu, mode
+        cpu.append(_cpu(folder, bench, rel))
+    return obs, samples, np.array(cpu), mode
 
 
 def compare(ref: Path, cand: Path, margins: dict | None = None, ref_bench: Path | None = None,
@@ -75,7 +76,9 @@ def compare(ref: Path, cand: Path, margins: dict | None = None, ref_bench: Path 
     for point, rels in matched_runs(ref, cand).items():
         ro, rs, rc, mode = _side(ref, ref_bench, rels)
         co, cs, cc, _ = _side(cand, cand_bench, rels)
-        common = {"point": point, "n": len(rels), "cost_ratio": cc / rc if rc > 0 else math.nan}
+        both = np.isfinite(rc) & np.isfinite(cc)  # CPU over the seeds both sides have benchmark files for
+        common = {"point": point, "n": len(rels), "n_cpu": int(both.sum()),
+                  "cost_ratio": float(cc[both].sum() / rc[both].sum()) if both.any() else math.nan}
         for o in OBSERVABLES[mode]:
             f = np.array([x[o] for x in ro], float)
             c = np.array([x[o] for x in co], float)
@@ -103,7 +106,7 @@ def _se(x) -> float:
 def markdown(rows: list[dict], title: str) -> str:
     out = [f"# {title}", "",
            "| point | n | observable | reference ± SE | candidate ± SE | difference, 90% interval | margin "
-           "| within | permutation p | CPU candidate/reference |",
+           "| within | permutation p | CPU candidate/reference (runs) |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "p_same" in r:
@@ -112,7 +115,7 @@ def markdown(rows: list[dict], title: str) -> str:
         out.append(f"| {r['point']} | {r['n']} | {r['observable']} | {r['ref_mean']:.4g} ± {r['ref_se']:.2g} "
                    f"| {r['cand_mean']:.4g} ± {r['cand_se']:.2g} | {r['diff']:+.3g} [{r['ci_low']:+.3g}, "
                    f"{r['ci_high']:+.3g}] | ±{r['margin']:.3g} | {'yes' if r['passes'] else 'no'} | "
-                   f"| {r['cost_ratio']:.3f} |")
+                   f"| {r['cost_ratio']:.3f} ({r['n_cpu']}) |")
     return "\n".join(out) + "\n"
 
 

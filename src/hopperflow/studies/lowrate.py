@@ -115,7 +115,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     groups = {}
     for spec in args.group:
-        label, _, pattern = spec.partition("=")
+        label, _, pattern = spec.rpartition("=")  # the label may hold "=", a run-file glob does not
         files = glob.glob(pattern)
         if not label or not files:
             ap.error(f"--group {spec!r}: write LABEL=GLOB, the glob matching run files (it matched none)")
