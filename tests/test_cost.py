@@ -87,3 +87,28 @@ def test_points_measured_with_another_seed_are_costed_at_their_measured_cpu():
     other = {"cpu": 1.0, "p": first.replace({"integrator.viscous": "exact" if first.integrator.viscous == "lagged"
                                                                    else "lagged"})}
     assert estimate(cfg, c, by_point=measured_cost_by_point([other]))["measured_points"] == 0
+
+
+def test_fixed_g_runs_are_costed_by_their_expected_length_and_the_step_mode_factor():
+    """A fixed-g point measured with other stop rules: its flux, clog rate and CPU per time give the planned
+    run's length (the first of max_time, its exits, its clogs) and cost; adaptive steps at a point measured
+    only at fixed step take the adaptive/fixed factor measured at another point."""
+    from hopperflow.cost import planned_time, point_rates, step_mode_factor
+
+    def run(g, step, cpu, time, exits, clogs, **stops):
+        p = load_params({"droplets": {"n": 100}, "driving": {"mode": "fixed", "g": g},
+                         "integrator": {"step": step}, "run": {"exits": 50, "clogs": 5, "max_time": 1e5, **stops}})
+        return {"cpu": cpu, "p": p, "steps": 10**5, "exits": exits, "jumped": 0.0, "time": time, "clogs": clogs}
+
+    runs = [run(0.01, "fixed", 100.0, 1e4, 200, 10), run(0.02, "fixed", 50.0, 1e4, 400, 2),
+            run(0.02, "adaptive", 10.0, 1e4, 380, 2)]
+    rates = point_rates(runs)
+    assert step_mode_factor(runs) == pytest.approx(0.2)
+    planned = load_params({"droplets": {"n": 100}, "driving": {"mode": "fixed", "g": 0.01},
+                           "run": {"exits": 1000, "transient_exits": 100, "clogs": 20, "max_time": 1e6}})
+    own = rates[planned.digest(exclude=("run.seed", "run.checkpoint_every_s", "run.exits", "run.transient_exits",
+                                         "run.clogs", "run.max_time"))]
+    assert own["flux"] == pytest.approx(0.02) and own["clog_rate"] == pytest.approx(1e-3)
+    assert planned_time(planned, own) == pytest.approx(2e4)  # 20 clogs come before 1100 exits (5.5e4)
+    est = estimate(_cfg(False), 1e-6, runs=runs)
+    assert est["step_mode_factor"] == pytest.approx(0.2) and est["timed_points"] == 0  # smoke's points differ

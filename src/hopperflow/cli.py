@@ -239,7 +239,7 @@ def _run_estimate_cost(args) -> int:
         factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
     step = cfg.get("engine", {}).get("integrator", {}).get("step", "fixed")
     per_exit = measured_cost_per_droplet_exit(runs, step)
-    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs))
+    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs), runs)
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
     if per_exit:
         print(f"measured, fast-forward compliance runs with {step} steps: core-microseconds per droplet-exit "
@@ -251,11 +251,17 @@ def _run_estimate_cost(args) -> int:
     if est["measured_points"]:
         print(f"  {est['measured_points']} of {est['runs']} runs costed at the measured CPU of the same point "
               "(any seed)")
+    if est["timed_points"]:
+        how = (f", the fixed-step ones times the measured adaptive/fixed factor {est['step_mode_factor']:.3g}"
+               if step == "adaptive" and est["step_mode_factor"] is not None else "")
+        print(f"  {est['timed_points']} fixed-g runs costed by their expected length at the CPU per time, flux and "
+              f"clog rate measured at the same point with other stop rules{how}")
     if est["measured_points"] < est["runs"] and cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
         print("  fastforward.enabled: compliance runs costed per exit" if per_exit else
               "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
               "fixed step, an upper bound")
-        print("  fixed-g runs are costed at fixed step up to max_time, an upper bound")
+        if not est["timed_points"]:
+            print("  fixed-g runs are costed at fixed step up to max_time, an upper bound")
     if step == "adaptive" and est["measured_points"] < est["runs"]:
         print("  integrator.step adaptive: runs without a measurement of their kind are costed at fixed step, "
               "an upper bound")

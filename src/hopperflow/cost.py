@@ -56,7 +56,8 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
         with open_run(nc, lazy=True) as ds:
             out.append({"cpu": float(row.get("cpu_time") or 0.0) or float(row["s"]),
                         "p": load_params(yaml.safe_load(ds.attrs["config"])), "steps": int(ds.n_steps),
-                        "exits": int(ds.exit_time.size),
+                        "exits": int(ds.exit_time.size), "time": float(ds.final_time),
+                        "clogs": int(ds.clog_time.size) if "clog_time" in ds else 0,
                         "jumped": float(ds.attrs.get("fastforward_jumped_time", 0.0))})
     return out
 
@@ -81,6 +82,47 @@ def measured_cost_by_point(runs) -> dict[str, float]:
 def _median(vals):
     vals = sorted(vals)
     return vals[len(vals) // 2]
+
+
+# ...and the stop rules too: a fixed-g run's cost per simulated time, flux and clog rate do not depend on them
+STOPS_EXCLUDE = SAME_POINT_EXCLUDE + ("run.exits", "run.transient_exits", "run.clogs", "run.max_time")
+
+
+def point_rates(runs) -> dict[str, dict]:
+    """Fixed-g runs by point (stop rules and seed aside): median CPU per simulated time, flux and clog rate."""
+    by: dict[str, list] = {}
+    for r in runs:
+        if r["p"].driving.mode == "fixed" and r["time"] > 0:
+            by.setdefault(r["p"].digest(exclude=STOPS_EXCLUDE), []).append(r)
+    return {k: {"cpu_per_time": _median([r["cpu"] / r["time"] for r in v]),
+                "flux": _median([r["exits"] / r["time"] for r in v]),
+                "clog_rate": _median([r["clogs"] / r["time"] for r in v])} for k, v in by.items()}
+
+
+def planned_time(p, rates: dict) -> float:
+    """A fixed-g run's expected length: the first of max_time, its exits at the measured flux and its clogs at
+    the measured clog rate."""
+    run = p.run
+    t = [run.max_time]
+    if rates["flux"] > 0:
+        t.append((run.exits + run.transient_exits) / rates["flux"])
+    if rates["clog_rate"] > 0:
+        t.append(run.clogs / rates["clog_rate"])
+    return min(t)
+
+
+def step_mode_factor(runs) -> float | None:
+    """Median ratio of adaptive to fixed-step CPU per simulated time over the fixed-g points measured both ways."""
+    fixed, adaptive = {}, {}
+    for r in runs:
+        p = r["p"]
+        if p.driving.mode != "fixed" or r["time"] <= 0:
+            continue
+        q = p.replace({"integrator.step": "fixed", "integrator.error_tol": 1e-3, "integrator.dt_max": math.inf})
+        key = q.digest(exclude=STOPS_EXCLUDE)
+        (adaptive if p.integrator.step == "adaptive" else fixed).setdefault(key, []).append(r["cpu"] / r["time"])
+    ratios = [_median(adaptive[k]) / _median(fixed[k]) for k in adaptive if k in fixed]
+    return _median(ratios) if ratios else None
 
 
 def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[float, int, str]:
@@ -131,19 +173,38 @@ def planned_steps(p) -> float:
 
 
 def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None,
-             by_point: dict | None = None) -> dict:
+             by_point: dict | None = None, runs: list | None = None) -> dict:
     """Core-hours of every simulation of ``cfg``; ``per_exit`` (rate -> core-s per droplet-exit)
     costs its fast-forward compliance runs by their exits; ``by_point`` (point_key -> CPU s, from
-    measured_cost_by_point) costs the points already measured with another seed."""
+    measured_cost_by_point) costs the points already measured with another seed; ``runs``
+    (measured_runs) costs fixed-g runs measured at the same point with other stop rules by their
+    expected length (planned_time), and with fixed steps only, for a config with adaptive steps,
+    times the adaptive/fixed factor measured where both were (step_mode_factor)."""
     total = 0.0
     rows = []
-    n_measured = 0
+    n_measured = n_timed = 0
+    rates = point_rates(runs) if runs else {}
+    factor = step_mode_factor(runs) if runs else None
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
         measured = by_point.get(point_key(p)) if by_point else None
+        timed = None
+        if measured is None and p.driving.mode == "fixed" and rates:
+            own = rates.get(p.digest(exclude=STOPS_EXCLUDE))
+            if own is not None:
+                timed = own["cpu_per_time"] * planned_time(p, own)
+            elif p.integrator.step == "adaptive" and factor is not None:
+                q = p.replace({"integrator.step": "fixed", "integrator.error_tol": 1e-3,
+                               "integrator.dt_max": math.inf})
+                base = rates.get(q.digest(exclude=STOPS_EXCLUDE))
+                if base is not None:
+                    timed = factor * base["cpu_per_time"] * planned_time(p, base)
         if measured is not None:
             s = measured
             n_measured += 1
+        elif timed is not None:
+            s = timed
+            n_timed += 1
         else:
             s = c * viscous_factor * p.droplets.n * planned_steps(p)
             if per_exit and p.driving.mode == "compliance" and p.fastforward.enabled:
@@ -152,4 +213,4 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
         rows.append((pt.name, s))
         total += s
     return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured,
-            "largest": sorted(rows, key=lambda r: -r[1])[:5]}
+            "timed_points": n_timed, "step_mode_factor": factor, "largest": sorted(rows, key=lambda r: -r[1])[:5]}

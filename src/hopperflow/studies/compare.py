@@ -14,8 +14,8 @@ difference of the means over runs, Welch, inside the margin stated before
 running; relative margins but α's, which is absolute); the distributions of
 the steady exit intervals and, under compliance, of g where clogs break are
 compared by the run-permutation test (analysis.comparison.two_sample_p).
-CPU per point comes from the Snakemake benchmark files beside each folder
-(``<folder>/../benchmarks``, or ``--reference-benchmarks`` and
+CPU per point comes from the Snakemake benchmark files of each folder
+(``<folder>/benchmarks`` if there is one, else ``<folder>/../benchmarks``; or ``--reference-benchmarks`` and
 ``--candidate-benchmarks``), summed over the seeds both sides have one for.
 """
 
@@ -24,6 +24,8 @@ from __future__ import annotations
 import argparse
 import math
 import re
+import shlex
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -51,7 +53,9 @@ def matched_runs(ref: Path, cand: Path) -> dict[str, list[str]]:
 
 
 def _cpu(folder: Path, bench: Path | None, rel: str) -> float:
-    base = bench if bench is not None else folder.parent / "benchmarks"
+    # the workflow keeps benchmark files beside results/, inside any other results_dir
+    base = bench if bench is not None else (
+        folder / "benchmarks" if (folder / "benchmarks").is_dir() else folder.parent / "benchmarks")
     tsv = base / "simulate" / Path(rel).relative_to("runs").with_suffix(".tsv")
     return _bench_cpu(tsv) if tsv.exists() else math.nan
 
@@ -103,8 +107,11 @@ def _se(x) -> float:
     return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
 
 
-def markdown(rows: list[dict], title: str) -> str:
-    out = [f"# {title}", "",
+def markdown(rows: list[dict], title: str, command: str = "") -> str:
+    out = [f"# {title}", ""] + ([f"Written by `{command}`.", ""] if command else []) + [
+           "Per point and observable: the mean over runs ± its standard error on each side, the difference's 90% "
+           "interval (Welch) and whether it lies inside the margin (equivalence, two one-sided tests at 5%); the "
+           "distributions by the KS distance with a p-value from permuting whole runs.", "",
            "| point | n | observable | reference ± SE | candidate ± SE | difference, 90% interval | margin "
            "| within | permutation p | CPU candidate/reference (runs) |",
            "|---|---|---|---|---|---|---|---|---|---|"]
@@ -142,7 +149,8 @@ def main(argv=None) -> int:
     rows = compare(args.reference, args.candidate, margins, args.reference_benchmarks, args.candidate_benchmarks)
     if not rows:
         ap.error(f"no run files present in both {args.reference}/runs and {args.candidate}/runs")
-    text = markdown(rows, args.title)
+    shown = [a for a in (argv if argv is not None else sys.argv[1:]) if a not in ("--markdown", str(args.markdown))]
+    text = markdown(rows, args.title, "python -m hopperflow.studies.compare " + " ".join(shlex.quote(a) for a in shown))
     if args.markdown:
         write_text_atomic(text, args.markdown)
     print(text, end="")
