@@ -102,6 +102,51 @@ def test_a_tight_tolerance_shrinks_the_step_with_rejections_and_it_grows_back():
     assert int(e.info[I_LEVEL]) > TICKS_PER_DT // 2
 
 
+def test_an_exit_is_interpolated_within_the_short_step_that_carries_it():
+    """A lone droplet on the axis of a wide exit moves at speed g: its centre crosses x = 0 at -x0 / g, which
+    linear interpolation within any step gives to rounding, whatever the step the controller chose."""
+    from hopperflow.engine import Engine
+
+    p = params({"hopper": {"exit_width": 4.0, "channel_width": 20.0}, "driving": {"mode": "fixed", "g": 0.01},
+                "integrator": {"step": "adaptive"}})
+    x0 = -3.3
+    e = Engine(p, np.array([[x0, 0.0]]), np.array([1.0]), np.arange(1), np.random.default_rng(0))
+    exits = e.advance(e.grid_ticks(400.0))
+    assert len(exits) == 1 and exits[0][1] == 0
+    assert exits[0][0] == pytest.approx(-x0 / 0.01, rel=1e-9)
+    assert int(e.info[I_LEVEL]) == int(e.ctrl[C_SPAN]) // 2  # long steps: the crossing fell inside one
+
+
+def test_a_long_step_leaving_the_neighbour_list_rebuilds_it_and_never_accepts_a_stale_pair():
+    """A droplet that has crept nearly half a skin since the list was built and is faster than the last speed
+    seen (as after an avalanche starts): the pair's long step leaves the list's safe region.  The list is
+    rebuilt and the pair redone; the droplet moves at its speed, and no pair is accepted from buffers the
+    short steps did not fill."""
+    from hopperflow.state import C_SKIN, I_VMAX, S_FLOORED, S_REBUILDS
+
+    e = free_engine([[0.0, 0.0]], [1.0], driving__g=1.0, integrator__step="adaptive")
+    e.advance(e.grid_ticks(0.2))
+    q, half_skin = e.ctrl[C_DT], 0.5 * e.ctrl[C_SKIN]
+    for ticks in (2, 32):
+        e.nb.ref[0, 0] = e.pos[0, 0] - (half_skin - 1.5 * q)
+        e.info[I_VMAX] = 0.0
+        x0, t0, builds = e.pos[0, 0], e.time, e.stats[S_REBUILDS]
+        e.advance(ticks)
+        assert e.pos[0, 0] - x0 == pytest.approx(e.time - t0, rel=1e-9)  # speed g = 1
+        assert e.stats[S_REBUILDS] > builds
+    assert e.stats[S_FLOORED] == 0
+
+
+def test_the_longest_pair_is_checkpointed_with_the_run(small_packing):
+    """The cap comes from the radii at the start, which a resumed run's droplets need not share."""
+    e = make_run(params(ADAPTIVE), small_packing).e
+    st = e.state()
+    e2 = make_run(params(ADAPTIVE), small_packing).e
+    e2.ctrl[C_SPAN] = 2
+    e2.restore(st)
+    assert e2.ctrl[C_SPAN] == e.ctrl[C_SPAN]
+
+
 ADAPTIVE = {**COMPLIANCE, "integrator": {**SMALL["integrator"], "step": "adaptive", "error_tol": 1e-3},
             "run": {"exits": 40, "transient_exits": 10, "snapshot_times": [33.3, 250.0]}}
 

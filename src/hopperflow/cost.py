@@ -39,7 +39,7 @@ from pathlib import Path
 
 import yaml
 
-from .params import load_params
+from .params import SPEC, load_params
 from .runfile import open_run
 from .sweeps import all_points, engine_config
 
@@ -111,6 +111,13 @@ def planned_time(p, rates: dict) -> float:
     return min(t)
 
 
+def fixed_steps(p):
+    """The same parameters with fixed steps (the adaptive keys at their defaults)."""
+    ig = SPEC["integrator"]
+    return p.replace({"integrator.step": "fixed", "integrator.error_tol": ig["error_tol"].default,
+                      "integrator.dt_max": ig["dt_max"].default})
+
+
 def step_mode_factor(runs) -> float | None:
     """Median ratio of adaptive to fixed-step CPU per simulated time over the fixed-g points measured both ways."""
     fixed, adaptive = {}, {}
@@ -118,8 +125,7 @@ def step_mode_factor(runs) -> float | None:
         p = r["p"]
         if p.driving.mode != "fixed" or r["time"] <= 0:
             continue
-        q = p.replace({"integrator.step": "fixed", "integrator.error_tol": 1e-3, "integrator.dt_max": math.inf})
-        key = q.digest(exclude=STOPS_EXCLUDE)
+        key = fixed_steps(p).digest(exclude=STOPS_EXCLUDE)
         (adaptive if p.integrator.step == "adaptive" else fixed).setdefault(key, []).append(r["cpu"] / r["time"])
     ratios = [_median(adaptive[k]) / _median(fixed[k]) for k in adaptive if k in fixed]
     return _median(ratios) if ratios else None
@@ -194,9 +200,7 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
             if own is not None:
                 timed = own["cpu_per_time"] * planned_time(p, own)
             elif p.integrator.step == "adaptive" and factor is not None:
-                q = p.replace({"integrator.step": "fixed", "integrator.error_tol": 1e-3,
-                               "integrator.dt_max": math.inf})
-                base = rates.get(q.digest(exclude=STOPS_EXCLUDE))
+                base = rates.get(fixed_steps(p).digest(exclude=STOPS_EXCLUDE))
                 if base is not None:
                     timed = factor * base["cpu_per_time"] * planned_time(p, base)
         if measured is not None:

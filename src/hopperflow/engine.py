@@ -45,6 +45,7 @@ from .state import (
     C_DT,
     C_SIZE,
     C_SKIN,
+    C_SPAN,
     I_ERR_DROPLET,
     I_ERR_VALUE,
     I_G,
@@ -309,6 +310,7 @@ class Engine:
     def _fail(self, code):
         p = self.p
         t = self.time
+        at = f"{'tick' if self.adaptive else 'step'} {self.step}"
         i = int(self.info[I_ERR_DROPLET])
         did = int(self.ids[i]) if i < self.n else -1
         rmin = float(self.rad[: self.n].min()) if self.n else p.droplets.radius_mean
@@ -322,17 +324,17 @@ class Engine:
         )
         if code in (RET_NONFINITE, RET_RUNAWAY):
             what = "non-finite position" if code == RET_NONFINITE else f"runaway speed {self.info[I_ERR_VALUE]:.3g}"
-            msg = f"{what} of droplet {did} at t = {t:.6g} (step {self.step}); likely cause: {hint}"
+            msg = f"{what} of droplet {did} at t = {t:.6g} ({at}); likely cause: {hint}"
         elif code == RET_NOCONV:
             msg = (f"viscous solver did not reach tol = {p.integrator.tol:g} in {p.integrator.max_iter} iterations "
-                   f"at t = {t:.6g} (step {self.step}); raise integrator.max_iter or tol, or check dt ({hint})")
+                   f"at t = {t:.6g} ({at}); raise integrator.max_iter or tol, or check dt ({hint})")
         elif code == RET_LOGDOMAIN:
             arg = log_argument(self.info[I_ERR_VALUE], p.driving.stiffness)
             msg = (f"1 + s A_excess = {arg:.6g} <= 0 at t = {t:.6g} "
-                   f"(step {self.step}): g = ln(1 + s A_excess) is undefined; far more has flowed out than the "
+                   f"({at}): g = ln(1 + s A_excess) is undefined; far more has flowed out than the "
                    f"pump supplied (driving.stiffness {p.driving.stiffness:g} too large for this rate?)")
         else:
-            msg = f"kernel returned code {code} at t = {t:.6g} (step {self.step})"
+            msg = f"kernel returned code {code} at t = {t:.6g} ({at})"
         raise SimulationError(msg)
 
     # ---- inspection -------------------------------------------------------
@@ -363,6 +365,8 @@ class Engine:
             "nb_valid": int(self.nb.meta[M_VALID]), "rng": self.rng.bit_generator.state,
             "stages": self.work.k[:, :n].copy(),  # the exact solver's guesses read them
             "skin": float(self.ctrl[C_SKIN]),  # widened by the kernel if droplets outrun it
+            # adaptive steps' longest pair: from the radii at the start, which later droplets may not share
+            "span": float(self.ctrl[C_SPAN]),
         }
 
     def restore(self, st: dict):
@@ -378,6 +382,7 @@ class Engine:
         self.rng.bit_generator.state = st["rng"]
         self.work.k[:, :n] = st["stages"]
         self.ctrl[C_SKIN] = st["skin"]
+        self.ctrl[C_SPAN] = st["span"]
         if int(st["nb_valid"]):
             # rebuild exactly the list the interrupted run had: same reference positions
             self.nb = fresh_list(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom, self.nb)

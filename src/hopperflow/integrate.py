@@ -385,25 +385,27 @@ def _largest_gap(n, a, b):
 def _step_pair(d, n, tick, m, geom, drive, ctrl, nb, w, c, last):
     """Step doubling over 2m ticks: one step of 2m into w.xbig, then two of m (w.xmid, w.vmid; w.xnew, w.k).
 
-    Returns (code, error estimate): code 0, an error code, or -1 (a stage
-    left the list's safe region).  The estimate is max |x(two steps) -
-    x(one step)| / (2^p - 1), Richardson's for a local error of order
-    h^(p+1) (p = ctrl[C_ORDER]).  The long step sees everything the short
-    ones do, the lagged scheme's first-order lag included (its stages read
-    the previous stage's velocities, over twice the interval), which an
-    embedded pair of the same lagged stages would not.
+    Returns (code, error estimate).  Code 0: both short steps were taken (their
+    results are in the buffers); -2: the long step left the list's safe region
+    (nothing else was computed); -1: a short step did; else a short step's error.
+    The estimate is max |x(two steps) - x(one step)| / (2^p - 1), Richardson's
+    for a local error of order h^(p+1) (p = ctrl[C_ORDER]), or inf when the
+    long step itself failed (no solution, a log of a non-positive number at a
+    later stage: it may exceed the stability limit, the short ones may not).
+    The long step sees everything the short ones do, the lagged scheme's
+    first-order lag included (its stages read the previous stage's
+    velocities, over twice the interval), which an embedded pair of the same
+    lagged stages would not.
     """
     pos, vel, rad = d.pos, d.vel, d.rad
     code = take_step(pos, vel, rad, n, tick, 2 * m, geom, drive, ctrl, nb, w, c)
-    if code != 0 and code != -1:
-        return code, 0.0  # the first stage failed: the short steps share it
-    # the long step may go beyond the stability limit of the stiffest contact modes (the short ones may not,
-    # see control_array): leaving the list's safe region or blowing up is then only a large error
     if code == -1:
-        return 0, math.inf
-    _copy_rows(n, w.xbig, w.xnew)
+        return -2, 0.0
+    shared = code == 0  # the short steps share the long one's first stage only if it completed
+    if shared:
+        _copy_rows(n, w.xbig, w.xnew)
     c.stats[S_ESTIMATES] += 1
-    code = take_step(pos, vel, rad, n, tick, m, geom, drive, ctrl, nb, w, c, True)
+    code = take_step(pos, vel, rad, n, tick, m, geom, drive, ctrl, nb, w, c, shared)
     if code != 0:
         return code, 0.0
     _copy_rows(n, w.xmid, w.xnew)
@@ -411,6 +413,8 @@ def _step_pair(d, n, tick, m, geom, drive, ctrl, nb, w, c, last):
     code = take_step(w.xmid, w.vmid, rad, n, tick + m, m, geom, drive, ctrl, nb, w, c)
     if code != 0:
         return code, 0.0
+    if not shared:
+        return 0, math.inf
     return 0, _largest_gap(n, w.xnew, w.xbig) / (2.0 ** ctrl[C_ORDER] - 1.0)
 
 
@@ -460,10 +464,25 @@ def advance_adaptive(d, n, tick0, nticks, geom, drive, ctrl, w, nb, c):
             dist = math.sqrt(disp2 if disp2 >= 0.0 else max_displacement2(d.pos, nb.ref, n))
             need = dist + 2.0 * (2 * m) * q * info[I_VMAX] >= half_skin
         redo = 0
+        fresh = False
         while True:
-            if need and not _rebuild(d, n, ctrl, geom, nb, c):
-                return RET_NBCAP, tick - tick0
+            if need:
+                if not _rebuild(d, n, ctrl, geom, nb, c):
+                    return RET_NBCAP, tick - tick0
+                fresh = True
             code, err = _step_pair(d, n, tick, m, geom, drive, ctrl, nb, w, c, last)
+            if code == -2:
+                # the long step left the list: rebuild and redo; from a fresh list it is only a large
+                # error (the long step may be unstable), unless it is already the shortest, which then
+                # outruns the skin like a short step would
+                if not fresh:
+                    need = True
+                    stats[S_REDOS] += 1
+                    continue
+                if m > 1:
+                    code, err = 0, math.inf
+                    break
+                code = -1
             if code == -1:
                 if redo > 0:
                     ctrl[C_SKIN] *= 2.0
@@ -481,6 +500,7 @@ def advance_adaptive(d, n, tick0, nticks, geom, drive, ctrl, w, nb, c):
             stats[S_REJECTS] += 1
             info[I_LEVEL] = m // 2
             continue
+        # from here on the pair's two short steps were computed from this state (never a rejected one's)
         if err > tol:
             stats[S_FLOORED] += 1
         # accept both steps: the first from d.pos to xmid, the second from xmid to xnew
