@@ -79,9 +79,9 @@ def test_slow_motion_grows_the_step_to_the_stability_cap_and_no_further():
     q = e.ctrl[C_DT]
     assert q == p.integrator.dt / TICKS_PER_DT
     cap = step_cap(p, e.rad[:1])
-    assert cap == pytest.approx(dt_limit("rk4", 0.7, "linear"), rel=0.05)  # smallest radius 1 - 3 x 0.1
+    assert cap == pytest.approx(0.9 * dt_limit("rk4", 0.7, "linear"), rel=0.05)  # smallest radius 1 - 3 x 0.1
     span = int(e.ctrl[C_SPAN])
-    assert (span // 2) * q <= 0.9 * cap < span * q
+    assert (span // 2) * q <= cap < span * q
     e.advance(e.grid_ticks(200.0))
     assert int(e.info[I_LEVEL]) == span // 2
     assert e.pos[0, 0] + 1000.0 == pytest.approx(1e-3 * 200.0, rel=1e-9)
@@ -89,7 +89,7 @@ def test_slow_motion_grows_the_step_to_the_stability_cap_and_no_further():
     assert e.stats[S_STEPS] + e.stats[S_ESTIMATES] < 2000 / 4
     capped = free_engine([[0.0, 0.0]], [1.0], driving__g=1e-3, integrator__step="adaptive", integrator__dt_max=0.2)
     capped.advance(capped.grid_ticks(50.0))
-    assert int(capped.info[I_LEVEL]) * q <= 0.9 * 0.2
+    assert int(capped.info[I_LEVEL]) * q == pytest.approx(0.2)  # dt_max itself: a power of two of ticks
 
 
 def test_a_tight_tolerance_shrinks_the_step_with_rejections_and_it_grows_back():

@@ -62,7 +62,6 @@ METHODS = {"euler": 0, "rk2": 1, "rk4": 2}
 ORDERS = {"euler": 1, "rk2": 2, "rk4": 4}
 VISCOUS = {"exact": 0, "lagged": 1}
 MAX_SPAN = 2**20  # the longest step pair in ticks, whatever the cap
-STABLE_FRACTION = 0.9  # of the stability limit: the longest accepted step (so it still damps the stiffest mode)
 
 # return codes of advance()
 (RET_DONE, RET_REMOVE, RET_NONFINITE, RET_RUNAWAY, RET_NOCONV, RET_LOGDOMAIN, RET_EXITBUF, RET_NBCAP,
@@ -74,9 +73,9 @@ def control_array(p, step_cap: float = math.inf) -> np.ndarray:
 
     ``step_cap``: adaptive steps' longest accepted step (stability.step_cap);
     the longest pair is the largest power of two of ticks whose half is at
-    most STABLE_FRACTION of it.  A pair's long step, only an error estimate,
-    may then be unstable for the stiffest modes: it over-estimates their
-    error (never under-estimates it), so the controller stays safe.
+    most that.  A pair's long step, only an error estimate, may then be
+    unstable for the stiffest modes: it over-estimates their error (never
+    under-estimates it), so the controller stays safe.
     The error's order p: the method's with the exact solve; 1 with lagged
     velocities, whose one Jacobi sweep per stage over the previous stage's
     velocities lags by a first-order error whatever the method.
@@ -89,7 +88,7 @@ def control_array(p, step_cap: float = math.inf) -> np.ndarray:
         ctrl[C_ERRTOL] = ig.error_tol * p.droplets.radius_mean
         ctrl[C_ORDER] = 1 if ig.viscous == "lagged" else ORDERS[ig.method]
         span = 2
-        while span < MAX_SPAN and span * ctrl[C_DT] <= STABLE_FRACTION * step_cap:
+        while span < MAX_SPAN and span * ctrl[C_DT] <= step_cap:
             span *= 2
         ctrl[C_SPAN] = span
     ctrl[C_METHOD] = METHODS[ig.method]

@@ -56,12 +56,17 @@ def check_dt(p, radii) -> None:
             f"(or integrator.allow_unstable_dt: true to run anyway)")
 
 
-def step_cap(p, radii) -> float:
-    """Adaptive steps: the longest step (a pair's double-length step included) for this run.
+STABLE_FRACTION = 0.9  # of the stability limit: the longest accepted adaptive step (it still damps the stiffest mode)
 
-    The stability limit of the smallest droplet (as ``check_dt``), or
-    integrator.dt_max if smaller.  With integrator.allow_unstable_dt a
-    finite dt_max alone caps it.
+
+def step_cap(p, radii) -> float:
+    """Adaptive steps: the longest accepted step for this run.
+
+    STABLE_FRACTION of the stability limit of the smallest droplet (as
+    ``check_dt``), or integrator.dt_max if smaller.  With
+    integrator.allow_unstable_dt a finite dt_max alone caps it.  A pair's
+    long step, only an error estimate, is twice as long and may exceed the
+    limit (integrate.control_array).
     """
     from .radii import smallest_radius
 
@@ -72,4 +77,4 @@ def step_cap(p, radii) -> float:
     limit = dt_limit(ig.method, rmin, p.hopper.wall_force)
     if ig.allow_unstable_dt and math.isfinite(ig.dt_max):
         return ig.dt_max
-    return min(limit, ig.dt_max)
+    return min(STABLE_FRACTION * limit, ig.dt_max)
