@@ -39,7 +39,7 @@ from pathlib import Path
 
 import yaml
 
-from .params import SPEC, load_params
+from .params import fixed_steps, load_params
 from .runfile import open_run
 from .sweeps import all_points, engine_config
 
@@ -109,13 +109,6 @@ def planned_time(p, rates: dict) -> float:
     if rates["clog_rate"] > 0:
         t.append(run.clogs / rates["clog_rate"])
     return min(t)
-
-
-def fixed_steps(p):
-    """The same parameters with fixed steps (the adaptive keys at their defaults)."""
-    ig = SPEC["integrator"]
-    return p.replace({"integrator.step": "fixed", "integrator.error_tol": ig["error_tol"].default,
-                      "integrator.dt_max": ig["dt_max"].default})
 
 
 def step_mode_factor(runs) -> float | None:

@@ -19,7 +19,7 @@ import xarray as xr
 
 from .engine import Engine
 from .hopper import Hopper
-from .params import SPEC, ConfigError, load_params
+from .params import ConfigError, fixed_steps, load_params
 from .placement import deposit
 from .radii import initial_radii
 
@@ -33,12 +33,10 @@ SETTLE_CHUNK = 200  # steps between speed checks while settling
 
 def settle_params(p):
     """The parameters of the settling run: fixed packing g, exit blocked, no replacement."""
-    return p.replace({
+    # fixed steps, whatever the run's: a packing is shared by runs that differ only in their steps
+    return fixed_steps(p).replace({
         "driving.mode": "fixed", "driving.g": p.packing.g, "hopper.exit_blocked": True,
         "run.replace": False, "run.clogs": float("inf"), "run.max_time": p.packing.max_time,
-        # fixed steps, whatever the run's: a packing is shared by runs that differ only in their steps
-        "integrator.step": "fixed", "integrator.error_tol": SPEC["integrator"]["error_tol"].default,
-        "integrator.dt_max": float("inf"),
     })
 
 

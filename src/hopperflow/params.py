@@ -28,7 +28,7 @@ import yaml
 from . import yamlio
 from .errors import ConfigError
 
-__all__ = ["SPEC", "ConfigError", "Params", "load_params", "parse_override"]
+__all__ = ["SPEC", "ConfigError", "Params", "fixed_steps", "load_params", "parse_override"]
 
 INF = math.inf
 
@@ -104,8 +104,8 @@ SPEC: dict[str, dict[str, Key]] = {
         "step": Key("str", "fixed", choices=("fixed", "adaptive")),
         "error_tol": Key("float", 1.0e-3, _between(1e-9, 1), "in [1e-9, 1] (units of radius_mean: the largest "
                          "position error of a step pair, estimated by step doubling; adaptive steps only)"),
-        "dt_max": Key("float", INF, _gt(0), "> 0 or .inf (adaptive steps: the longest step; .inf = the stability "
-                      "limit of the smallest droplet)", inf_ok=True),
+        "dt_max": Key("float", INF, _gt(0), "> 0 or .inf (adaptive steps: the longest step; .inf = 0.9 of the "
+                      "stability limit of the smallest droplet)", inf_ok=True),
     },
     "clog": {
         "quiet_time": Key("float", 100.0, _gt(0), "> 0 (simulation time units)"),
@@ -349,8 +349,7 @@ def _adaptive(integ: dict) -> list[str]:
     """The adaptive steps' keys mean nothing with fixed steps: setting one there is a mistake worth naming."""
     if integ["step"] == "fixed":
         return [f"integrator.{k} = {integ[k]!r}: read only with integrator.step: adaptive (the step is fixed)"
-                for k, default in (("error_tol", SPEC["integrator"]["error_tol"].default), ("dt_max", INF))
-                if integ[k] != default]
+                for k in ("error_tol", "dt_max") if integ[k] != SPEC["integrator"][k].default]
     if integ["dt_max"] < integ["dt"]:
         return [f"integrator.dt_max = {integ['dt_max']!r}: must be >= integrator.dt ({integ['dt']}), the first step"]
     return []
@@ -414,6 +413,14 @@ def _step_counts(p: dict) -> list[str]:
     unit = "steps of integrator.dt" if tick == dt else f"clock ticks (integrator.dt / {TICKS_PER_DT}) of integrator.dt"
     return [f"{k} = {t!r}: {t / tick:.3g} {unit} = {dt!r}, more than {MAX_STEPS:g} (a shorter time "
             "or a longer dt)" for k, t in times.items() if not t / tick <= MAX_STEPS]
+
+
+def fixed_steps(p: Params) -> Params:
+    """The same parameters with fixed steps, the adaptive steps' keys at their defaults (a packing is settled
+    so; a cost is looked up so)."""
+    ig = SPEC["integrator"]
+    return p.replace({"integrator.step": "fixed", "integrator.error_tol": ig["error_tol"].default,
+                      "integrator.dt_max": ig["dt_max"].default})
 
 
 def parse_override(text: str) -> tuple[str, Any]:
