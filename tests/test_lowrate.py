@@ -40,3 +40,12 @@ def test_the_table_states_groups_cuts_and_differences(tmp_path, capsys):
     assert "| a | 6 | 4800 |" in text and "x_min at P95" in text and "| a | b |" in text
     with pytest.raises(SystemExit):
         lowrate.main(["--group", f"x={tmp_path}/none*.nc"])
+
+
+def test_a_table_states_the_command_as_typed_without_its_destination():
+    from hopperflow.provenance import module_command
+
+    argv = ["--group", "N500 r1e-4=results/runs/*.nc", "--markdown", "docs/t.md", "--compare", "a b", "c"]
+    assert module_command("hopperflow.studies.lowrate", argv) == (
+        "python -m hopperflow.studies.lowrate --group 'N500 r1e-4=results/runs/*.nc' --compare 'a b' c")
+    assert module_command("m", ["x", "--markdown=t.md"]) == "python -m m x"

@@ -51,6 +51,21 @@ def provenance() -> dict[str, str]:
             "numba_version": _numba_version(), "python_version": platform.python_version()}
 
 
+def module_command(module: str, argv=None, drop: str = "--markdown") -> str:
+    """The command line a ``python -m`` table writer ran with, as typed, without the file it wrote to (``drop``
+    and its value): what a generated table states as the command that reproduces it."""
+    args, kept = list(sys.argv[1:] if argv is None else argv), []
+    skip = False
+    for a in args:
+        if skip:
+            skip = False
+        elif a == drop:
+            skip = True
+        elif not a.startswith(drop + "="):
+            kept.append(a)
+    return shlex.join(["python", "-m", module, *kept])
+
+
 def history() -> str:
     """CF ``history``: when (ISO 8601, UTC) and by which command line the file was made."""
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")

@@ -24,8 +24,6 @@ from __future__ import annotations
 import argparse
 import math
 import re
-import shlex
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +32,7 @@ import yaml
 
 from ..analysis.comparison import two_sample_p
 from ..output import write_text_atomic
+from ..provenance import module_command
 from .accuracy import _bench_cpu, run_observables, run_samples
 from .scenes import ABSOLUTE, equivalence
 
@@ -149,8 +148,7 @@ def main(argv=None) -> int:
     rows = compare(args.reference, args.candidate, margins, args.reference_benchmarks, args.candidate_benchmarks)
     if not rows:
         ap.error(f"no run files present in both {args.reference}/runs and {args.candidate}/runs")
-    shown = [a for a in (argv if argv is not None else sys.argv[1:]) if a not in ("--markdown", str(args.markdown))]
-    text = markdown(rows, args.title, "python -m hopperflow.studies.compare " + " ".join(shlex.quote(a) for a in shown))
+    text = markdown(rows, args.title, module_command("hopperflow.studies.compare", argv))
     if args.markdown:
         write_text_atomic(text, args.markdown)
     print(text, end="")

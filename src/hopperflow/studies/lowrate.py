@@ -28,6 +28,7 @@ import xarray as xr
 from ..analysis.ensemble import bootstrap_runs, pooled_alpha
 from ..analysis.tails import power_law_alpha
 from ..output import write_text_atomic
+from ..provenance import module_command
 from ..summaries import steady_intervals
 
 QUANTILES = (50, 70, 80, 90, 95)
@@ -123,9 +124,7 @@ def main(argv=None) -> int:
     for a, b in args.compare:
         if a not in groups or b not in groups:
             ap.error(f"--compare {a} {b}: both must be group labels ({', '.join(groups)})")
-    command = "python -m hopperflow.studies.lowrate " + " ".join(
-        f"--group '{s}'" for s in args.group) + "".join(f" --compare '{a}' '{b}'" for a, b in args.compare)
-    text = markdown(groups, [tuple(c) for c in args.compare], command)
+    text = markdown(groups, [tuple(c) for c in args.compare], module_command("hopperflow.studies.lowrate", argv))
     if args.markdown:
         write_text_atomic(text, args.markdown)
     print(text, end="")
