@@ -20,9 +20,13 @@ def test_fast_forward_that_never_succeeds_changes_nothing(small_packing):
     assert_same_data(run_dataset(ref), run_dataset(run))
 
 
-@pytest.fixture(scope="module")
-def ff_run(small_packing):
-    return make_run(params(SLOW, fastforward__enabled=True), small_packing).execute()
+# today's implicit solver, and the cheaper one: the incomplete factorization with the list kept between tries
+SOLVERS = {"jacobi": {}, "ilu_reuse": {"fastforward__preconditioner": "ilu", "fastforward__reuse_list": True}}
+
+
+@pytest.fixture(scope="module", params=sorted(SOLVERS))
+def ff_run(small_packing, request):
+    return make_run(params(SLOW, fastforward__enabled=True, **SOLVERS[request.param]), small_packing).execute()
 
 
 def test_fast_forward_jumps_and_keeps_the_bookkeeping_exact(ff_run):
@@ -54,6 +58,8 @@ def test_fast_forward_resumes_bit_for_bit(small_packing, ff_run, tmp_path):
 
     make_run(p, small_packing).execute(checkpoint=save_once)
     assert ck.exists()
+    # the reusing run's checkpoint holds the list its next try reuses (rebuilt from it as it was)
+    assert (ckpt.load(ck, "k")["engine"]["implicit_list"] is not None) == p.fastforward.reuse_list
     resumed = make_run(p, small_packing)
     ckpt.restore(resumed, ckpt.load(ck, "k"))
     assert resumed.ff.active
@@ -77,11 +83,13 @@ def test_bench_exits_sets_fixed_against_adaptive_steps_side_by_side(capsys):
     from hopperflow import bench_exits
 
     assert bench_exits.main(["--n", "30", "--exits", "3", "--rates", "1e-2", "--g", "0.02", "--ff", "on",
-                             "--steps", "fixed", "adaptive", "--repeats", "1"]) == 0
+                             "--steps", "fixed", "adaptive", "--solver", "jacobi", "ilu_reuse",
+                             "--repeats", "1"]) == 0
     out = capsys.readouterr().out.strip().splitlines()
     assert {kv.split("=")[0] for kv in out[-1].split()[1:]} == {
-        "0.01:ff", "0.01:ff:adaptive", "g0.02:ff", "g0.02:ff:adaptive"}
-    assert sum("fixed steps / adaptive steps" in ln for ln in out) == 2
+        f"{s}:ff{m}" for s in ("0.01", "g0.02") for m in ("", ":ilu_reuse", ":adaptive", ":adaptive:ilu_reuse")}
+    # every other setting against today's, per scene
+    assert sum(ln.startswith(("0.01:ff: today's / ", "g0.02:ff: today's / ")) for ln in out) == 6
 
 
 def test_fixed_g_fast_forward_finds_the_same_clog_in_fewer_steps(small_packing):

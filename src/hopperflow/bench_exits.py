@@ -1,7 +1,8 @@
 """Benchmark the CPU time per exit against the flux: fixed or fast-forward, fixed or adaptive steps.
 
     python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4] [--g 0.002]
-                                     [--ff off on] [--steps fixed] [--error-tol 1e-3] [--repeats 3]
+                                     [--ff off on] [--steps fixed] [--error-tol 1e-3]
+                                     [--solver jacobi ilu_reuse] [--repeats 3]
 
 The compliance scene of the speed/accuracy study (w/d 1.4, s = 1e-4, RK4
 with dt = 0.1, viscous lagged) at each rate, and the fixed-g scene at each
@@ -10,13 +11,16 @@ goes to ``--exits`` exits (the ramp from g = 0 included, since
 fast-forward must cover it too); a fixed-g run goes to ``--exits`` exits,
 its clogs cleared by the clog rule as in the study.  Each runs once per
 combination of ``--ff`` (fast-forward off or on) and ``--steps`` (fixed
-dt = 0.1, or adaptive with ``--error-tol``).  Runs without fast-forward at
+dt = 0.1, or adaptive with ``--error-tol``) and, with fast-forward, of
+``--solver`` (the implicit steps' linear solver: ``jacobi``, today's block
+Jacobi with a list built for each try, or ``ilu_reuse``, the incomplete
+factorization with the list kept while it holds).  Runs without fast-forward at
 rates below 1e-3 stop at ``--max-time`` instead (their cost per exit is flat
 in time, so a part measures it).  Each run is repeated ``--repeats`` times
 (same seed: the same run, so only the timing varies) and the median of the
 process's CPU time kept.  Prints CPU seconds per exit, the ratios between
 rates and between step modes, all measured side by side in this process;
-the final line is ``bench_exits: <scene>:<ff|fixed>[:adaptive]=<s per exit> ...``.
+the final line is ``bench_exits: <scene>:<ff|fixed>[:adaptive][:ilu_reuse]=<s per exit> ...``.
 """
 
 from __future__ import annotations
@@ -32,9 +36,13 @@ from .packing import make_packing
 from .params import load_params
 from .run import Run
 
+# the implicit steps' linear solver: fastforward.preconditioner and fastforward.reuse_list
+SOLVERS = {"jacobi": {"preconditioner": "jacobi", "reuse_list": False},
+           "ilu_reuse": {"preconditioner": "ilu", "reuse_list": True}}
+
 
 def scene(n: int, rate: float | None, exits: int, ff: bool, max_time: float, g: float | None = None,
-          step: str = "fixed", error_tol: float | None = None):
+          step: str = "fixed", error_tol: float | None = None, solver: str = "jacobi"):
     """The benchmark's parameters: compliance at ``rate``, or fixed ``g``."""
     drive = ({"mode": "fixed", "g": g} if g is not None else {"mode": "compliance", "rate": rate, "stiffness": 1e-4})
     integ = {"method": "rk4", "dt": 0.1, "viscous": "lagged", "step": step}
@@ -44,7 +52,7 @@ def scene(n: int, rate: float | None, exits: int, ff: bool, max_time: float, g: 
         "droplets": {"n": n}, "hopper": {"exit_width": 1.4, "channel_width": 10.0 if n <= 200 else 20.0},
         "integrator": integ, "driving": drive,
         "run": {"exits": exits, "transient_exits": 0, "max_time": max_time, "seed": 1},
-        "fastforward": {"enabled": ff},
+        "fastforward": {"enabled": ff, **SOLVERS[solver]},
     })
 
 
@@ -68,6 +76,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ff", choices=("off", "on"), nargs="+", default=["off", "on"])
     ap.add_argument("--steps", choices=("fixed", "adaptive"), nargs="+", default=["fixed"])
     ap.add_argument("--error-tol", type=float, default=None, help="adaptive steps' integrator.error_tol")
+    ap.add_argument("--solver", choices=tuple(SOLVERS), nargs="+", default=["jacobi"],
+                    help="the implicit steps' linear solver (fast-forward runs only)")
     ap.add_argument("--max-time", type=float, default=2e5, help="cap of runs without fast-forward below r = 1e-3")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
@@ -77,30 +87,36 @@ def main(argv=None) -> int:
     pk = make_packing(scene(args.n, 1e-2, args.exits, False, np.inf))
     # compile everything once, outside the timings
     for step in args.steps:
-        cpu_per_exit(scene(args.n, 1e-2, 2, True, 2e3, step=step), pk)
+        for solver in args.solver:
+            cpu_per_exit(scene(args.n, 1e-2, 2, True, 2e3, step=step, solver=solver), pk)
     res = {}
-    print(f"{'scene':>8} {'ff':>6} {'steps':>9} {'exits':>6} {'sim time':>10} {'cpu s/exit':>11}")
+    print(f"{'scene':>8} {'ff':>6} {'steps':>9} {'solver':>10} {'exits':>6} {'sim time':>10} {'cpu s/exit':>11}")
     for label, r, g in scenes:
         for ff in (m == "on" for m in args.ff):
             for step in args.steps:
-                cap = args.max_time if (r is not None and r < 1e-3 and not ff) else np.inf
-                p = scene(args.n, r, args.exits, ff, cap, g=g, step=step, error_tol=args.error_tol)
-                timed = [cpu_per_exit(p, pk) for _ in range(args.repeats)]
-                s = statistics.median(x[0] for x in timed)
-                _, k, t = timed[0]
-                key = f"{label}:{'ff' if ff else 'fixed'}" + (":adaptive" if step == "adaptive" else "")
-                res[key] = s
-                print(f"{label:>8} {'on' if ff else 'off':>6} {step:>9} {k:>6d} {t:>10.4g} {s:>11.4f}", flush=True)
+                for solver in (args.solver if ff else ["jacobi"]):
+                    cap = args.max_time if (r is not None and r < 1e-3 and not ff) else np.inf
+                    p = scene(args.n, r, args.exits, ff, cap, g=g, step=step, error_tol=args.error_tol,
+                              solver=solver)
+                    timed = [cpu_per_exit(p, pk) for _ in range(args.repeats)]
+                    s = statistics.median(x[0] for x in timed)
+                    _, k, t = timed[0]
+                    key = (f"{label}:{'ff' if ff else 'fixed'}" + (":adaptive" if step == "adaptive" else "")
+                           + (f":{solver}" if solver != "jacobi" else ""))
+                    res[key] = s
+                    print(f"{label:>8} {'on' if ff else 'off':>6} {step:>9} {solver:>10} {k:>6d} {t:>10.4g} "
+                          f"{s:>11.4f}", flush=True)
     rates = sorted(args.rates)
     if len(rates) > 1:
         lo, hi = f"{rates[0]:g}", f"{rates[-1]:g}"
         for key in [k for k in res if k.startswith(hi + ":")]:
             tail = key[len(hi):]
             print(f"{tail[1:]}: s/exit at r = {lo} is {res[lo + tail] / res[key]:.1f} x that at r = {hi}")
-    if "adaptive" in args.steps and "fixed" in args.steps:
-        for key in [k for k in res if k.endswith(":adaptive")]:
-            base = key[: -len(":adaptive")]
-            print(f"{base}: fixed steps / adaptive steps = {res[base] / res[key]:.2f}")
+    # each setting against today's (fixed steps, block Jacobi) in the same scene and fast-forward mode
+    for key in res:
+        base = key.split(":adaptive")[0].split(":ilu_reuse")[0]
+        if key != base and base in res:
+            print(f"{base}: today's / {key[len(base) + 1:]} = {res[base] / res[key]:.2f}")
     print("bench_exits: " + " ".join(f"{k}={s:.4f}" for k, s in res.items()))
     return 0
 

@@ -38,7 +38,7 @@ from .integrate import (
     advance_adaptive,
     control_array,
 )
-from .neighbours import build_neighbours
+from .neighbours import build_neighbours, max_displacement2
 from .placement import fresh_droplet, place_at_back
 from .stability import check_dt, dt_limit, step_cap
 from .state import (
@@ -134,8 +134,11 @@ class Engine:
         self.work = new_work(self.cap)
         self.counters = new_counters(self.cap)
         self.info[I_LEVEL] = TICKS_PER_DT // 2  # adaptive: the first pair's long step is integrator.dt
-        self.iwork = None  # the implicit step's scratch and list, made on its first use
+        self.iwork = None  # the implicit step's scratch and list, made on their first use
         self.inb = None
+        # what the implicit list was built for (fastforward.reuse_list): the droplets' ids and the skin
+        self.inb_ids = None
+        self.inb_skin = 0.0
 
     # ---- the arrays by name ---------------------------------------------------
     pos = property(lambda self: self.drops.pos)
@@ -222,19 +225,26 @@ class Engine:
             self._fail(RET_LOGDOMAIN)
         if self.iwork is None:
             self.iwork = new_implicit_work(self.cap, self.work.ell)
+        if self.inb is None:
             self.inb = new_neighbour_list(self.cap)
         if self.iwork.ellm.shape != self.work.ell.shape:
             self.iwork = self.iwork._replace(ellm=np.zeros_like(self.work.ell))
         xtol = ff.xtol * self.p.droplets.radius_mean
-        # its own list, fresh, with a wider skin (a step may carry droplets a long way at low
-        # speed), widened again if the step still outruns it; the dynamics' list is left as
-        # it was, so a rejected step changes nothing
-        for factor in BE_SKIN_FACTORS:
-            skin = factor * self.ctrl[C_SKIN]
-            self.inb = fresh_list(self.pos, self.rad, n, skin, self.geom, self.inb)
+        kind = implicit.PRECONDITIONERS.index(ff.preconditioner)
+        # its own list with a wider skin (a step may carry droplets a long way at low speed), widened
+        # again if the step still outruns it; the dynamics' list is left as it was, so a rejected step
+        # changes nothing.  Fresh for each try, or (reuse_list) the last try's while it still holds
+        # the same droplets within a quarter of its skin of where it was built
+        skins = [None] if ff.reuse_list and self._implicit_list_holds() else []
+        for skin in skins + [f * self.ctrl[C_SKIN] for f in BE_SKIN_FACTORS]:
+            if skin is None:
+                skin = self.inb_skin
+            else:
+                self.inb = fresh_list(self.pos, self.rad, n, skin, self.geom, self.inb)
+                self.inb_ids, self.inb_skin = self.ids[:n].copy(), skin
             while True:
                 code = implicit.be_step(self.pos, self.vel, self.rad, n, g, h, self.geom, self.inb, 0.5 * skin,
-                                        self.work, self.iwork, xtol, ff.max_newton, ff.max_cg)
+                                        self.work, self.iwork, xtol, ff.max_newton, ff.max_cg, kind)
                 if code != implicit.BE_CONTACTS:
                     break
                 # more contacts than the rows (or the Jacobian's pair arrays) hold: widen and retry
@@ -246,6 +256,13 @@ class Engine:
         if code != implicit.BE_CONVERGED:
             return code, math.inf, out
         return code, float(implicit.step_error(self.pos, self.iwork.x1, self.vel, h, n)), out
+
+    def _implicit_list_holds(self) -> bool:
+        """Whether the implicit list was built for these droplets, all within a quarter skin of its build."""
+        n = self.n
+        if self.inb_ids is None or len(self.inb_ids) != n or not np.array_equal(self.inb_ids, self.ids[:n]):
+            return False
+        return max_displacement2(self.pos, self.inb.ref, n) < (0.25 * self.inb_skin) ** 2
 
     def accept_implicit(self, nsteps: int):
         """Apply the step ``implicit_step`` converged on: positions, clock, and the mean velocity."""
@@ -367,6 +384,9 @@ class Engine:
             "skin": float(self.ctrl[C_SKIN]),  # widened by the kernel if droplets outrun it
             # adaptive steps' longest pair: from the radii at the start, which later droplets may not share
             "span": float(self.ctrl[C_SPAN]),
+            # the implicit list a reusing run would try next (fastforward.reuse_list): rebuilt as it was
+            "implicit_list": None if self.inb_ids is None or not self.p.fastforward.reuse_list else {
+                "ref": self.inb.ref[:len(self.inb_ids)].copy(), "ids": self.inb_ids.copy(), "skin": self.inb_skin},
         }
 
     def restore(self, st: dict):
@@ -383,6 +403,12 @@ class Engine:
         self.work.k[:, :n] = st["stages"]
         self.ctrl[C_SKIN] = st["skin"]
         self.ctrl[C_SPAN] = st["span"]
+        il = st.get("implicit_list")
+        # only a list the next try could reuse matters (any other is rebuilt, as it would have been)
+        if il is not None and len(il["ids"]) == n and np.array_equal(il["ids"], self.ids[:n]):
+            self.inb = fresh_list(il["ref"], self.rad, n, il["skin"], self.geom,
+                                  self.inb if self.inb is not None else new_neighbour_list(self.cap))
+            self.inb_ids, self.inb_skin = il["ids"].copy(), float(il["skin"])
         if int(st["nb_valid"]):
             # rebuild exactly the list the interrupted run had: same reference positions
             self.nb = fresh_list(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom, self.nb)

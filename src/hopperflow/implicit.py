@@ -13,7 +13,8 @@ with M0 the viscous matrix of the contacts at x0 (the exact scheme's
 matrix, viscous.py) and g1 the driving at the step's end.  Newton on
 R(x) = M0 (x - x0) - h F(x): each correction solves
     (M0 - h dF/dx) d = -R
-by conjugate gradients with a 2x2 block-Jacobi preconditioner, dF/dx
+by conjugate gradients (preconditioned by 2x2 block Jacobi, or by an
+incomplete block factorization over the contacts), dF/dx
 assembled analytically per contact (linearize) and, for the walls, by
 central differences of the wall force.  M0 - h dF/dx is symmetric (up to
 the differencing of the wall blocks), and positive definite unless the
@@ -48,6 +49,9 @@ from .viscous import B_DROPLET, B_PLATE, apply_matrix
 
 # be_step outcomes
 BE_CONVERGED, BE_NONEWTON, BE_INDEFINITE, BE_CONTACTS, BE_EXIT, BE_SKIN = range(6)
+# the conjugate gradients' preconditioner (fastforward.preconditioner)
+PRECONDITIONERS = ("jacobi", "ilu")
+PRE_JACOBI, PRE_ILU = range(2)
 CG_RTOL = 1e-2  # inexact Newton: each linear solve to this relative residual
 NEWTON_RTOL = 1e-2  # Newton stops when its largest correction is below this fraction of xtol
 # largest h x growth rate accepted; below 1, BE amplifies a growing mode by 1/(1 - h lambda) >=
@@ -64,14 +68,14 @@ def _dot(a, b, n):
 
 
 @njit(cache=True)
-def linearize(x, rad, n, nb, n_wall, geom, pi, pj, pk, wk):
+def linearize(x, rad, n, nb, n_wall, geom, pi, pj, pk, wk, pq):
     """The force Jacobian at x as pair blocks and wall blocks; returns the number of contacts.
 
     For a contact, F_i = f(d) u with u = (x_i - x_j)/d and f = F0 (1 - d/(R_i + R_j)), so
     dF_i/dx_i = f'(d) u u^T + (f/d)(I - u u^T) =: A (and dF_i/dx_j = -A); ``pk`` holds
-    (A_xx, A_xy, A_yy) per contact.  Walls: the 2x2 Jacobian of wall_force by central
-    differences (it mixes funnel walls, channel walls and corners), ``wk``[i] per droplet
-    (zero away from walls).  Returns -1 if ``pi`` is too short.
+    (A_xx, A_xy, A_yy) per contact and ``pq`` its position in the list.  Walls: the 2x2
+    Jacobian of wall_force by central differences (it mixes funnel walls, channel walls and
+    corners), ``wk``[i] per droplet (zero away from walls).  Returns -1 if ``pi`` is too short.
     """
     start, idx, wall_cand = nb.start, nb.idx, nb.wall
     m = 0
@@ -96,6 +100,7 @@ def linearize(x, rad, n, nb, n_wall, geom, pi, pj, pk, wk):
                 fd = F0 * (1.0 / d - 1.0 / sr)
                 pi[m] = i
                 pj[m] = j
+                pq[m] = q
                 pk[m, 0] = fp * ux * ux + fd * (1.0 - ux * ux)
                 pk[m, 1] = (fp - fd) * ux * uy
                 pk[m, 2] = fp * uy * uy + fd * (1.0 - uy * uy)
@@ -153,25 +158,142 @@ def _preconditioner(rad, n, h, ncm, m, pi, pj, pk, wk, pre):
             pre[e, 2] -= h * pk[c, 1]
             pre[e, 3] -= h * pk[c, 2]
     for i in range(n):
-        det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
-        if not det > 0.0 or not pre[i, 0] > 0.0:
-            # a droplet squeezed between neighbours has a negative tangential stiffness of its
-            # own; the whole packing may still be stable (CG tells), so precondition it by
-            # its largest diagonal entry instead of giving up
-            big = max(pre[i, 0], pre[i, 3], B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
-            pre[i, 0] = 1.0 / big
-            pre[i, 1] = 0.0
-            pre[i, 2] = 0.0
-            pre[i, 3] = 1.0 / big
-            continue
-        a00 = pre[i, 3] / det
-        a01 = -pre[i, 1] / det
-        a10 = -pre[i, 2] / det
-        a11 = pre[i, 0] / det
-        pre[i, 0] = a00
-        pre[i, 1] = a01
-        pre[i, 2] = a10
-        pre[i, 3] = a11
+        # a droplet squeezed between neighbours has a negative tangential stiffness of its own; the
+        # whole packing may still be stable (CG tells), so precondition it by its largest diagonal entry
+        _invert_block(pre, i, B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
+
+
+@njit(cache=True)
+def _invert_block(pre, i, fallback):
+    """pre[i] := its inverse if it is positive definite, else the inverse of ``fallback`` x I."""
+    det = pre[i, 0] * pre[i, 3] - pre[i, 1] * pre[i, 2]
+    if not det > 0.0 or not pre[i, 0] > 0.0:
+        big = max(pre[i, 0], pre[i, 3], fallback)
+        pre[i, 0] = 1.0 / big
+        pre[i, 1] = 0.0
+        pre[i, 2] = 0.0
+        pre[i, 3] = 1.0 / big
+        return
+    a00 = pre[i, 3] / det
+    a01 = -pre[i, 1] / det
+    a10 = -pre[i, 2] / det
+    a11 = pre[i, 0] / det
+    pre[i, 0] = a00
+    pre[i, 1] = a01
+    pre[i, 2] = a10
+    pre[i, 3] = a11
+
+
+@njit(cache=True)
+def _factor_ilu(x0, rad, n, h, nb, ncm, m, pq, pk, wk, iw):
+    """An incomplete block factorization of J = M0 - h dF/dx: returns its off-diagonal entries, or -1.
+
+    The preconditioner is P = (D + L) D^-1 (D + L^T), L the strictly lower
+    block triangle of J itself on the pairs in contact at the start (M0's
+    drag) or at x1 (the Jacobian's), and D the diagonal blocks reduced as a
+    block Cholesky factorization would reduce them without fill-in,
+    D_j = J_jj - sum_(i<j) J_ij D_i^-1 J_ij (J's blocks are symmetric; the
+    wall blocks, differenced, are symmetrized).  P is symmetric positive
+    definite whenever every D_j is: a D_j that is not (a packing near its
+    yield point, where J itself may be indefinite) is replaced by its largest
+    diagonal entry, as block Jacobi does, so CG sees a positive definite
+    preconditioner always and negative curvature comes from J alone.  Unlike
+    block Jacobi it couples neighbours, the slow collective modes of a
+    contact network that keep Jacobi-preconditioned CG iterating.
+    ``iw.pre`` receives the inverted D, ``iw.cs``/``cj``/``cb`` the rows.
+    """
+    start, idx = nb.start, nb.idx
+    pre, cs, cj, cb = iw.pre, iw.cs, iw.cj, iw.cb
+    for i in range(n):
+        dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
+        pre[i, 0] = dg - h * wk[i, 0]
+        pre[i, 1] = -0.5 * h * (wk[i, 1] + wk[i, 2])
+        pre[i, 2] = pre[i, 1]
+        pre[i, 3] = dg - h * wk[i, 3]
+    c = 0
+    k = 0
+    for i in range(n):
+        cs[i] = k
+        for q in range(start[i], start[i + 1]):
+            j = idx[q]
+            bxx = 0.0
+            bxy = 0.0
+            byy = 0.0
+            hit = False
+            if c < m and pq[c] == q:
+                # the contact's force Jacobian: -h dF_i/dx_j = h A on the pair, -h A on both diagonals
+                bxx = h * pk[c, 0]
+                bxy = h * pk[c, 1]
+                byy = h * pk[c, 2]
+                for e in (i, j):
+                    pre[e, 0] -= bxx
+                    pre[e, 1] -= bxy
+                    pre[e, 2] -= bxy
+                    pre[e, 3] -= byy
+                hit = True
+                c += 1
+            dx = x0[i, 0] - x0[j, 0]
+            dy = x0[i, 1] - x0[j, 1]
+            sr = rad[i] + rad[j]
+            d2 = dx * dx + dy * dy
+            if d2 < sr * sr and d2 > 0.0:  # in M0: the pair drag's -B_DROPLET off the diagonal
+                bxx -= B_DROPLET
+                byy -= B_DROPLET
+                hit = True
+            if hit:
+                if k >= cj.shape[0]:
+                    return -1
+                cj[k] = j
+                cb[k, 0] = bxx
+                cb[k, 1] = bxy
+                cb[k, 2] = byy
+                k += 1
+    cs[n] = k
+    for i in range(n):
+        _invert_block(pre, i, B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i])
+        a00, a01, a10, a11 = pre[i, 0], pre[i, 1], pre[i, 2], pre[i, 3]
+        for e in range(cs[i], cs[i + 1]):
+            j = cj[e]
+            bxx, bxy, byy = cb[e, 0], cb[e, 1], cb[e, 2]
+            # D_j -= B D_i^-1 B (B = J_ij = J_ji, symmetric)
+            t00 = a00 * bxx + a01 * bxy
+            t01 = a00 * bxy + a01 * byy
+            t10 = a10 * bxx + a11 * bxy
+            t11 = a10 * bxy + a11 * byy
+            pre[j, 0] -= bxx * t00 + bxy * t10
+            pre[j, 1] -= bxx * t01 + bxy * t11
+            pre[j, 2] -= bxy * t00 + byy * t10
+            pre[j, 3] -= bxy * t01 + byy * t11
+    return k
+
+
+@njit(cache=True)
+def _apply_ilu(iw, n, r, z):
+    """z = P^-1 r for P = (D + L) D^-1 (D + L^T) (_factor_ilu): a forward and a backward sweep."""
+    pre, cs, cj, cb = iw.pre, iw.cs, iw.cj, iw.cb
+    for i in range(n):
+        z[i, 0] = r[i, 0]
+        z[i, 1] = r[i, 1]
+    # (D + L) y = r: rows in order, each scattering its solved block to the rows below
+    for i in range(n):
+        yx = pre[i, 0] * z[i, 0] + pre[i, 1] * z[i, 1]
+        yy = pre[i, 2] * z[i, 0] + pre[i, 3] * z[i, 1]
+        z[i, 0] = yx
+        z[i, 1] = yy
+        for e in range(cs[i], cs[i + 1]):
+            j = cj[e]
+            z[j, 0] -= cb[e, 0] * yx + cb[e, 1] * yy
+            z[j, 1] -= cb[e, 1] * yx + cb[e, 2] * yy
+    # (D + L^T) z = D y: z_i = y_i - D_i^-1 sum_(j>i) J_ij z_j, rows in reverse
+    for i in range(n - 1, -1, -1):
+        sx = 0.0
+        sy = 0.0
+        for e in range(cs[i], cs[i + 1]):
+            j = cj[e]
+            sx += cb[e, 0] * z[j, 0] + cb[e, 1] * z[j, 1]
+            sy += cb[e, 1] * z[j, 0] + cb[e, 2] * z[j, 1]
+        z[i, 0] -= pre[i, 0] * sx + pre[i, 1] * sy
+        z[i, 1] -= pre[i, 2] * sx + pre[i, 3] * sy
 
 
 @njit(cache=True)
@@ -181,8 +303,11 @@ def _precondition(pre, r, z, i):
 
 
 @njit(cache=True)
-def _newton_correction(rad, n, h, m, iw, max_cg, grow):
+def _newton_correction(rad, n, h, m, iw, max_cg, grow, kind):
     """CG on J d = -R (J = M0 - h dF/dx, vectors in ``iw.vec``) to CG_RTOL relative residual.
+
+    ``kind`` is the preconditioner (PRE_JACOBI: ``iw.pre`` per droplet, applied
+    inside the vector loops; PRE_ILU: _apply_ilu after them).
 
     Returns (status, work, grow): status 0 converged or out of iterations,
     1 zero residual (x1 already solves the step), 2 negative curvature
@@ -197,7 +322,11 @@ def _newton_correction(rad, n, h, m, iw, max_cg, grow):
         d[i, 1] = 0.0
         r[i, 0] = -R[i, 0]
         r[i, 1] = -R[i, 1]
-        _precondition(pre, r, z, i)
+        if kind == PRE_JACOBI:
+            _precondition(pre, r, z, i)
+    if kind == PRE_ILU:
+        _apply_ilu(iw, n, r, z)
+    for i in range(n):
         p[i, 0] = z[i, 0]
         p[i, 1] = z[i, 1]
     rz = _dot(r, z, n)
@@ -220,7 +349,10 @@ def _newton_correction(rad, n, h, m, iw, max_cg, grow):
             d[i, 1] += alpha * p[i, 1]
             r[i, 0] -= alpha * q[i, 0]
             r[i, 1] -= alpha * q[i, 1]
-            _precondition(pre, r, z, i)
+            if kind == PRE_JACOBI:
+                _precondition(pre, r, z, i)
+        if kind == PRE_ILU:
+            _apply_ilu(iw, n, r, z)
         if math.sqrt(_dot(r, r, n)) <= CG_RTOL * r0:
             break
         rz_new = _dot(r, z, n)
@@ -264,7 +396,7 @@ def _apply_correction(x0, x1, d, ref, n, half_skin2):
 
 
 @njit(cache=True)
-def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, max_cg):
+def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, max_cg, kind):
     """One backward-Euler step of length h from x0 into ``iw.x1`` (driving g held at the step's end).
 
     ``nb`` is the step's own NeighbourList, ``w`` the explicit Work (its
@@ -278,7 +410,8 @@ def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, 
     rejects steps with h lambda above GROWTH_LIMIT.
 
     ``iw.ncm``/``iw.ellm`` receive the contacts at x0 (the matrix M0).  Newton
-    stops when the largest correction is below NEWTON_RTOL x ``xtol``.
+    stops when the largest correction is below NEWTON_RTOL x ``xtol``; ``kind``
+    is CG's preconditioner (PRE_JACOBI or PRE_ILU).
     Returns a BE_* code.
     """
     x1, R, d, q, F1, out = iw.x1, iw.vec[0], iw.vec[1], iw.vec[5], iw.vec[6], iw.out
@@ -300,7 +433,7 @@ def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, 
         contact_and_driving_forces(x1, rad, n, g, nb.start, nb.idx, nb.inv, nb.wall, n_wall, geom,
                                    F1, w.nc, w.ell, True, iw.zero, w.S)
         evals += 1
-        m = linearize(x1, rad, n, nb, n_wall, geom, iw.pi, iw.pj, iw.pk, iw.wk)
+        m = linearize(x1, rad, n, nb, n_wall, geom, iw.pi, iw.pj, iw.pk, iw.wk, iw.pq)
         if m < 0:
             return BE_CONTACTS
         for i in range(n):
@@ -310,8 +443,12 @@ def be_step(x0, v0, rad, n, g, h, geom, nb, half_skin, w, iw, xtol, max_newton, 
         for i in range(n):
             R[i, 0] -= h * F1[i, 0]
             R[i, 1] -= h * F1[i, 1]
-        _preconditioner(rad, n, h, iw.ncm, m, iw.pi, iw.pj, iw.pk, iw.wk, iw.pre)
-        status, work, grow = _newton_correction(rad, n, h, m, iw, max_cg, grow)
+        if kind == PRE_ILU:
+            if _factor_ilu(x0, rad, n, h, nb, iw.ncm, m, iw.pq, iw.pk, iw.wk, iw) < 0:
+                return BE_CONTACTS
+        else:
+            _preconditioner(rad, n, h, iw.ncm, m, iw.pi, iw.pj, iw.pk, iw.wk, iw.pre)
+        status, work, grow = _newton_correction(rad, n, h, m, iw, max_cg, grow, kind)
         evals += work
         if status == 1:
             out[O_NEWTON] = it

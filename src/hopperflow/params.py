@@ -125,6 +125,10 @@ SPEC: dict[str, dict[str, Key]] = {
         "xtol": Key("float", 1.0e-2, _between(0, 1, True), "in (0, 1] (units of radius_mean: local error per step)"),
         "max_newton": Key("int", 8, _ge(1), ">= 1 (Newton iterations per implicit step)"),
         "max_cg": Key("int", 200, _ge(1), ">= 1 (conjugate-gradient iterations per Newton iteration)"),
+        # CG's preconditioner (implicit.py): block Jacobi, or an incomplete block factorization over the contacts
+        "preconditioner": Key("str", "jacobi", choices=("jacobi", "ilu")),
+        # keep the implicit steps' neighbour list from try to try while it holds (else built for each try)
+        "reuse_list": Key("bool", False),
     },
     "packing": {
         "g": Key("float", 1.0e-2, _gt(0), "> 0 (driving force per R^2 while settling)"),

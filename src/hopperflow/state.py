@@ -150,8 +150,12 @@ class ImplicitWork(NamedTuple):
     pi, pj (P,) int64                  the contacts' droplets
     pk   (P, CONTACT_BLOCK)            the contacts' Jacobian blocks
     wk   (cap + 1, JACOBIAN_WALL_BLOCK) wall Jacobians
-    pre  (cap + 1, JACOBIAN_WALL_BLOCK) the block preconditioner
+    pre  (cap + 1, JACOBIAN_WALL_BLOCK) the block preconditioner (inverse diagonal blocks)
     out  (O_SIZE,)                     Newton iterations, work, largest growth rate
+    pq   (P,) int64                    each contact's position in the step's neighbour list
+    cs   (cap + 2,) int64              the incomplete factorization's rows: cj[cs[i]:cs[i + 1]]
+    cj   (2P,) int64                   its off-diagonal columns j > i (contacts at the start or the end)
+    cb   (2P, CONTACT_BLOCK)           its off-diagonal blocks of M0 - h dF/dx
     """
 
     x1: np.ndarray
@@ -165,6 +169,10 @@ class ImplicitWork(NamedTuple):
     wk: np.ndarray
     pre: np.ndarray
     out: np.ndarray
+    pq: np.ndarray
+    cs: np.ndarray
+    cj: np.ndarray
+    cb: np.ndarray
 
 
 def pair_capacity(cap: int) -> int:
@@ -214,14 +222,16 @@ def new_implicit_work(cap: int, ell: np.ndarray) -> ImplicitWork:
                         ellm=np.zeros_like(ell), vec=np.zeros((IMPLICIT_VECTORS, c, 2)),
                         pi=np.zeros(m, np.int64), pj=np.zeros(m, np.int64), pk=np.zeros((m, CONTACT_BLOCK)),
                         wk=np.zeros((c, JACOBIAN_WALL_BLOCK)), pre=np.zeros((c, JACOBIAN_WALL_BLOCK)),
-                        out=np.zeros(O_SIZE))
+                        out=np.zeros(O_SIZE), pq=np.zeros(m, np.int64), cs=np.zeros(c + 1, np.int64),
+                        cj=np.zeros(2 * m, np.int64), cb=np.zeros((2 * m, CONTACT_BLOCK)))
 
 
 def grown_contacts(iw: ImplicitWork, ell: np.ndarray) -> ImplicitWork:
     """The implicit scratch with contact rows like ``ell`` and twice the Jacobian's pair arrays."""
     m = 2 * iw.pi.size
     return iw._replace(ellm=np.zeros_like(ell), pi=np.zeros(m, np.int64), pj=np.zeros(m, np.int64),
-                       pk=np.zeros((m, CONTACT_BLOCK)))
+                       pk=np.zeros((m, CONTACT_BLOCK)), pq=np.zeros(m, np.int64), cj=np.zeros(2 * m, np.int64),
+                       cb=np.zeros((2 * m, CONTACT_BLOCK)))
 
 
 def check_layout(name: str, arr: np.ndarray, size: int) -> np.ndarray:
