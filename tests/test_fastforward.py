@@ -73,7 +73,8 @@ def test_fast_forward_resumes_bit_for_bit(small_packing, ff_run, tmp_path):
 def test_bench_exits_runs_and_reports_every_rate_and_mode(capsys):
     from hopperflow import bench_exits
 
-    assert bench_exits.main(["--n", "30", "--exits", "3", "--rates", "3e-2", "1e-2", "--repeats", "1"]) == 0
+    assert bench_exits.main(["--n", "30", "--exits", "3", "--rates", "3e-2", "1e-2", "--repeats", "1",
+                             "--seeds", "2"]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("bench_exits: ")
     assert {kv.split("=")[0] for kv in last.split()[1:]} == {"0.03:fixed", "0.03:ff", "0.01:fixed", "0.01:ff"}

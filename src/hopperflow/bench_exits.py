@@ -2,7 +2,7 @@
 
     python -m hopperflow.bench_exits [--n 150] [--exits 40] [--rates 1e-2 1e-4] [--g 0.002]
                                      [--ff off on] [--steps fixed] [--error-tol 1e-3]
-                                     [--solver jacobi ilu_reuse] [--repeats 3]
+                                     [--solver jacobi ilu_reuse] [--seeds 1] [--repeats 3]
 
 The compliance scene of the speed/accuracy study (w/d 1.4, s = 1e-4, RK4
 with dt = 0.1, viscous lagged) at each rate, and the fixed-g scene at each
@@ -18,9 +18,13 @@ factorization with the list kept while it holds).  Runs without fast-forward at
 rates below 1e-3 stop at ``--max-time`` instead (their cost per exit is flat
 in time, so a part measures it).  Each run is repeated ``--repeats`` times
 (same seed: the same run, so only the timing varies) and the median of the
-process's CPU time kept.  Prints CPU seconds per exit, the ratios between
-rates and between step modes, all measured side by side in this process;
-the final line is ``bench_exits: <scene>:<ff|fixed>[:adaptive][:ilu_reuse]=<s per exit> ...``.
+process's CPU time kept.  With ``--seeds k`` each setting runs seeds 1..k
+(replacement droplets drawn differently: k trajectories from the packing)
+and its cost is their CPU over all their exits; one trajectory's cost per
+exit is a single sample, and two settings that change only the rounding
+follow different trajectories.  Prints CPU seconds per exit, the ratios
+between rates and between step modes, all measured side by side in this
+process; the final line is ``bench_exits: <scene>:<ff|fixed>[:adaptive][:ilu_reuse]=<s per exit> ...``.
 """
 
 from __future__ import annotations
@@ -42,7 +46,7 @@ SOLVERS = {"jacobi": {"preconditioner": "jacobi", "reuse_list": False},
 
 
 def scene(n: int, rate: float | None, exits: int, ff: bool, max_time: float, g: float | None = None,
-          step: str = "fixed", error_tol: float | None = None, solver: str = "jacobi"):
+          step: str = "fixed", error_tol: float | None = None, solver: str = "jacobi", seed: int = 1):
     """The benchmark's parameters: compliance at ``rate``, or fixed ``g``."""
     drive = ({"mode": "fixed", "g": g} if g is not None else {"mode": "compliance", "rate": rate, "stiffness": 1e-4})
     integ = {"method": "rk4", "dt": 0.1, "viscous": "lagged", "step": step}
@@ -51,14 +55,14 @@ def scene(n: int, rate: float | None, exits: int, ff: bool, max_time: float, g: 
     return load_params({
         "droplets": {"n": n}, "hopper": {"exit_width": 1.4, "channel_width": 10.0 if n <= 200 else 20.0},
         "integrator": integ, "driving": drive,
-        "run": {"exits": exits, "transient_exits": 0, "max_time": max_time, "seed": 1},
+        "run": {"exits": exits, "transient_exits": 0, "max_time": max_time, "seed": seed},
         "fastforward": {"enabled": ff, **SOLVERS[solver]},
     })
 
 
 def cpu_per_exit(p, pk) -> tuple[float, int, float]:
-    """(CPU seconds per exit, exits, simulated time) of one run from the packing."""
-    run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([1, 1])))
+    """(CPU seconds per exit, exits, simulated time) of one run from the packing (its seed: ``run.seed``)."""
+    run = Run(p, Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([p.run.seed, 1])))
     t0 = time.process_time()
     run.execute()
     cpu = time.process_time() - t0
@@ -79,6 +83,7 @@ def main(argv=None) -> int:
     ap.add_argument("--solver", choices=tuple(SOLVERS), nargs="+", default=["jacobi"],
                     help="the implicit steps' linear solver (fast-forward runs only)")
     ap.add_argument("--max-time", type=float, default=2e5, help="cap of runs without fast-forward below r = 1e-3")
+    ap.add_argument("--seeds", type=int, default=1, help="seeds 1..k per setting, their CPU over their exits")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args(argv)
     scenes = [(f"{r:g}", r, None) for r in args.rates] + [(f"g{g:g}", None, g) for g in args.g]
@@ -96,11 +101,16 @@ def main(argv=None) -> int:
             for step in args.steps:
                 for solver in (args.solver if ff else ["jacobi"]):
                     cap = args.max_time if (r is not None and r < 1e-3 and not ff) else np.inf
-                    p = scene(args.n, r, args.exits, ff, cap, g=g, step=step, error_tol=args.error_tol,
-                              solver=solver)
-                    timed = [cpu_per_exit(p, pk) for _ in range(args.repeats)]
-                    s = statistics.median(x[0] for x in timed)
-                    _, k, t = timed[0]
+                    cpu, k, t = 0.0, 0, 0.0
+                    for seed in range(1, args.seeds + 1):
+                        p = scene(args.n, r, args.exits, ff, cap, g=g, step=step, error_tol=args.error_tol,
+                                  solver=solver, seed=seed)
+                        timed = [cpu_per_exit(p, pk) for _ in range(args.repeats)]
+                        _, ki, ti = timed[0]
+                        cpu += statistics.median(x[0] for x in timed) * max(ki, 1)
+                        k += ki
+                        t += ti
+                    s = cpu / max(k, 1)
                     key = (f"{label}:{'ff' if ff else 'fixed'}" + (":adaptive" if step == "adaptive" else "")
                            + (f":{solver}" if solver != "jacobi" else ""))
                     res[key] = s
