@@ -52,17 +52,28 @@ def test_fast_forward_resumes_bit_for_bit(small_packing, ff_run, tmp_path):
     p = ff_run.p
     ck = tmp_path / "x.ckpt"
 
+    saved = {}
+
     def save_once(run):  # a checkpoint in the middle of a fast-forward stretch
         if run.ff.active and run.ff.stats["jumps"] >= 5 and not ck.exists():
             ckpt.save(run, ck, "k")
+            e = run.e
+            saved.update(ids=None if e.inb_ids is None else e.inb_ids.copy(), skin=e.inb_skin,
+                         rows=None if e.inb is None else (e.inb.start[:e.n + 1].copy(), e.inb.idx.copy()))
 
     make_run(p, small_packing).execute(checkpoint=save_once)
     assert ck.exists()
-    # the reusing run's checkpoint holds the list its next try reuses (rebuilt from it as it was)
+    # the reusing run's checkpoint holds the list its next try reuses, rebuilt from it as it was
     assert (ckpt.load(ck, "k")["engine"]["implicit_list"] is not None) == p.fastforward.reuse_list
     resumed = make_run(p, small_packing)
     ckpt.restore(resumed, ckpt.load(ck, "k"))
     assert resumed.ff.active
+    if p.fastforward.reuse_list:
+        e = resumed.e
+        assert np.array_equal(e.inb_ids, saved["ids"]) and e.inb_skin == saved["skin"]
+        start, idx = saved["rows"]
+        assert np.array_equal(e.inb.start[:e.n + 1], start)
+        assert np.array_equal(e.inb.idx[:start[-1]], idx[:start[-1]])
     resumed.execute()
     assert resumed.ff.stats == ff_run.ff.stats
     for r in (resumed, ff_run):

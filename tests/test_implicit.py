@@ -111,6 +111,12 @@ def test_the_incomplete_factorization_is_symmetric_positive_definite_and_inverte
     assert np.allclose(off, L + L.T, rtol=0, atol=1e-12 * np.abs(J).max())
     P = (D + L) @ np.linalg.inv(D) @ (D + L).T
     assert np.allclose(P, P.T, rtol=0, atol=1e-12 * np.abs(P).max())
+    # the reduced diagonal is what makes P a factorization: P's diagonal blocks are J's (the blocks
+    # symmetrized, as the walls' differenced ones are), wherever no block fell back to Jacobi's
+    Js = 0.5 * (J + J.T)
+    same = [i for i in range(n) if np.allclose(P[2 * i:2 * i + 2, 2 * i:2 * i + 2],
+                                               Js[2 * i:2 * i + 2, 2 * i:2 * i + 2], rtol=1e-10, atol=0)]
+    assert len(same) == n
     assert np.linalg.eigvalsh(0.5 * (P + P.T)).min() > 0
     r = np.random.default_rng(3).normal(size=(n + 1, 2))
     r[n] = 0.0

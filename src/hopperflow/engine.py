@@ -409,6 +409,8 @@ class Engine:
             self.inb = fresh_list(il["ref"], self.rad, n, il["skin"], self.geom,
                                   self.inb if self.inb is not None else new_neighbour_list(self.cap))
             self.inb_ids, self.inb_skin = il["ids"].copy(), float(il["skin"])
+        else:
+            self.inb_ids = None  # whatever list this engine held is not the interrupted run's
         if int(st["nb_valid"]):
             # rebuild exactly the list the interrupted run had: same reference positions
             self.nb = fresh_list(st["ref_pos"], self.rad, n, self.ctrl[C_SKIN], self.geom, self.nb)
