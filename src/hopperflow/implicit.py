@@ -143,13 +143,18 @@ def apply_jacobian(rad, n, ncm, ellm, h, m, pi, pj, pk, wk, v, out):
 
 
 @njit(cache=True)
-def _preconditioner(rad, n, h, ncm, m, pi, pj, pk, wk, pre):
-    """``pre`` = the inverse of each droplet's 2x2 diagonal block of J = M0 - h dF/dx (block Jacobi)."""
+def _diagonal_blocks(rad, n, h, ncm, m, pi, pj, pk, wk, pre, symmetric):
+    """``pre`` = each droplet's 2x2 diagonal block of J = M0 - h dF/dx (its wall block symmetrized if
+    ``symmetric``: the differenced wall Jacobian is symmetric only to its differencing)."""
     for i in range(n):
         dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
         pre[i, 0] = dg - h * wk[i, 0]
-        pre[i, 1] = -h * wk[i, 1]
-        pre[i, 2] = -h * wk[i, 2]
+        if symmetric:
+            pre[i, 1] = -0.5 * h * (wk[i, 1] + wk[i, 2])
+            pre[i, 2] = pre[i, 1]
+        else:
+            pre[i, 1] = -h * wk[i, 1]
+            pre[i, 2] = -h * wk[i, 2]
         pre[i, 3] = dg - h * wk[i, 3]
     for c in range(m):
         for e in (pi[c], pj[c]):
@@ -157,6 +162,12 @@ def _preconditioner(rad, n, h, ncm, m, pi, pj, pk, wk, pre):
             pre[e, 1] -= h * pk[c, 1]
             pre[e, 2] -= h * pk[c, 1]
             pre[e, 3] -= h * pk[c, 2]
+
+
+@njit(cache=True)
+def _preconditioner(rad, n, h, ncm, m, pi, pj, pk, wk, pre):
+    """``pre`` = the inverse of each droplet's 2x2 diagonal block of J = M0 - h dF/dx (block Jacobi)."""
+    _diagonal_blocks(rad, n, h, ncm, m, pi, pj, pk, wk, pre, False)
     for i in range(n):
         # a droplet squeezed between neighbours has a negative tangential stiffness of its own; the
         # whole packing may still be stable (CG tells), so precondition it by its largest diagonal entry
@@ -204,12 +215,7 @@ def _factor_ilu(x0, rad, n, h, nb, ncm, m, pq, pk, wk, iw):
     """
     start, idx = nb.start, nb.idx
     pre, cs, cj, cb = iw.pre, iw.cs, iw.cj, iw.cb
-    for i in range(n):
-        dg = B_PLATE * rad[i] * rad[i] + B_DROPLET * ncm[i]
-        pre[i, 0] = dg - h * wk[i, 0]
-        pre[i, 1] = -0.5 * h * (wk[i, 1] + wk[i, 2])
-        pre[i, 2] = pre[i, 1]
-        pre[i, 3] = dg - h * wk[i, 3]
+    _diagonal_blocks(rad, n, h, ncm, m, iw.pi, iw.pj, pk, wk, pre, True)
     c = 0
     k = 0
     for i in range(n):
@@ -221,15 +227,10 @@ def _factor_ilu(x0, rad, n, h, nb, ncm, m, pq, pk, wk, iw):
             byy = 0.0
             hit = False
             if c < m and pq[c] == q:
-                # the contact's force Jacobian: -h dF_i/dx_j = h A on the pair, -h A on both diagonals
+                # the contact's force Jacobian off the diagonal: -h dF_i/dx_j = h A
                 bxx = h * pk[c, 0]
                 bxy = h * pk[c, 1]
                 byy = h * pk[c, 2]
-                for e in (i, j):
-                    pre[e, 0] -= bxx
-                    pre[e, 1] -= bxy
-                    pre[e, 2] -= bxy
-                    pre[e, 3] -= byy
                 hit = True
                 c += 1
             dx = x0[i, 0] - x0[j, 0]
