@@ -197,6 +197,19 @@ def test_the_spread_near_1e_2_has_an_f_interval_that_can_resolve_at_four_runs():
     assert one.verdict == UNRESOLVED and one.measured.n == 1 and math.isnan(one.ci_low)
 
 
+def test_the_fixed_g_curve_is_interpolated_and_extended_below_its_lowest_flux_only():
+    gs = np.array([0.001, 0.002, 0.005, 0.01])
+
+    def flux(g):  # a power law: the log-log line is exact everywhere
+        return 0.4 * g**1.5
+
+    fluxes = [Measured(flux(g), np.full(50, flux(g)), n=8) for g in gs]
+    for g in (0.0003, 0.0015, 0.007):  # below the lowest flux (extended), between measured points
+        m = claims._fixed_g_at(flux(g), gs, fluxes)
+        assert m.value == pytest.approx(g, rel=1e-12) and np.allclose(m.replicates, g, rtol=1e-12)
+    assert math.isnan(claims._fixed_g_at(flux(0.02), gs, fluxes).value)  # no extrapolation above
+
+
 # ---- the command and the workflow -----------------------------------------------------------
 def test_snakemake_claims_on_the_smoke_run_leaves_every_claim_unresolved(smoke_dir):
     snakemake(smoke_dir, "claims", "--cores", "2", "--configfile", "config/smoke.yaml")

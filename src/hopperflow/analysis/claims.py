@@ -54,7 +54,7 @@ ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alph
 POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (the paper, Fig. alpha text)
 EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
 SIMILAR_RATIO = 1.25  # "similar": within this factor either way
-ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolation between fixed-g points)
+ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolated, or extrapolated below, _fixed_g_at)
 NEARLY_CONSTANT_RATIO = 1.5  # the 10-90% spread "nearly constant": within this factor between the lowest rates
 NO_TREND_RHO = 0.5  # "does not change with flux": |Spearman rho| at most this
 HIGH_RATE = 1e-2  # the paper's "r > 1e-2", where fixing g or r gives the same result
@@ -381,14 +381,19 @@ def simpdf_claims(sums: Mapping, rng) -> list[Claim]:
 
 def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measured:
     """The g that fixed-g runs need for a mean flux r: log-log interpolation of their (flux, g) curve,
-    replicate by replicate and by the delta method; NaN outside the measured fluxes (no extrapolation)."""
+    replicate by replicate and by the delta method.  Below the lowest measured flux the line through the
+    two lowest is extended, as the paper's solid lines extrapolate its fixed-g data ("higher than expected
+    from simple extrapolation of the no-compliance simulation data"); NaN above the highest."""
     def interp(f):
         ok = np.isfinite(f) & (f > 0)
         if ok.sum() < 2:
             return math.nan
         order = np.argsort(f[ok])
-        return float(np.exp(np.interp(math.log(r), np.log(f[ok][order]), np.log(gs[ok][order]),
-                                      left=math.nan, right=math.nan)))
+        lf, lg = np.log(f[ok][order]), np.log(gs[ok][order])
+        x = math.log(r)
+        if x < lf[0]:
+            return float(np.exp(lg[0] + (x - lf[0]) * (lg[1] - lg[0]) / (lf[1] - lf[0])))
+        return float(np.exp(np.interp(x, lf, lg, right=math.nan)))
 
     def curve(*fs):  # each flux a number or an array of replicates
         rows = np.stack(np.broadcast_arrays(*(np.asarray(f, float) for f in fs)), axis=-1)
@@ -407,7 +412,8 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
         return out
     fluxes = [mean_of(gr, "fixed_flux", rng, exit_width=w, g=g) for g in gs]
     scene = _scene(w=w, s=s)
-    curve = "<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation)"
+    curve = ("<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation; "
+             "below the lowest fixed-g flux, the line through the two lowest extended)")
     for r in rates:
         if r != rates[0] and r <= HIGH_RATE:
             continue
