@@ -112,3 +112,18 @@ def test_fixed_g_runs_are_costed_by_their_expected_length_and_the_step_mode_fact
     assert planned_time(planned, own) == pytest.approx(2e4)  # 20 clogs come before 1100 exits (5.5e4)
     est = estimate(_cfg(False), 1e-6, runs=runs)
     assert est["step_mode_factor"] == pytest.approx(0.2) and est["timed_points"] == 0  # smoke's points differ
+
+
+def test_a_results_folder_of_adaptive_runs_only_gets_a_clear_refusal(monkeypatch, tmp_path, capsys):
+    from hopperflow import cli, cost
+
+    p = load_params({"droplets": {"n": 100}, "integrator": {"step": "adaptive"}})
+    monkeypatch.setattr(cost, "measured_runs", lambda *a: [{"cpu": 1.0, "p": p, "steps": 10**5, "exits": 10,
+                                                           "time": 1e3, "clogs": 0, "jumped": 0.0}])
+    with pytest.raises(ValueError, match="no finished runs"):
+        cost.measured_cost_per_droplet_step("b", "r", cost.measured_runs())
+    wf = tmp_path / "wf.yaml"
+    wf.write_text((ROOT / "config/smoke.yaml").read_text())
+    assert cli.main(["estimate-cost", str(wf), "--benchmarks", "b", "--runs", "r"]) == 2
+    err = capsys.readouterr().err
+    assert "cost per droplet-step" in err and "integrator.step: fixed" in err and len(err.strip().splitlines()) == 1

@@ -232,7 +232,12 @@ def _run_estimate_cost(args) -> int:
     if not runs:
         return _fail(f"no finished runs with benchmark files under {args.benchmarks} and {args.runs}: the cost "
                      "model is measured, so run the workflow (or a smaller config) first")
-    c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs, runs)
+    try:
+        c, n, scheme = measured_cost_per_droplet_step(args.benchmarks, args.runs, runs)
+    except ValueError:
+        return _fail(f"no run under {args.runs} gives the cost per droplet-step, which every estimate starts from: "
+                     "it needs a finished run with fixed steps (integrator.step: fixed), more than 1000 steps and "
+                     "no fast-forward jump (a run of config/smoke.yaml is enough)")
     want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")
     factor = args.viscous_factor
     if factor is None:
