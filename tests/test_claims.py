@@ -208,6 +208,12 @@ def test_the_fixed_g_curve_is_interpolated_and_extended_below_its_lowest_flux_on
         m = claims._fixed_g_at(flux(g), gs, fluxes)
         assert m.value == pytest.approx(g, rel=1e-12) and np.allclose(m.replicates, g, rtol=1e-12)
     assert math.isnan(claims._fixed_g_at(flux(0.02), gs, fluxes).value)  # no extrapolation above
+    # replicate by replicate: a replicate whose two lowest fluxes are reversed or tied has no line to extend
+    reps = np.array([flux(0.001), flux(0.002), flux(0.002)])
+    low = [Measured(flux(g), r, n=8) for g, r in zip(gs, [reps] + [np.full(3, flux(g)) for g in gs[1:]], strict=True)]
+    m = claims._fixed_g_at(flux(0.0003), gs, low)
+    assert m.value == pytest.approx(0.0003, rel=1e-12) and m.replicates[0] == pytest.approx(0.0003, rel=1e-12)
+    assert np.isnan(m.replicates[1:]).all()
 
 
 # ---- the command and the workflow -----------------------------------------------------------

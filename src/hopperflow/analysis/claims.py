@@ -383,14 +383,13 @@ def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measure
     """The g that fixed-g runs need for a mean flux r: log-log interpolation of their (flux, g) curve,
     replicate by replicate and by the delta method.  Below the lowest measured flux the line through the
     two lowest is extended, as the paper's solid lines extrapolate its fixed-g data ("higher than expected
-    from simple extrapolation of the no-compliance simulation data"); NaN above the highest."""
+    from simple extrapolation of the no-compliance simulation data"), where it rises; NaN above the highest."""
     def interp(f):
         ok = np.isfinite(f) & (f > 0)
-        if ok.sum() < 2:
-            return math.nan
         order = np.argsort(f[ok])
-        lf, lg = np.log(f[ok][order]), np.log(gs[ok][order])
-        x = math.log(r)
+        lf, lg, x = np.log(f[ok][order]), np.log(gs[ok][order]), math.log(r)
+        if ok.sum() < 2 or (x < lf[0] and not (lf[1] > lf[0] and lg[1] > lg[0])):
+            return math.nan  # too few points, or no rising line to extend (a tie or a reversal in the noise)
         if x < lf[0]:
             return float(np.exp(lg[0] + (x - lf[0]) * (lg[1] - lg[0]) / (lf[1] - lf[0])))
         return float(np.exp(np.interp(x, lf, lg, right=math.nan)))

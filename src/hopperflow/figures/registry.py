@@ -186,7 +186,8 @@ power law, α = 6.5 and 2.1 there)."""),
     Figure("gravity", SUMMARIES["gravity"], """\
 (a) Symbols: time-averaged g against the imposed flux r (s =
 {scenes[gravity][stiffness]}) with bars from the 10th to the
-90th percentile of g; lines: the mean flux of fixed-g runs (flowing time only).
+90th percentile of g; lines: the mean flux of fixed-g runs (flowing time only), drawn
+between the measured g only (claim 4a of the ledger extends the lowest segment below them).
 (b) Clogging probability per droplet P_clog = 1/<N> from the fixed-g runs
 (open triangles: upper bounds where no clog was seen). Exit widths
 {scenes[gravity][exit_widths]}. Counterpart of the paper's Fig. gravity."""),

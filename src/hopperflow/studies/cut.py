@@ -1,6 +1,6 @@
 """Cut finished runs to smaller stop rules: what would the figures and the ledger say with fewer exits?
 
-    python -m hopperflow.studies.cut SOURCE DEST --exits 300 [--fixed-exits 300] [--clogs 20]
+    python -m hopperflow.studies.cut SOURCE DEST --exits 300 --clogs 20 [--fixed-exits 300]
 
 SOURCE is a workflow results folder (``results_dir``); DEST gets copies of
 its point and packing configs and packings, and every run file under
@@ -10,14 +10,17 @@ steady exit or at the end of its ``--clogs``-th clog, whichever comes first
 (the engine's own rules, run.Run._check_stop).  Nothing in a run depends on
 its stop counts, so a cut run is the prefix of the run those rules would
 have made from the same seed: the same exits, samples, clogs and snapshots,
-ending at the first sample at or after the exit or unclog that stops it,
-where the run checks its stop rules (tests/test_cut.py compares the two).  Runs that never reached the smaller
+ending at the first sample (or snapshot) at or after the exit or unclog
+that stops it, where the run checks its stop rules; a run whose checks
+fall between its samples is refused (tests/test_cut.py compares the two).  Runs that never reached the smaller
 counts are copied whole.  The single-run illustrations (``simpic_``,
 ``intervala_`` files) are copied whole: their scenes size their own runs.
 
 Each cut file records what was done (``cut`` attribute, a ``history`` line)
-and its ``config`` attribute carries the smaller stop rules; its step
-counters and ``wall_seconds`` remain the whole run's.  Summaries and the
+and its ``config`` attribute carries the smaller stop rules; removal times
+after the cut become NaN (still present); its step counters, droplets left,
+fast-forward counts and ``wall_seconds`` remain the whole run's (WHOLE_RUN,
+named in the ``cut`` attribute).  Summaries and the
 claims ledger are then rebuilt from DEST by Snakemake, which must not rerun
 the runs for their changed code or parameters (docs/performance.md):
 
@@ -36,9 +39,14 @@ import yaml
 
 from ..output import write_atomic
 from ..provenance import history
+from ..run import CHUNK_STEPS_MAX
 
 ILLUSTRATIONS = ("simpic_", "intervala_")
 ENCODING_KEYS = ("chunksizes", "contiguous", "original_shape", "preferred_chunks")  # of the source's layout
+# what a cut leaves as the whole run had it: its counters, the droplets at its end and its own cost
+WHOLE_RUN = ("n_steps", "n_neighbour_rebuilds", "n_step_redos", "n_error_estimates", "n_rejected_pairs",
+             "n_floored_pairs", "mean_solver_iterations", "n_droplets_left", "the fastforward_* attributes",
+             "wall_seconds")
 
 
 def stop_time(ds: xr.Dataset, exits: int, clogs: int | None = None) -> tuple[float, str] | None:
@@ -52,11 +60,23 @@ def stop_time(ds: xr.Dataset, exits: int, clogs: int | None = None) -> tuple[flo
     if not ends:
         return None
     t, reason = min(ends)
-    # the run checks its stop rules where it samples: it ends at the first sample at or after the event
-    later = ds.sample_time.values[ds.sample_time.values >= t]
+    # the run checks its stop rules at its grid's boundaries (run.Run._next_boundary): samples and snapshots
+    # where a chunk is a sample interval (check_grid), so it ends at the first of them at or after the event
+    grid = np.concatenate([ds.sample_time.values, ds.snapshot_time.values if "snapshot_time" in ds else []])
+    later = np.sort(grid[grid >= t])
     if not len(later) or later[0] >= float(ds.final_time):
         return None
     return float(later[0]), reason
+
+
+def check_grid(ds: xr.Dataset, where: str) -> None:
+    """Refuse a run whose stop checks fall between its samples (a chunk shorter than its sample interval):
+    its cut could not be placed where the shorter run would have stopped."""
+    cfg = yaml.safe_load(ds.attrs["config"])
+    every = max(1, int(round(float(cfg["run"]["sample_dt"]) / float(cfg["integrator"]["dt"]))))
+    if every > CHUNK_STEPS_MAX:
+        raise SystemExit(f"{where}: run.sample_dt / integrator.dt = {every} steps is above the {CHUNK_STEPS_MAX} "
+                         "steps between the run's stop checks, which are then not all stored: it cannot be cut")
 
 
 def cut_run(ds: xr.Dataset, exits: int, clogs: int | None = None) -> xr.Dataset | None:
@@ -71,6 +91,7 @@ def cut_run(ds: xr.Dataset, exits: int, clogs: int | None = None) -> xr.Dataset 
     if ds.sizes.get("snapshot", 0):
         out = out.isel(snapshot=np.flatnonzero(ds.snapshot_time.values <= t))
     out["final_time"] = xr.DataArray(t, attrs=ds.final_time.attrs)
+    out["removal_time"] = out.removal_time.where(out.removal_time <= t)  # NaN: still present at the cut
     cfg = yaml.safe_load(ds.attrs["config"])
     before = {"exits": cfg["run"]["exits"], "clogs": cfg["run"].get("clogs")}
     cfg["run"]["exits"] = exits
@@ -83,7 +104,7 @@ def cut_run(ds: xr.Dataset, exits: int, clogs: int | None = None) -> xr.Dataset 
                         + (f", run.clogs = {clogs}" if clogs is not None else "")
                         + f" from run.exits = {before['exits']}"
                         + (f", run.clogs = {before['clogs']}" if clogs is not None else "")
-                        + "; step counters and wall_seconds are the whole run's")
+                        + f"; {', '.join(WHOLE_RUN)} are the whole run's")
     out.attrs["history"] = f"{ds.attrs.get('history', '')}\n{history()}".strip()
     for v in out.variables.values():
         for key in ENCODING_KEYS:
@@ -98,7 +119,11 @@ def cut_folder(source: Path, dest: Path, exits: int, fixed_exits: int, clogs: in
         raise SystemExit(f"{source / 'runs'}: no run files (*/*.nc) to cut")
     if (dest / "runs").exists():
         raise SystemExit(f"{dest / 'runs'} exists: give an empty or new DEST")
-    for sub in ("configs", "packings"):  # first, so that every run is newer than its inputs
+    for path in runs:  # every run checked before any is written
+        with xr.open_dataset(path) as ds:
+            check_grid(ds, str(path))
+    # copies keep their times (copy2), so the cut runs are newer than their configs and packings
+    for sub in ("configs", "packings"):
         if (source / sub).is_dir():
             shutil.copytree(source / sub, dest / sub, dirs_exist_ok=True)
     counts = {"cut": 0, "whole": 0}
