@@ -240,7 +240,8 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
 
 def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(tmp_path):
     """config/studies/ensemble8.yaml: the paper's sweep with 8 seeds (the single-run illustrations simpic and
-    intervala keep one), under results_ensemble8/, adaptive steps and the ensemble's stop counts."""
+    intervala keep one), under results_ensemble8/, adaptive steps, the cheaper implicit step and the ensemble's
+    stop counts."""
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/ensemble8.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
@@ -258,4 +259,8 @@ def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(t
         cfg = deep(cfg, yaml.safe_load(open(d / f)))
     fixed = next(pt for pt in all_points(cfg) if pt.kind == "fixed")
     eng = engine_config(cfg, fixed)
-    assert eng["integrator"]["step"] == "adaptive" and eng["run"]["clogs"] == 30 and eng["run"]["max_time"] == 5e5
+    assert eng["integrator"]["step"] == "adaptive" and eng["run"]["clogs"] == 20 and eng["run"]["max_time"] == 5e5
+    assert eng["run"]["exits"] == 300 and eng["fastforward"] == {"enabled": True, "preconditioner": "ilu",
+                                                                  "reuse_list": True}
+    simpic = next(pt for pt in all_points(cfg) if pt.tag == "simpic")
+    assert engine_config(cfg, simpic)["run"]["exits"] == 600  # its figure's 553-exit window whole
