@@ -83,7 +83,7 @@ class Run:
         self.rec = Records()
         # the grids, in the engine's clock ticks (fixed steps: steps of dt; adaptive: TICKS_PER_DT per dt)
         dt, unit = p.integrator.dt, engine.ticks_per_dt
-        self.sample_every = unit * max(1, int(round(p.run.sample_dt / dt)))
+        self.sample_every = unit * sample_steps(p)
         self.chunk = min(self.sample_every, unit * CHUNK_STEPS_MAX)
         self.snap_steps = [engine.grid_ticks(t) for t in p.run.snapshot_times]
         self.max_step = unit * _steps(p.run.max_time, dt) if math.isfinite(p.run.max_time) else None
@@ -260,6 +260,12 @@ class Run:
                 checkpoint(self)
         self.wall_seconds += time.perf_counter() - t0
         return self
+
+
+def sample_steps(p) -> int:
+    """Steps of ``integrator.dt`` between samples (at least one): the sample grid, and the chunk's unless
+    it is longer than CHUNK_STEPS_MAX."""
+    return max(1, int(round(p.run.sample_dt / p.integrator.dt)))
 
 
 def make_run(p, packing=None, on_chunk=None) -> Run:

@@ -38,8 +38,9 @@ import xarray as xr
 import yaml
 
 from ..output import write_atomic
+from ..params import load_params
 from ..provenance import history
-from ..run import CHUNK_STEPS_MAX
+from ..run import CHUNK_STEPS_MAX, sample_steps
 
 ILLUSTRATIONS = ("simpic_", "intervala_")
 ENCODING_KEYS = ("chunksizes", "contiguous", "original_shape", "preferred_chunks")  # of the source's layout
@@ -72,8 +73,7 @@ def stop_time(ds: xr.Dataset, exits: int, clogs: int | None = None) -> tuple[flo
 def check_grid(ds: xr.Dataset, where: str) -> None:
     """Refuse a run whose stop checks fall between its samples (a chunk shorter than its sample interval):
     its cut could not be placed where the shorter run would have stopped."""
-    cfg = yaml.safe_load(ds.attrs["config"])
-    every = max(1, int(round(float(cfg["run"]["sample_dt"]) / float(cfg["integrator"]["dt"]))))
+    every = sample_steps(load_params(yaml.safe_load(ds.attrs["config"])))
     if every > CHUNK_STEPS_MAX:
         raise SystemExit(f"{where}: run.sample_dt / integrator.dt = {every} steps is above the {CHUNK_STEPS_MAX} "
                          "steps between the run's stop checks, which are then not all stored: it cannot be cut")
