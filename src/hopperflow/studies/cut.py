@@ -119,7 +119,9 @@ def cut_folder(source: Path, dest: Path, exits: int, fixed_exits: int, clogs: in
         raise SystemExit(f"{source / 'runs'}: no run files (*/*.nc) to cut")
     if (dest / "runs").exists():
         raise SystemExit(f"{dest / 'runs'} exists: give an empty or new DEST")
-    for path in runs:  # every run checked before any is written
+    for path in runs:  # every run to cut checked before any is written
+        if path.name.startswith(ILLUSTRATIONS):
+            continue
         with xr.open_dataset(path) as ds:
             check_grid(ds, str(path))
     # copies keep their times (copy2), so the cut runs are newer than their configs and packings
@@ -130,11 +132,11 @@ def cut_folder(source: Path, dest: Path, exits: int, fixed_exits: int, clogs: in
     for path in runs:
         out = dest / path.relative_to(source)
         out.parent.mkdir(parents=True, exist_ok=True)
-        with xr.open_dataset(path) as ds:
-            ds.load()
-            fixed = path.parent.name == "fixed"
-            cut = None if path.name.startswith(ILLUSTRATIONS) else (
-                cut_run(ds, fixed_exits, clogs) if fixed else cut_run(ds, exits))
+        cut = None
+        if not path.name.startswith(ILLUSTRATIONS):  # an illustration is copied unread
+            with xr.open_dataset(path) as ds:
+                ds.load()
+                cut = cut_run(ds, fixed_exits, clogs) if path.parent.name == "fixed" else cut_run(ds, exits)
         if cut is None:
             shutil.copy2(path, out)
         else:
