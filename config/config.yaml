@@ -62,20 +62,31 @@ accuracy:
 # observables under the full model (500 droplets, 20 d channel, RK4 dt 0.1 with the exact solve, fast-forward,
 # the original code's outlet) against cheaper models at probe points spanning the scene. Margins are stated
 # before running: relative to the full model's value, absolute for alpha and n_cycles (clog cycles per run).
+# The study's runs are the ensemble's length (compliance, fixed); scenes probing one point share its runs.
 scenes_study:
   seeds: [1, 2, 3, 4]
+  compliance: {exits: 300, transient_exits: 100}
+  fixed: {exits: 300, transient_exits: 100, clogs: 20, max_time: 5.0e+5}
   models:   # the first is the full model (over the engine above); each later one an override of it
     - name: full
       engine:
         droplets: {n: 500}
         hopper: {channel_width: 20.0, outlet_length: 5.0, outlet_walls: true}
-        integrator: {method: rk4, dt: 0.1, viscous: exact}
-        fastforward: {enabled: true}
-    - {name: no_outlet, engine: {hopper: {outlet_length: 0.0, outlet_walls: false}}}
-    - {name: lagged, engine: {integrator: {viscous: lagged}}}
-    - {name: lagged_no_outlet, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
-    - {name: n150_lagged, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0}, integrator: {viscous: lagged}}}
-    - {name: lagged_dt0.2, engine: {integrator: {viscous: lagged, dt: 0.2}}}
+        integrator: {method: rk4, step: fixed, dt: 0.1, viscous: exact, tol: 1.0e-8}
+        fastforward: {enabled: true, preconditioner: jacobi, reuse_list: false}
+    # the ensemble's step (ensemble8.yaml), with and without the outlet
+    - {name: adaptive_outlet, engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
+                                       fastforward: {preconditioner: ilu, reuse_list: true}}}
+    - {name: adaptive, engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
+                                fastforward: {preconditioner: ilu, reuse_list: true},
+                                hopper: {outlet_length: 0.0, outlet_walls: false}}}
+    # the lagged solve at the full model's fixed step, with the outlet and without (the paper config's engine)
+    - {name: lagged_outlet, engine: {integrator: {viscous: lagged}}}
+    - {name: lagged, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
+    # this config's own engine: 150 droplets in a 10 d channel
+    - {name: quick, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0, outlet_length: 0.0,
+                                                          outlet_walls: false},
+                             integrator: {viscous: lagged}, packing: {max_time: 1.0e+4}}}
   probes:
     - {scene: gravity, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
     - {scene: gravity, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
@@ -84,9 +95,11 @@ scenes_study:
     - {scene: gravity, exit_width: 1.4, g: 0.02}
     - {scene: alpha, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
     - {scene: alpha, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
+    - {scene: alpha, exit_width: 2.0, rate: 1.0e-3, stiffness: 1.0e-4}
     - {scene: simpic, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
     - {scene: gravtime, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
     - {scene: simpdf, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: simpdf, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
     - {scene: simpdf, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-4}
   margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 2.0, flux: 0.05, p_clog: 0.25,
             alpha: 0.15}

@@ -41,8 +41,9 @@ def test_probe_runs_use_the_full_model_then_the_candidate_then_the_point():
     scene = scenes.study_scenes(cfg)[0]
     label = next(iter(scenes.probes(cfg, scene)))
     full_name, model = scenes.models(cfg)[:2]
-    full = load_params(scenes.run_config(cfg, scene, full_name, label, 1))
-    cand = load_params(scenes.run_config(cfg, scene, model, label, 1))
+    run = scenes.run_label(cfg, scene, label)
+    full = load_params(scenes.run_config(cfg, full_name, run, 1))
+    cand = load_params(scenes.run_config(cfg, model, run, 1))
     assert full.digest() != cand.digest()
     for sec, keys in st["models"][1]["engine"].items():
         for k, v in keys.items():
@@ -53,6 +54,32 @@ def test_probe_runs_use_the_full_model_then_the_candidate_then_the_point():
                 assert getattr(getattr(cand, sec), k) == v
     assert len(scenes.run_stems(cfg)) == len(scenes.models(cfg)) * len(st["seeds"]) * len(st["probes"])
     scenes.validate(cfg)
+
+
+def test_scenes_probing_one_point_share_its_runs_and_models_share_packings():
+    cfg = yaml.safe_load(open("config/paper.yaml"))
+    st = cfg["scenes_study"]
+    runs = scenes.study_runs(cfg)
+    points = {scenes.probe_label(p) for p in st["probes"]}
+    assert set(runs) == points and len(runs) < len(st["probes"])  # gravity, alpha and simpdf share r = 1e-3
+    assert len(scenes.run_stems(cfg)) == len(runs) * len(st["models"]) * len(st["seeds"])
+    # the study's own stop rules, the same for every model
+    run = load_params(scenes.run_config(cfg, "quick", "r0.001_s3e-05_w1.4", 2))
+    assert (run.run.exits, run.run.transient_exits, run.run.seed) == (300, 100, 2)
+    # a scene with stop rules of its own gets a run of its own
+    cfg2 = copy.deepcopy(cfg)
+    cfg2["scenes"]["simpic"]["compliance"] = {"max_time": 1.0e+6}  # a key the study does not set itself
+    label = scenes.run_label(cfg2, "simpic", "r0.001_s3e-05_w1.4")
+    assert label.startswith("r0.001_s3e-05_w1.4_x") and label != scenes.run_label(cfg2, "gravtime", "r0.001_s3e-05_w1.4")
+    assert len(scenes.study_runs(cfg2)) == len(runs) + 1
+    # models with the top level's droplets and hopper (the outlet aside) start from its packings
+    packs = {m: scenes.run_packing(cfg, m, "g0.005_w1.4", 3) for m in scenes.models(cfg)}
+    assert packs["full"] == packs["lagged"] == packs["adaptive"] == "w1.4_seed3"
+    assert packs["quick"].startswith("w1.4_seed3_p")
+    from hopperflow import sweeps
+    assert set(packs.values()) <= set(sweeps.packings(cfg))
+    pack = load_params(sweeps.packing_config(cfg, *sweeps.packings(cfg)[packs["quick"]]))
+    assert (pack.droplets.n, pack.hopper.channel_width) == (150, 10.0)
 
 
 def test_validation_names_the_problem():

@@ -145,10 +145,26 @@ def _packing_part(engine: dict) -> dict:
     return part
 
 
+def engine_packing_variant(cfg: dict, engine: dict) -> str:
+    """"" if runs with this engine config start from the top level's packings, else the digest of what
+    makes their packings differ."""
+    mine = _packing_part(engine)
+    return "" if mine == _packing_part(_merge(cfg["engine"], {})) else _digest(mine)
+
+
 def packing_variant(cfg: dict, scene: str) -> str:
     """"" if the scene's packings are the top level's, else the digest of what makes them differ."""
-    mine = _packing_part(scene_engine(cfg, scene))
-    return "" if mine == _packing_part(_merge(cfg["engine"], {})) else _digest(mine)
+    return engine_packing_variant(cfg, scene_engine(cfg, scene))
+
+
+def study_model_engines(cfg: dict) -> dict[str, dict]:
+    """The per-scene fidelity study's models (config section ``scenes_study``), each name -> its engine
+    config: the full model's override over the top-level engine, a candidate's over the full model's."""
+    models = (cfg.get("scenes_study") or {}).get("models") or []
+    if not models:
+        return {}
+    full = _merge(cfg["engine"], models[0]["engine"])
+    return {m["name"]: full if k == 0 else _merge(full, m["engine"]) for k, m in enumerate(models)}
 
 
 def run_variant(cfg: dict, scene: str, kind: str) -> str:
@@ -254,6 +270,8 @@ def _packing_engines(cfg: dict) -> dict[str, dict]:
     out = {"": _merge(cfg["engine"], {})}
     for scene in ("chamber", *RUN_SCENES):
         out.setdefault(packing_variant(cfg, scene), scene_engine(cfg, scene))
+    for engine in study_model_engines(cfg).values():
+        out.setdefault(engine_packing_variant(cfg, engine), engine)
     return out
 
 
@@ -277,6 +295,11 @@ def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
     acc = cfg.get("accuracy")  # the speed/accuracy study starts from the top level's packings
     if acc:
         pk.update((float(acc["exit_width"]), int(s), "") for s in acc["seeds"])
+    study = cfg.get("scenes_study")  # the per-scene fidelity study: each model's packings at its probes' widths
+    if study:
+        widths = {float(p["exit_width"]) for p in study["probes"]}
+        variants = {engine_packing_variant(cfg, e) for e in study_model_engines(cfg).values()}
+        pk.update((w, int(s), v) for w in widths for s in study["seeds"] for v in variants)
     return {packing_name(*k): k for k in sorted(pk)}
 
 

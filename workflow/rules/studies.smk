@@ -125,9 +125,8 @@ if config.get("scenes_study"):
         scenes_run_config,
 
     wildcard_constraints:
-        sc_scene="[a-z]+",
         sc_model="[A-Za-z0-9_.+-]+",
-        sc_probe="(r|g)[A-Za-z0-9_.+-]+",
+        sc_run="(r|g)[A-Za-z0-9_.+-]+",
 
     rule scenes_study_config:
         output:
@@ -143,25 +142,28 @@ if config.get("scenes_study"):
 
     rule scenes_run_config:
         output:
-            f"{SC_DIR}/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.yaml",
+            f"{SC_DIR}/configs/{{sc_model}}/{{sc_run}}_seed{{seed}}.yaml",
         params:
-            cfg=lambda w: SCENES_STUDY.run_config(config, w.sc_scene, w.sc_model, w.sc_probe, int(w.seed)),
+            cfg=lambda w: SCENES_STUDY.run_config(config, w.sc_model, w.sc_run, int(w.seed)),
         log:
-            f"{LOGS}/studies/scenes/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.log",
+            f"{LOGS}/studies/scenes/configs/{{sc_model}}/{{sc_run}}_seed{{seed}}.log",
         conda:
             "../envs/hopperflow.yaml"
         script:
             "../scripts/write_config.py"
 
-    rule scenes_run:  # each run settles its own packing (the models differ in droplets and hopper)
+    rule scenes_run:  # one run per model, point, stop rules and seed, whichever scenes read it
         input:
-            cfg=f"{SC_DIR}/configs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.yaml",
+            cfg=f"{SC_DIR}/configs/{{sc_model}}/{{sc_run}}_seed{{seed}}.yaml",
+            packing=lambda w: packing_file(SCENES_STUDY.run_packing(config, w.sc_model, w.sc_run, int(w.seed))),
         output:
-            f"{SC_DIR}/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.nc",
+            f"{SC_DIR}/runs/{{sc_model}}/{{sc_run}}_seed{{seed}}.nc",
+        params:
+            engine=ENGINE_VERSION,
         log:
-            f"{LOGS}/studies/scenes/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.log",
+            f"{LOGS}/studies/scenes/runs/{{sc_model}}/{{sc_run}}_seed{{seed}}.log",
         benchmark:
-            f"{BENCH}/studies/scenes/runs/{{sc_scene}}/{{sc_model}}/{{sc_probe}}_seed{{seed}}.tsv"
+            f"{BENCH}/studies/scenes/runs/{{sc_model}}/{{sc_run}}_seed{{seed}}.tsv"
         threads: 1
         resources:
             runtime=config["resources"]["simulate_runtime_min"],
@@ -169,7 +171,7 @@ if config.get("scenes_study"):
         conda:
             "../envs/hopperflow.yaml"
         shell:
-            "hopperflow simulate {input.cfg} -o {output} --quiet > {log} 2>&1"
+            "hopperflow simulate {input.cfg} --packing {input.packing} -o {output} --quiet > {log} 2>&1"
 
     rule scenes_table:
         input:

@@ -148,6 +148,8 @@ properties:
             - {required: [rate, stiffness]}
             - {required: [g]}
       margins: {type: object, additionalProperties: {$ref: "#/definitions/posnum"}}
+      compliance: {$ref: "#/definitions/stop_override"}
+      fixed: {$ref: "#/definitions/stop_override"}
   scenes:
     type: object
     additionalProperties: false

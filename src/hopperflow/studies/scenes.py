@@ -41,7 +41,15 @@ from ..params import ConfigError, load_params
 from ..provenance import file_attrs
 from ..runfile import SAMPLE_TIME
 from ..summaries import steady_intervals
-from ..sweeps import _merge, check_override, scene_stops
+from ..sweeps import (
+    _digest,
+    _merge,
+    check_override,
+    engine_packing_variant,
+    packing_name,
+    scene_stops,
+    study_model_engines,
+)
 from .accuracy import _bench_cpu
 from .accuracy import run_observables as basic_observables
 
@@ -81,23 +89,45 @@ def probes(cfg: dict, scene: str) -> dict[str, dict]:
     return {probe_label(p): p for p in cfg["scenes_study"]["probes"] if p["scene"] == scene}
 
 
+def _kind(probe: dict) -> str:
+    return "fixed" if "g" in probe else "compliance"
+
+
+def study_stops(cfg: dict, scene: str, kind: str) -> dict:
+    """A scene's stop rules in the study: the scene's own, then the study's ``compliance`` / ``fixed``
+    overrides (shorter runs than the figures', the same for every model)."""
+    return {**scene_stops(cfg, scene, kind), **(cfg["scenes_study"].get(kind) or {})}
+
+
+def run_label(cfg: dict, scene: str, label: str) -> str:
+    """The run a scene's probe reads: scenes that probe the same point with the same stop rules share it;
+    stop rules other than the study's defaults for that kind of run get their digest in the name."""
+    kind = _kind(probes(cfg, scene)[label])
+    stops = study_stops(cfg, scene, kind)
+    default = {**cfg[kind], **(cfg["scenes_study"].get(kind) or {})}
+    return label if stops == default else f"{label}_x{_digest(stops)}"
+
+
+def study_runs(cfg: dict) -> dict[str, tuple[dict, dict]]:
+    """Every distinct run of the study (per model and seed): run label -> (probe, stop rules)."""
+    out = {}
+    for scene in study_scenes(cfg):
+        for label, p in probes(cfg, scene).items():
+            out.setdefault(run_label(cfg, scene, label), (p, study_stops(cfg, scene, _kind(p))))
+    return out
+
+
 def run_stems(cfg: dict) -> list[str]:
-    """<scene>/<model>/<probe>_seed<k> of every run of the study."""
-    st = cfg["scenes_study"]
-    return [f"{scene}/{m}/{label}_seed{k}" for scene in study_scenes(cfg) for m in models(cfg)
-            for label in probes(cfg, scene) for k in st["seeds"]]
+    """<model>/<run label>_seed<k> of every run of the study."""
+    return [f"{m}/{label}_seed{k}" for m in models(cfg) for label in study_runs(cfg)
+            for k in cfg["scenes_study"]["seeds"]]
 
 
-def run_config(cfg: dict, scene: str, model: str, label: str, seed: int) -> dict:
+def run_config(cfg: dict, model: str, label: str, seed: int) -> dict:
     """The engine config of one run: engine, then the full model, then the candidate, then the point."""
-    ms = {m["name"]: m["engine"] for m in cfg["scenes_study"]["models"]}
-    full = models(cfg)[0]
-    engine = _merge(cfg["engine"], ms[full])
-    if model != full:
-        engine = _merge(engine, ms[model])
-    probe = probes(cfg, scene)[label]
-    kind = "fixed" if "g" in probe else "compliance"
-    stop = scene_stops(cfg, scene, kind)
+    engine = study_model_engines(cfg)[model]
+    probe, stop = study_runs(cfg)[label]
+    kind = _kind(probe)
     run = {"seed": int(seed), "exits": stop["exits"], "transient_exits": stop["transient_exits"],
            "max_time": stop["max_time"]}
     if kind == "fixed":
@@ -106,6 +136,13 @@ def run_config(cfg: dict, scene: str, model: str, label: str, seed: int) -> dict
     else:
         driving = {"mode": "compliance", "rate": float(probe["rate"]), "stiffness": float(probe["stiffness"])}
     return _merge(engine, {"hopper": {"exit_width": float(probe["exit_width"])}, "driving": driving, "run": run})
+
+
+def run_packing(cfg: dict, model: str, label: str, seed: int) -> str:
+    """The packing a run starts from: the top level's, or its model's own where droplets or hopper differ."""
+    probe = study_runs(cfg)[label][0]
+    variant = engine_packing_variant(cfg, study_model_engines(cfg)[model])
+    return packing_name(float(probe["exit_width"]), int(seed), variant)
 
 
 def validate(cfg: dict) -> None:
@@ -118,7 +155,7 @@ def validate(cfg: dict) -> None:
             errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene with observables (one of "
                         f"{', '.join(OBSERVABLES)})")
             continue
-        kind = "fixed" if "g" in p else "compliance"
+        kind = _kind(p)
         if kind not in OBSERVABLES[scene]:
             errs.append(f"scenes_study.probes[{k}]: {probe_label(p)}: the {scene} figure reads no {kind} runs")
     for k, m in enumerate(st["models"]):
@@ -138,12 +175,12 @@ def validate(cfg: dict) -> None:
     if errs:
         raise ConfigError("\n".join(errs))
     for stem in run_stems(cfg):
-        scene, model, rest = stem.split("/")
+        model, rest = stem.split("/")
         label, seed = rest.rsplit("_seed", 1)
         try:
-            load_params(run_config(cfg, scene, model, label, int(seed)))
+            load_params(run_config(cfg, model, label, int(seed)))
         except ConfigError as exc:
-            raise ConfigError(f"scenes_study model {model} at {scene} {label}: {exc}") from None
+            raise ConfigError(f"scenes_study model {model} at {label}: {exc}") from None
 
 
 def run_observables(ds: xr.Dataset) -> dict:
@@ -204,15 +241,20 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     base = os.path.join(results_dir, "studies", "scenes", "runs")
     vals: dict = {}
     cpu: dict = {}
+    run_cpu: dict = {}
     for stem in run_stems(cfg):
-        scene, model, rest = stem.split("/")
+        model, rest = stem.split("/")
         label = rest.rsplit("_seed", 1)[0]
         with xr.open_dataset(os.path.join(base, stem + ".nc"), engine="netcdf4") as ds:
             obs = run_observables(ds)
         for k, v in obs.items():
-            vals.setdefault((scene, model, label, k), []).append(v)
+            vals.setdefault((model, label, k), []).append(v)
         tsv = os.path.join(bench_dir, "studies", "scenes", "runs", stem + ".tsv")
-        cpu[(scene, model)] = cpu.get((scene, model), 0.0) + (_bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+        run_cpu[(model, label)] = run_cpu.get((model, label), 0.0) + (
+            _bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+    # a scene's cost: its probes' runs, as if it ran alone (a run two scenes share counts for each)
+    cpu = {(scene, model): sum(run_cpu[(model, run_label(cfg, scene, label))] for label in probes(cfg, scene))
+           for scene in study_scenes(cfg) for model in models(cfg)}
     rows = []
     chosen = {}
     full = models(cfg)[0]
@@ -221,10 +263,11 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
         for model in models(cfg)[1:]:
             ok = True
             for label, p in probes(cfg, scene).items():
-                kind = "fixed" if "g" in p else "compliance"
+                kind = _kind(p)
+                run = run_label(cfg, scene, label)
                 for obs in OBSERVABLES[scene][kind]:
-                    f = np.array(vals[(scene, full, label, obs)])
-                    c = np.array(vals[(scene, model, label, obs)])
+                    f = np.array(vals[(full, run, obs)])
+                    c = np.array(vals[(model, run, obs)])
                     fm = float(np.nanmean(f)) if np.isfinite(f).any() else math.nan
                     margin = _margin(cfg, obs, fm)
                     eq = equivalence(f, c, margin)
