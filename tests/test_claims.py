@@ -13,6 +13,7 @@ from conftest import snakemake
 
 from hopperflow import cli
 from hopperflow.analysis import claims, ensemble
+from hopperflow.analysis import ledger as ledger_file
 from hopperflow.analysis.claims import AGREES, DISAGREES, UNRESOLVED, Band, Claim, Measured
 
 RATES = np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2])
@@ -143,10 +144,10 @@ def test_holm_decides_in_order_of_p_and_stops_at_the_first_failure():
 def test_the_table_has_the_ledgers_columns_and_every_verdict():
     ledger = claims.holm([Claim("q", "simpic", "w/d = 1.4", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "pooled",
                                 ALPHA_17, _quantity(np.random.default_rng(3), 1.7, 0.05)), _with_p("u", 400)])
-    rows = list(csv.DictReader(io.StringIO(claims.to_csv(ledger))))
+    rows = list(csv.DictReader(io.StringIO(ledger_file.to_csv(ledger))))
     assert tuple(rows[0]) == claims.COLUMNS
     assert [r["verdict"] for r in rows] == [AGREES, UNRESOLVED] and rows[0]["n_seeds"] == "8"
-    page = claims.markdown(ledger, "snakemake claims --configfile c.yaml", ["s.nc"], "claims.png")
+    page = ledger_file.markdown(ledger, "snakemake claims --configfile c.yaml", ["s.nc"], "claims.png")
     assert "`snakemake claims --configfile c.yaml`" in page and "![the claims](claims.png)" in page
     assert "| q | simpic | w/d = 1.4 | alpha |" in page and "**agrees**" in page
 
@@ -164,7 +165,7 @@ def test_a_bootstrap_claim_with_too_few_runs_for_its_level_is_unresolved():
     got = claims.holm(_bootstrap(4, 3))
     assert {c.verdict for c in got} == {UNRESOLVED} and got[0].p_values()[0] == pytest.approx(2 * 4.0**-3)
     assert not got[0].measured.resolves(got[0].ci_level)
-    assert " †" in claims.markdown(got, "x", [])
+    assert " †" in ledger_file.markdown(got, "x", [])
     assert {c.verdict for c in claims.holm(_bootstrap(6, 3))} == {AGREES}  # 6 runs resolve 0.013%
     # a mean's t interval has no such floor: four runs far inside the band agree at any Holm step
     t = Measured(0.5, np.full(ensemble.RUN_REPLICATES, np.nan), 4, ensemble.StudentT(0.5, 0.01, 3.0))
@@ -179,7 +180,9 @@ def test_means_in_the_ledger_get_t_intervals():
     assert m.method == "Student t" and m.interval(0.95) == pytest.approx(
         ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0]).interval(0.95))
     ratio = claims._ratio(m, claims.mean_of(ds, "x", np.random.default_rng(0), rate=1e-2))
-    assert ratio.method == "Student t" and ratio.value == pytest.approx(2.5 / 2.3)
+    assert ratio.method == "Student t on the log" and ratio.value == pytest.approx(2.5 / 2.3)
+    lo, hi = ratio.interval(0.95)
+    assert 0 < lo < ratio.value < hi and lo * hi == pytest.approx(ratio.value**2)  # symmetric in the factor
 
 
 def _spread_claim(ds):

@@ -160,3 +160,21 @@ def test_a_grid_of_ensembles_becomes_padded_arrays():
     assert arr["estimate"][0] == 2.5 and np.isnan(arr["estimate"][1]) and arr["n"][0] == 4
     assert arr["replicates"].shape == (2, ensemble.RUN_REPLICATES)
     assert arr["ci_low"][0] < 2.5 < arr["ci_high"][0]
+
+
+def test_a_ratio_of_means_on_the_log_never_reaches_below_zero_and_matches_the_delta_method_when_tight():
+    # wide: the delta method on the ratio itself reaches below 0, on its log never
+    a, b = ensemble.StudentT(2.0, 0.3, 7.0), ensemble.StudentT(1.0, 0.6, 7.0)
+    lin = ensemble.delta_t(lambda x, y: x / y, [a, b])
+    log = ensemble.log_ratio_t(a, b)
+    assert lin.ppf(0.025) < 0 < log.ppf(0.025) < 2.0 < log.ppf(0.975)
+    assert log.ppf(0.5) == pytest.approx(2.0) and float(log.cdf(2.0)) == pytest.approx(0.5)
+    assert float(log.cdf(0.0)) == 0.0 and float(log.cdf(-1.0)) == 0.0 and float(log.cdf(math.inf)) == 1.0
+    # symmetric in the factor: the interval's ends are 2 x and 2 / x
+    lo, hi = ensemble.dist_interval(log, 0.9)
+    assert lo * hi == pytest.approx(4.0)
+    # tight: the two agree to first order (relative errors 0.5% and 0.5%)
+    a, b = ensemble.StudentT(2.0, 0.01, 20.0), ensemble.StudentT(1.0, 0.005, 20.0)
+    lin, log = ensemble.delta_t(lambda x, y: x / y, [a, b]), ensemble.log_ratio_t(a, b)
+    assert ensemble.dist_interval(log, 0.95) == pytest.approx(ensemble.dist_interval(lin, 0.95), rel=1e-3)
+    assert ensemble.log_ratio_t(ensemble.StudentT(-1.0, 0.1, 5.0), b) is None  # a negative mean: no log

@@ -423,6 +423,7 @@ def _run_claims(args) -> int:
     import xarray as xr
 
     from .analysis import claims
+    from .analysis import ledger as ledger_file
     from .output import atomic_file
 
     if not (args.output or args.markdown or args.figure):
@@ -452,7 +453,7 @@ def _run_claims(args) -> int:
                         "ensembles; remake them (hopperflow summarize, or snakemake claims)") from None
     if args.output:
         with atomic_file(args.output, "claims table") as tmp:
-            Path(tmp).write_text(claims.to_csv(ledger))
+            Path(tmp).write_text(ledger_file.to_csv(ledger))
     png = None
     if args.figure:
         from .figures.claims import draw
@@ -462,7 +463,8 @@ def _run_claims(args) -> int:
     if args.markdown:
         rel = os.path.relpath(png, Path(args.markdown).parent) if png else None
         with atomic_file(args.markdown, "claims page") as tmp:
-            Path(tmp).write_text(claims.markdown(ledger, args.command, [str(sums[n]) for n in claims.SUMMARIES], rel))
+            Path(tmp).write_text(ledger_file.markdown(ledger, args.command, [str(sums[n]) for n in claims.SUMMARIES],
+                                                     rel))
     return 0
 
 
