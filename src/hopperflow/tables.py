@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis.comparison import OBSERVABLES, within_noise
+from .analysis.comparison import OBSERVABLES, scene_scores, within_noise
 from .provenance import provenance
 from .stability import dt_limit
 
@@ -141,6 +141,9 @@ def scenes(ds, config_text: str | None) -> list[str]:
               "absolute for alpha); a scene's chosen model is the cheapest that passes everything.", ""]
     for scene in dict.fromkeys(str(x) for x in ds.scene.values):
         lines += [f"### Scene {scene}: chosen {ds.attrs.get(f'chosen_{scene}', 'full')}", ""]
+        lines += _table(["model", "CPU ratio", "worst \\|difference\\| / margin", "passes", "fails"],
+                        [[x["model"], _num(x["cost_ratio"], 3), _num(x["worst"], 3), "yes" if x["passes"] else "no",
+                          "; ".join(x["fails"]) or "—"] for x in scene_scores(ds, scene)]) + [""]
         rows = []
         for i in np.nonzero(ds.scene.values == scene)[0]:
             x = ds.isel(row=i)

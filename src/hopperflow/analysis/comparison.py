@@ -91,3 +91,21 @@ def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
             total += 1
             hits += ks_distance(a, b) >= obs - 1e-12
     return (hits + 1) / (total + 1) if sampled else hits / total
+
+
+def scene_scores(table: xr.Dataset, scene: str) -> list[dict]:
+    """Each candidate of the per-scene fidelity table (studies/scenes.py) at one scene: its CPU relative to
+    the full model, its worst |difference| over margin (either end of the interval, so that a wide interval
+    scores badly), whether it passes everything, and the observables it fails (probe: observable)."""
+    rows = table.scene.values == scene
+    out = []
+    for model in dict.fromkeys(str(m) for m in table.model.values[rows]):
+        sel = np.nonzero(rows & (table.model.values == model))[0]
+        far = np.maximum(np.abs(table.ci_low.values[sel]), np.abs(table.ci_high.values[sel]))
+        ratio = far / table.margin.values[sel]
+        fails = [f"{table.probe.values[i]}: {table.observable.values[i]}" for i in sel
+                 if not int(table.passes.values[i])]
+        out.append({"model": model, "cost_ratio": float(table.cost_ratio.values[sel[0]]),
+                    "worst": float(np.nanmax(ratio)) if np.isfinite(ratio).any() else math.nan,
+                    "passes": not fails, "fails": fails})
+    return out

@@ -1,20 +1,16 @@
 """Per-scene fidelity: cost against the worst normalised error, one panel per scene."""
 
-from .common import np, plt
+from ..analysis.comparison import scene_scores
+from .common import plt
 
 
 def draw(s):
     scenes = list(dict.fromkeys(str(x) for x in s.scene.values))
     fig, axes = plt.subplots(1, len(scenes), figsize=(3.2 * len(scenes), 3.0), squeeze=False)
     for ax, scene in zip(axes[0], scenes):
-        rows = s.scene.values == scene
         chosen = s.attrs.get(f"chosen_{scene}", "full")
-        for model in dict.fromkeys(str(m) for m in s.model.values[rows]):
-            sel = rows & (s.model.values == model)
-            far = np.maximum(np.abs(s.ci_low.values[sel]), np.abs(s.ci_high.values[sel]))
-            worst = float(np.nanmax(far / s.margin.values[sel])) if np.isfinite(far).any() else np.nan
-            cost = float(s.cost_ratio.values[sel][0])
-            ok = bool(s.passes.values[sel].all())
+        for score in scene_scores(s, scene):
+            cost, worst, ok, model = score["cost_ratio"], score["worst"], score["passes"], score["model"]
             ax.plot(cost, worst, "o", color="tab:blue", mfc="tab:blue" if ok else "none", ms=6)
             if model == chosen:
                 ax.plot(cost, worst, "o", mfc="none", mec="tab:red", ms=11)
