@@ -67,21 +67,25 @@ scenes_study:
   seeds: [1, 2, 3, 4]
   compliance: {exits: 300, transient_exits: 100}
   fixed: {exits: 300, transient_exits: 100, clogs: 20, max_time: 5.0e+5}
-  models:   # the first is the full model (over the engine above); each later one an override of it
+  models:   # the first is the full model (over the engine above); each later one an override of it.
+    # Per-model seeds: more runs for the full model and the candidates with its outlet, which the check
+    # of the outlet left in the running (docs/numerics.md); the models without it or with 150 droplets 4.
     - name: full
+      seeds: [1, 2, 3, 4, 5, 6, 7, 8]
       engine:
         droplets: {n: 500}
         hopper: {channel_width: 20.0, outlet_length: 5.0, outlet_walls: true}
         integrator: {method: rk4, step: fixed, dt: 0.1, viscous: exact, tol: 1.0e-8}
         fastforward: {enabled: true, preconditioner: jacobi, reuse_list: false}
     # the ensemble's step (ensemble8.yaml), with and without the outlet
-    - {name: adaptive_outlet, engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
-                                       fastforward: {preconditioner: ilu, reuse_list: true}}}
+    - {name: adaptive_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8],
+       engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
+                fastforward: {preconditioner: ilu, reuse_list: true}}}
     - {name: adaptive, engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
                                 fastforward: {preconditioner: ilu, reuse_list: true},
                                 hopper: {outlet_length: 0.0, outlet_walls: false}}}
     # the lagged solve at the full model's fixed step, with the outlet and without (the paper config's engine)
-    - {name: lagged_outlet, engine: {integrator: {viscous: lagged}}}
+    - {name: lagged_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8], engine: {integrator: {viscous: lagged}}}
     - {name: lagged, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
     # this config's own engine: 150 droplets in a 10 d channel
     - {name: quick, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0, outlet_length: 0.0,

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from hopperflow import sweeps
 from hopperflow.params import ConfigError, load_params
 from hopperflow.studies import scenes
 
@@ -62,7 +63,8 @@ def test_scenes_probing_one_point_share_its_runs_and_models_share_packings():
     runs = scenes.study_runs(cfg)
     points = {scenes.probe_label(p) for p in st["probes"]}
     assert set(runs) == points and len(runs) < len(st["probes"])  # gravity, alpha and simpdf share r = 1e-3
-    assert len(scenes.run_stems(cfg)) == len(runs) * len(st["models"]) * len(st["seeds"])
+    n_seeds = sum(len(sweeps.study_model_seeds(cfg, m)) for m in scenes.models(cfg))
+    assert len(scenes.run_stems(cfg)) == len(runs) * n_seeds
     # the study's own stop rules, the same for every model
     run = load_params(scenes.run_config(cfg, "quick", "r0.001_s3e-05_w1.4", 2))
     assert (run.run.exits, run.run.transient_exits, run.run.seed) == (300, 100, 2)
@@ -70,13 +72,13 @@ def test_scenes_probing_one_point_share_its_runs_and_models_share_packings():
     cfg2 = copy.deepcopy(cfg)
     cfg2["scenes"]["simpic"]["compliance"] = {"max_time": 1.0e+6}  # a key the study does not set itself
     label = scenes.run_label(cfg2, "simpic", "r0.001_s3e-05_w1.4")
-    assert label.startswith("r0.001_s3e-05_w1.4_x") and label != scenes.run_label(cfg2, "gravtime", "r0.001_s3e-05_w1.4")
+    assert label.startswith("r0.001_s3e-05_w1.4_x")
+    assert label != scenes.run_label(cfg2, "gravtime", "r0.001_s3e-05_w1.4")
     assert len(scenes.study_runs(cfg2)) == len(runs) + 1
     # models with the top level's droplets and hopper (the outlet aside) start from its packings
     packs = {m: scenes.run_packing(cfg, m, "g0.005_w1.4", 3) for m in scenes.models(cfg)}
     assert packs["full"] == packs["lagged"] == packs["adaptive"] == "w1.4_seed3"
     assert packs["quick"].startswith("w1.4_seed3_p")
-    from hopperflow import sweeps
     assert set(packs.values()) <= set(sweeps.packings(cfg))
     pack = load_params(sweeps.packing_config(cfg, *sweeps.packings(cfg)[packs["quick"]]))
     assert (pack.droplets.n, pack.hopper.channel_width) == (150, 10.0)
@@ -130,3 +132,34 @@ def test_an_undefined_run_counts_against_the_model_and_p_is_the_tost_p():
     assert not scenes.equivalence(full, cand, 0.05)["passes"]
     far = scenes.equivalence(full, full + 0.2, 0.05)
     assert far["p_equivalence"] > 0.5
+
+
+def test_a_row_the_full_models_noise_cannot_resolve_passes_only_without_a_detected_difference():
+    rng = np.random.default_rng(3)
+    z = rng.standard_normal(4)
+    full = 1.0 + 0.5 * rng.standard_normal(4)  # far noisier than the 5% margin allows at 4 runs
+    centred = scenes.equivalence(full, full.mean() + 0.5 * z, 0.05)
+    assert not centred["resolvable"] and not centred["equivalent"] and not centred["different"]
+    assert centred["passes"]  # no difference detected: the weaker statement the table names
+    shifted = scenes.equivalence(full, full.mean() + 5.0 + 0.5 * z, 0.05)
+    assert shifted["different"] and not shifted["passes"]
+    # resolvability is the full model's alone: a noisier candidate cannot make a row unresolvable
+    tight = 1.0 + 0.01 * rng.standard_normal(4)
+    for s in (0.001, 0.01, 1.0):
+        eq = scenes.equivalence(tight, 1.0 + s * z, 0.05)
+        assert eq["resolvable"]
+        assert eq["passes"] == eq["equivalent"]
+    assert not scenes.equivalence(tight, 1.0 + 1.0 * z, 0.05)["passes"]  # too noisy to show equivalence
+
+
+def test_models_may_have_seeds_of_their_own():
+    cfg = yaml.safe_load(open("config/paper.yaml"))
+    st = cfg["scenes_study"]
+    n_runs = len(scenes.study_runs(cfg))
+    per_model = {m: len(sweeps.study_model_seeds(cfg, m)) for m in scenes.models(cfg)}
+    assert per_model["full"] == 8 and per_model["quick"] == len(st["seeds"])
+    assert len(scenes.run_stems(cfg)) == n_runs * sum(per_model.values())
+    bad = copy.deepcopy(cfg)
+    bad["scenes_study"]["models"][1]["seeds"] = [1]
+    with pytest.raises(ConfigError, match=r"scenes_study.models\[1\].seeds: at least 2"):
+        scenes.validate(bad)

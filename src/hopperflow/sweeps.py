@@ -157,6 +157,13 @@ def packing_variant(cfg: dict, scene: str) -> str:
     return engine_packing_variant(cfg, scene_engine(cfg, scene))
 
 
+def study_model_seeds(cfg: dict, model: str) -> list[int]:
+    """A study model's seeds: its own ``seeds`` where it has them (more runs where they pay), else the study's."""
+    st = cfg["scenes_study"]
+    m = next(m for m in st["models"] if m["name"] == model)
+    return list(m.get("seeds") or st["seeds"])
+
+
 def study_model_engines(cfg: dict) -> dict[str, dict]:
     """The per-scene fidelity study's models (config section ``scenes_study``), each name -> its engine
     config: the full model's override over the top-level engine, a candidate's over the full model's."""
@@ -298,8 +305,9 @@ def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
     study = cfg.get("scenes_study")  # the per-scene fidelity study: each model's packings at its probes' widths
     if study:
         widths = {float(p["exit_width"]) for p in study["probes"]}
-        variants = {engine_packing_variant(cfg, e) for e in study_model_engines(cfg).values()}
-        pk.update((w, int(s), v) for w in widths for s in study["seeds"] for v in variants)
+        for name, engine in study_model_engines(cfg).items():
+            v = engine_packing_variant(cfg, engine)
+            pk.update((w, int(s), v) for w in widths for s in study_model_seeds(cfg, name))
     return {packing_name(*k): k for k in sorted(pk)}
 
 

@@ -134,15 +134,28 @@ def accuracy(ds, config_text: str | None) -> list[str]:
     return lines
 
 
+def _scene_verdict(x) -> str:
+    if int(x.equivalent):
+        return "equivalent"
+    if int(x.different):
+        return "different"
+    return "no difference detected (not resolvable)" if not int(x.resolvable) else "not shown equivalent"
+
+
 def scenes(ds, config_text: str | None) -> list[str]:
     lines = _config_block(config_text)
-    lines += [f"Equivalence: a model passes an observable at a probe when the {ds.attrs['confidence']:.0%} interval "
-              "of its difference from the full model lies inside the margin (relative to the full model's value; "
-              "absolute for alpha); a scene's chosen model is the cheapest that passes everything.", ""]
+    lines += [f"Equivalence: a model's difference from the full model, with its {ds.attrs['confidence']:.0%} "
+              "interval, against the margin (relative to the full model's value; absolute for alpha and clog "
+              "cycles). `equivalent`: the interval inside the margin; `different`: it excludes 0. A row is not "
+              "resolvable where the full model's own noise puts the margin out of reach of these runs; there a "
+              "model passes when no difference is detected. A scene's chosen model is the cheapest that passes "
+              "every row: equivalent where resolvable, no difference detected elsewhere.", ""]
     for scene in dict.fromkeys(str(x) for x in ds.scene.values):
         lines += [f"### Scene {scene}: chosen {ds.attrs.get(f'chosen_{scene}', 'full')}", ""]
-        lines += _table(["model", "CPU ratio", "worst \\|difference\\| / margin", "passes", "fails"],
-                        [[x["model"], _num(x["cost_ratio"], 3), _num(x["worst"], 3), "yes" if x["passes"] else "no",
+        lines += _table(["model", "CPU ratio", "worst \\|difference\\| / margin", "rows not resolvable",
+                         "passes", "fails"],
+                        [[x["model"], _num(x["cost_ratio"], 3), _num(x["worst"], 3),
+                          f"{x['unresolvable']} of {x['rows']}", "yes" if x["passes"] else "no",
                           "; ".join(x["fails"]) or "—"] for x in scene_scores(ds, scene)]) + [""]
         rows = []
         for i in np.nonzero(ds.scene.values == scene)[0]:
@@ -150,9 +163,10 @@ def scenes(ds, config_text: str | None) -> list[str]:
             rows.append([str(x.model.values), str(x.probe.values), str(x.observable.values),
                          _pm(x.full_mean, x.full_se), _pm(x.model_mean, x.model_se),
                          f"[{_num(x.ci_low, 3)}, {_num(x.ci_high, 3)}]", _num(x.margin, 3),
-                         _num(x.p_equivalence, 2), "yes" if int(x.passes) else "no", _num(x.cost_ratio, 3)])
+                         _num(x.p_equivalence, 2), _scene_verdict(x), "yes" if int(x.passes) else "no",
+                         _num(x.cost_ratio, 3)])
         lines += _table(["model", "probe", "observable", "full ± SE", "model ± SE", "difference, 90% interval",
-                         "margin", "p (TOST)", "passes", "CPU ratio"], rows) + [""]
+                         "margin", "p (TOST)", "verdict", "passes", "CPU ratio"], rows) + [""]
     return lines
 
 

@@ -131,6 +131,7 @@ properties:
           properties:
             name: {type: string, pattern: "^[A-Za-z0-9_.+-]+$"}
             engine: {$ref: "#/definitions/engine_override"}
+            seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2, uniqueItems: true}
       probes:
         type: array
         minItems: 1

@@ -96,7 +96,8 @@ def two_sample_p(runs_a, runs_b, max_splits: int = 20000) -> float:
 def scene_scores(table: xr.Dataset, scene: str) -> list[dict]:
     """Each candidate of the per-scene fidelity table (studies/scenes.py) at one scene: its CPU relative to
     the full model, its worst |difference| over margin (either end of the interval, so that a wide interval
-    scores badly), whether it passes everything, and the observables it fails (probe: observable)."""
+    scores badly), whether it passes everything, the observables it fails (probe: observable), and how many
+    of its rows the study could not resolve (passed there means no difference detected)."""
     rows = table.scene.values == scene
     out = []
     for model in dict.fromkeys(str(m) for m in table.model.values[rows]):
@@ -105,7 +106,8 @@ def scene_scores(table: xr.Dataset, scene: str) -> list[dict]:
         ratio = far / table.margin.values[sel]
         fails = [f"{table.probe.values[i]}: {table.observable.values[i]}" for i in sel
                  if not int(table.passes.values[i])]
+        weak = int(sum(1 for i in sel if not int(table.resolvable.values[i]))) if "resolvable" in table else 0
         out.append({"model": model, "cost_ratio": float(table.cost_ratio.values[sel[0]]),
                     "worst": float(np.nanmax(ratio)) if np.isfinite(ratio).any() else math.nan,
-                    "passes": not fails, "fails": fails})
+                    "passes": not fails, "fails": fails, "unresolvable": weak, "rows": int(sel.size)})
     return out

@@ -17,9 +17,13 @@ confidence interval (two one-sided tests at the 5% level; standard errors
 over runs, Welch's degrees of freedom) must lie inside the observable's
 margin, stated before running (relative to the full model's value, or
 absolute for alpha).  A noisier model has a wider interval, so it passes
-less easily.  Fewer than two runs on either side never pass.  Per scene the
-cheapest candidate (CPU over the scene's probe runs) that passes everything
-is the one chosen; with none, the full model.
+less easily.  Where the full model's own noise puts the margin out of reach
+of the study's runs (a candidate exactly as noisy, with no difference at
+all, would still fail) the row is not resolvable: there a candidate passes
+when no difference is detected, a weaker statement the table names.  Fewer
+than two runs on either side never pass.  Per scene the cheapest candidate
+(CPU over the scene's probe runs) that passes everything is the one chosen;
+with none, the full model.
 
 Run with ``snakemake --cores all study_scenes``; the table is
 ``results/studies/scenes.{nc,csv}`` and ``fig_scenes`` plots cost against
@@ -49,6 +53,7 @@ from ..sweeps import (
     packing_name,
     scene_stops,
     study_model_engines,
+    study_model_seeds,
 )
 from .accuracy import _bench_cpu
 from .accuracy import run_observables as basic_observables
@@ -120,7 +125,7 @@ def study_runs(cfg: dict) -> dict[str, tuple[dict, dict]]:
 def run_stems(cfg: dict) -> list[str]:
     """<model>/<run label>_seed<k> of every run of the study."""
     return [f"{m}/{label}_seed{k}" for m in models(cfg) for label in study_runs(cfg)
-            for k in cfg["scenes_study"]["seeds"]]
+            for k in study_model_seeds(cfg, m)]
 
 
 def run_config(cfg: dict, model: str, label: str, seed: int) -> dict:
@@ -172,6 +177,8 @@ def validate(cfg: dict) -> None:
         st["margins"]))]
     if len(st["seeds"]) < 2:
         errs.append("scenes_study.seeds: at least 2 (the standard errors need them)")
+    errs += [f"scenes_study.models[{k}].seeds: at least 2 (the standard errors need them)"
+             for k, m in enumerate(st["models"]) if "seeds" in m and len(m["seeds"]) < 2]
     if errs:
         raise ConfigError("\n".join(errs))
     for stem in run_stems(cfg):
@@ -204,13 +211,19 @@ def _clog_quiet_time(ds) -> float:
 
 
 def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
-    """Difference of means, its CONFIDENCE interval, the two one-sided tests' p and whether it passes.
+    """Difference of means, its CONFIDENCE interval, the two one-sided tests' p, and the verdict.
 
-    Passes when the interval lies inside (-margin, margin).  A run whose observable is undefined (a
-    fit that failed, no clog seen) counts against the model: any such run on either side fails.
+    ``equivalent``: the interval lies inside (-margin, margin).  ``different``: it excludes 0.
+    ``resolvable``: the full model's own noise would let a candidate as noisy as it show equivalence
+    (its interval for a zero difference, t sqrt(2) SE_full, narrower than the margin); this depends on
+    the full model's runs only, so a noisier candidate cannot make a row unresolvable.  ``passes``:
+    equivalent where resolvable; where not, no difference detected (a weaker statement, which the
+    table names).  A run whose observable is undefined (a fit that failed, no clog seen) counts
+    against the model: any such run on either side fails.
     """
     f, c = np.asarray(full, float), np.asarray(cand, float)
-    out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan, "passes": False}
+    out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan,
+           "resolvable": False, "equivalent": False, "different": False, "passes": False}
     defined = np.isfinite(f).all() and np.isfinite(c).all()
     f, c = f[np.isfinite(f)], c[np.isfinite(c)]
     if f.size < 2 or c.size < 2 or not math.isfinite(margin):
@@ -227,8 +240,11 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
         lo, hi = d - q * se, d + q * se
         # two one-sided tests: H0 d <= -margin and H0 d >= margin; p is the larger of the two
         p = float(max(stats.t.sf((d + margin) / se, df), stats.t.cdf((d - margin) / se, df)))
-    return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p,
-            "passes": bool(defined and -margin < lo and hi < margin)}
+    resolvable = bool(stats.t.ppf(0.5 + CONFIDENCE / 2, 2 * f.size - 2) * math.sqrt(2 * vf) < margin)
+    equivalent, different = bool(-margin < lo and hi < margin), bool(lo > 0 or hi < 0)
+    return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p, "resolvable": resolvable,
+            "equivalent": equivalent, "different": different,
+            "passes": bool(defined and (equivalent if resolvable else not different))}
 
 
 def _margin(cfg, obs: str, full_mean: float) -> float:
@@ -295,6 +311,12 @@ def _se(x) -> float:
     return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
 
 
+FLAGS = {"passes": "equivalent where resolvable, else no difference detected",
+         "equivalent": "difference's 90% interval inside the margin",
+         "different": "difference's 90% interval excludes 0",
+         "resolvable": "the full model's own noise lets a candidate as noisy show equivalence"}
+
+
 def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
     n = len(rows)
     col = {k: [r[k] for r in rows] for k in (rows[0] if rows else {})}
@@ -302,10 +324,9 @@ def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
              "model_se": "1", "margin": "1", "cost_ratio": "1", "p_equivalence": "1"}
     data = {}
     for k, v in col.items():
-        if k == "passes":
-            data[k] = ("row", np.array(v, np.int8), {"long_name": "difference's 90% interval inside the margin",
-                                                      "flag_values": np.array([0, 1], np.int8),
-                                                      "flag_meanings": "outside inside"})
+        if k in FLAGS:
+            data[k] = ("row", np.array(v, np.int8), {"long_name": FLAGS[k], "flag_values": np.array([0, 1], np.int8),
+                                                      "flag_meanings": "no yes"})
         elif k in ("n_full", "n_model"):
             data[k] = ("row", np.array(v, np.int32), {"long_name": f"runs of the {k[2:]} model", "units": "1"})
         elif k in units:
