@@ -1,6 +1,7 @@
 """The per-scene fidelity study (studies/scenes.py): the equivalence rule, probes, run configs, validation."""
 
 import copy
+import math
 
 import numpy as np
 import pytest
@@ -132,6 +133,10 @@ def test_an_undefined_run_counts_against_the_model_and_p_is_the_tost_p():
     assert not scenes.equivalence(full, cand, 0.05)["passes"]
     far = scenes.equivalence(full, full + 0.2, 0.05)
     assert far["p_equivalence"] > 0.5
+    # undefined in every run of both (no clog seen at a high g): nothing to compare, it passes as such
+    none = scenes.equivalence(np.full(4, np.nan), np.full(8, np.nan), math.nan)
+    assert none["undefined"] and none["passes"]
+    assert not scenes.equivalence(np.full(4, np.nan), cand[:3], math.nan)["passes"]  # clogs in one only
 
 
 def test_a_row_the_full_models_noise_cannot_resolve_passes_only_without_a_detected_difference():

@@ -135,6 +135,8 @@ def accuracy(ds, config_text: str | None) -> list[str]:
 
 
 def _scene_verdict(x) -> str:
+    if int(x.undefined):
+        return "undefined in both"
     if int(x.equivalent):
         return "equivalent"
     if int(x.different):

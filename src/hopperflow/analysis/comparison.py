@@ -103,7 +103,8 @@ def scene_scores(table: xr.Dataset, scene: str) -> list[dict]:
     for model in dict.fromkeys(str(m) for m in table.model.values[rows]):
         sel = np.nonzero(rows & (table.model.values == model))[0]
         far = np.maximum(np.abs(table.ci_low.values[sel]), np.abs(table.ci_high.values[sel]))
-        ratio = far / table.margin.values[sel]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = far / table.margin.values[sel]
         fails = [f"{table.probe.values[i]}: {table.observable.values[i]}" for i in sel
                  if not int(table.passes.values[i])]
         weak = int(sum(1 for i in sel if not int(table.resolvable.values[i]))) if "resolvable" in table else 0

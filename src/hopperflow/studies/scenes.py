@@ -219,11 +219,15 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
     the full model's runs only, so a noisier candidate cannot make a row unresolvable.  ``passes``:
     equivalent where resolvable; where not, no difference detected (a weaker statement, which the
     table names).  A run whose observable is undefined (a fit that failed, no clog seen) counts
-    against the model: any such run on either side fails.
+    against the model: any such run on either side fails, unless it is undefined in every run of both
+    (``undefined``: nothing to compare, the figure draws neither).
     """
     f, c = np.asarray(full, float), np.asarray(cand, float)
     out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan,
-           "resolvable": False, "equivalent": False, "different": False, "passes": False}
+           "resolvable": False, "equivalent": False, "different": False, "undefined": False, "passes": False}
+    if f.size and c.size and not np.isfinite(f).any() and not np.isfinite(c).any():
+        # undefined in every run of both (no clog seen at a high g): the figure draws no point for either
+        return {**out, "undefined": True, "passes": True}
     defined = np.isfinite(f).all() and np.isfinite(c).all()
     f, c = f[np.isfinite(f)], c[np.isfinite(c)]
     if f.size < 2 or c.size < 2 or not math.isfinite(margin):
@@ -243,7 +247,7 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
     resolvable = bool(stats.t.ppf(0.5 + CONFIDENCE / 2, 2 * f.size - 2) * math.sqrt(2 * vf) < margin)
     equivalent, different = bool(-margin < lo and hi < margin), bool(lo > 0 or hi < 0)
     return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p, "resolvable": resolvable,
-            "equivalent": equivalent, "different": different,
+            "equivalent": equivalent, "different": different, "undefined": False,
             "passes": bool(defined and (equivalent if resolvable else not different))}
 
 
@@ -266,10 +270,11 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
         for k, v in obs.items():
             vals.setdefault((model, label, k), []).append(v)
         tsv = os.path.join(bench_dir, "studies", "scenes", "runs", stem + ".tsv")
-        run_cpu[(model, label)] = run_cpu.get((model, label), 0.0) + (
-            _bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
-    # a scene's cost: its probes' runs, as if it ran alone (a run two scenes share counts for each)
-    cpu = {(scene, model): sum(run_cpu[(model, run_label(cfg, scene, label))] for label in probes(cfg, scene))
+        run_cpu.setdefault((model, label), []).append(_bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+    # a scene's cost: the mean CPU of one run (models may have different seed counts) summed over its
+    # probes, as if it ran alone (a run two scenes share counts for each)
+    cpu = {(scene, model): sum(float(np.mean(run_cpu[(model, run_label(cfg, scene, label))]))
+                               for label in probes(cfg, scene))
            for scene in study_scenes(cfg) for model in models(cfg)}
     rows = []
     chosen = {}
@@ -314,7 +319,8 @@ def _se(x) -> float:
 FLAGS = {"passes": "equivalent where resolvable, else no difference detected",
          "equivalent": "difference's 90% interval inside the margin",
          "different": "difference's 90% interval excludes 0",
-         "resolvable": "the full model's own noise lets a candidate as noisy show equivalence"}
+         "resolvable": "the full model's own noise lets a candidate as noisy show equivalence",
+         "undefined": "undefined in every run of both models"}
 
 
 def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
