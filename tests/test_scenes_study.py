@@ -168,3 +168,14 @@ def test_models_may_have_seeds_of_their_own():
     bad["scenes_study"]["models"][1]["seeds"] = [1]
     with pytest.raises(ConfigError, match=r"scenes_study.models\[1\].seeds: at least 2"):
         scenes.validate(bad)
+
+
+def test_the_override_a_scene_needs_to_run_a_model_gives_that_models_engine():
+    cfg = yaml.safe_load(open("config/paper.yaml"))
+    assert scenes.scene_override(cfg, "lagged") == {}  # the paper config's own engine
+    for model in scenes.models(cfg):
+        over = scenes.scene_override(cfg, model)
+        cfg2 = copy.deepcopy(cfg)
+        cfg2["scenes"]["gravity"]["engine"] = over
+        assert sweeps._normal(sweeps.scene_engine(cfg2, "gravity")) == sweeps._normal(
+            sweeps.study_model_engines(cfg)[model])

@@ -154,6 +154,9 @@ def scenes(ds, config_text: str | None) -> list[str]:
               "every row: equivalent where resolvable, no difference detected elsewhere.", ""]
     for scene in dict.fromkeys(str(x) for x in ds.scene.values):
         lines += [f"### Scene {scene}: chosen {ds.attrs.get(f'chosen_{scene}', 'full')}", ""]
+        if ds.attrs.get(f"engine_{scene}"):
+            lines += ["Its engine over the top-level one (`scenes." + scene + ".engine`):", "", "```yaml",
+                      ds.attrs[f"engine_{scene}"], "```", ""]
         lines += _table(["model", "CPU ratio", "worst \\|difference\\| / margin", "rows not resolvable",
                          "passes", "fails"],
                         [[x["model"], _num(x["cost_ratio"], 3), _num(x["worst"], 3),

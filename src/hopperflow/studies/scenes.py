@@ -48,6 +48,7 @@ from ..summaries import steady_intervals
 from ..sweeps import (
     _digest,
     _merge,
+    _normal,
     check_override,
     engine_packing_variant,
     packing_name,
@@ -256,6 +257,14 @@ def _margin(cfg, obs: str, full_mean: float) -> float:
     return m if obs in ABSOLUTE else m * abs(full_mean)
 
 
+def scene_override(cfg: dict, model: str) -> dict:
+    """The ``scenes.<scene>.engine`` mapping that runs a scene with this model: every engine key whose value
+    (as the engine reads it) differs from the top level's."""
+    top, mine = _normal(_merge(cfg["engine"], {})), _normal(study_model_engines(cfg)[model])
+    out = {sec: {k: v for k, v in keys.items() if top.get(sec, {}).get(k) != v} for sec, keys in mine.items()}
+    return {sec: keys for sec, keys in out.items() if keys and sec not in ("driving", "run")}
+
+
 def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     """One row per scene, probe, observable and candidate; the chosen model per scene in the attributes."""
     base = os.path.join(results_dir, "studies", "scenes", "runs")
@@ -302,7 +311,9 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
             if ok and cpu[(scene, model)] < cpu[(scene, full)]:
                 passing.append((cpu[(scene, model)], model))
         chosen[scene] = min(passing)[1] if passing else full
-    return _dataset(rows, chosen, cpu)
+    overrides = {scene: yaml.safe_dump(scene_override(cfg, m), default_flow_style=None, sort_keys=True).strip()
+                 for scene, m in chosen.items()}
+    return _dataset(rows, chosen, cpu, overrides)
 
 
 def _mean(x) -> float:
@@ -323,7 +334,7 @@ FLAGS = {"passes": "equivalent where resolvable, else no difference detected",
          "undefined": "undefined in every run of both models"}
 
 
-def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
+def _dataset(rows: list[dict], chosen: dict, cpu: dict, overrides: dict | None = None) -> xr.Dataset:
     n = len(rows)
     col = {k: [r[k] for r in rows] for k in (rows[0] if rows else {})}
     units = {"diff": "1", "ci_low": "1", "ci_high": "1", "full_mean": "1", "full_se": "1", "model_mean": "1",
@@ -341,6 +352,7 @@ def _dataset(rows: list[dict], chosen: dict, cpu: dict) -> xr.Dataset:
             data[k] = ("row", np.array(v, str), {"long_name": k})
     attrs = {**file_attrs(TITLE), "confidence": CONFIDENCE,
              **{f"chosen_{s}": m for s, m in chosen.items()},
+             **{f"engine_{s}": o for s, o in (overrides or {}).items()},
              **{f"cpu_s_{s}_{m}": c for (s, m), c in cpu.items()}}
     return cf_dataset(xr.Dataset(data, coords={"row": ("row", np.arange(n, dtype=np.int32), {"long_name": "row"})},
                                  attrs=attrs))
