@@ -87,8 +87,10 @@ def compare(ref: Path, cand: Path, margins: dict | None = None, ref_bench: Path 
             c = np.array([x[o] for x in co], float)
             fm = float(np.nanmean(f)) if np.isfinite(f).any() else math.nan
             margin = margins[o] if o in ABSOLUTE else margins[o] * abs(fm)
+            eq = equivalence(f, c, margin)
+            eq["passes"] = eq["equivalent"]  # shown equivalent: this tool has no fallback for unresolvable rows
             rows.append({**common, "observable": o, "ref_mean": fm, "ref_se": _se(f), "cand_mean": _mean(c),
-                         "cand_se": _se(c), "margin": margin, **equivalence(f, c, margin)})
+                         "cand_se": _se(c), "margin": margin, **eq})
         for kind in ("intervals", "g_break"):
             a, b = [s[kind] for s in rs], [s[kind] for s in cs]
             if sum(x.size for x in a) >= 5:

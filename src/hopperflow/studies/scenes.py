@@ -246,10 +246,10 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
         # two one-sided tests: H0 d <= -margin and H0 d >= margin; p is the larger of the two
         p = float(max(stats.t.sf((d + margin) / se, df), stats.t.cdf((d - margin) / se, df)))
     resolvable = bool(stats.t.ppf(0.5 + CONFIDENCE / 2, 2 * f.size - 2) * math.sqrt(2 * vf) < margin)
-    equivalent, different = bool(-margin < lo and hi < margin), bool(lo > 0 or hi < 0)
+    equivalent, different = bool(defined and -margin < lo and hi < margin), bool(lo > 0 or hi < 0)
     return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p, "resolvable": resolvable,
             "equivalent": equivalent, "different": different, "undefined": False,
-            "passes": bool(defined and (equivalent if resolvable else not different))}
+            "passes": bool(equivalent if resolvable else defined and not different)}
 
 
 def _margin(cfg, obs: str, full_mean: float) -> float:
