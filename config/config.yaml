@@ -17,6 +17,11 @@ compliance: {exits: 150, transient_exits: 50, max_time: 1.0e+6}
 fixed: {exits: 300, transient_exits: 20, clogs: 25, max_time: 5.0e+4}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 30, pack_runtime_min: 10, mem_mb: 1000}
+# How far this config's engine (150 droplets, 10 d channel, lagged, no outlet) is from the full model at the
+# paper's size, per scene (snakemake study_scenes --configfile config/paper.yaml, model `quick`,
+# docs/generated/scenes.md): the worst |difference| over its margin, either end of the 90% interval, at the
+# probes, with 300-exit runs: gravity 11.3 (<g> +44% at r = 1e-3), alpha 10.2, simpdf 10.2, simpic 1.87,
+# gravtime 35.9; it passes none. Its figures show the paper's trends, not its numbers.
 scenes:
   chamber: {exit_width: 1.4}
   simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}

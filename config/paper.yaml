@@ -21,21 +21,42 @@ experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data
 resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s wall (docs/performance.md)
 scenes:
   chamber: {exit_width: 1.4}
-  simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
-  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 100, snapshot_dt: 2.0}
-  gravtime: {exit_width: 1.4, stiffness: 3.0e-5, rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]}   # simpic's s: the paper's r = 1e-3 curve is that run
-  simpdf: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  # Each studied scene runs the model the per-scene fidelity study chose for it (docs/generated/scenes.md,
+  # snakemake study_scenes): the ensemble's adaptive step with the original code's outlet for gravity, alpha
+  # and simpdf; the same without the outlet for simpic; the full model (exact solve, outlet) for gravtime,
+  # which no cheaper model matched. The engines are those models' overrides of the engine above.
+  simpic:
+    exit_width: 1.4
+    rate: 1.0e-3
+    stiffness: 3.0e-5
+    engine: {fastforward: {preconditioner: ilu, reuse_list: true}, integrator: {step: adaptive}}
+  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 100, snapshot_dt: 2.0}   # not studied
+  gravtime:
+    exit_width: 1.4
+    stiffness: 3.0e-5   # simpic's s: the paper's r = 1e-3 curve is that run
+    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    engine: {hopper: {outlet_length: 5.0, outlet_walls: true}, integrator: {viscous: exact}}
+  simpdf:
+    exit_width: 1.4
+    stiffness: 1.0e-4
+    rates: [1.0e-3, 1.0e-2, 3.0e-2]
+    engine: &adaptive_outlet
+      fastforward: {preconditioner: ilu, reuse_list: true}
+      hopper: {outlet_length: 5.0, outlet_walls: true}
+      integrator: {step: adaptive}
   gravity:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
     g: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+    engine: *adaptive_outlet
   alpha:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]
+    engine: *adaptive_outlet
 # Speed versus accuracy at the paper's size (snakemake study_accuracy --configfile config/paper.yaml):
 # the issue's reference scene, 500 droplets, tighter reference and longer statistical runs than config.yaml.
 accuracy:

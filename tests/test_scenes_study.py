@@ -179,3 +179,36 @@ def test_the_override_a_scene_needs_to_run_a_model_gives_that_models_engine():
         cfg2["scenes"]["gravity"]["engine"] = over
         assert sweeps._normal(sweeps.scene_engine(cfg2, "gravity")) == sweeps._normal(
             sweeps.study_model_engines(cfg)[model])
+
+
+def _study_page(path="docs/generated/scenes.md") -> dict[str, tuple[str, set[str]]]:
+    """The committed study page: scene -> (chosen model, the models that pass it)."""
+    import re
+
+    out, scene = {}, None
+    for line in open(path):
+        m = re.match(r"### Scene (\w+): chosen (\S+)", line)
+        if m:
+            scene = m.group(1)
+            out[scene] = (m.group(2), set())
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if scene and len(cells) >= 6 and cells[4] == "yes" and cells[0] in scenes.models(SMOKE) + [
+                m["name"] for m in yaml.safe_load(open("config/paper.yaml"))["scenes_study"]["models"]]:
+            out[scene][1].add(cells[0])
+    return out
+
+
+def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed():
+    """config/paper.yaml's scene engines against the committed study page (docs/generated/scenes.md): each
+    scene the study probed runs the chosen model, or another that passes every row there (one a second
+    scene already runs at the same points, so that they share runs), or the full model."""
+    cfg = yaml.safe_load(open("config/paper.yaml"))
+    page = _study_page()
+    assert set(page) == set(scenes.study_scenes(cfg))
+    engines = {m: sweeps._normal(e) for m, e in sweeps.study_model_engines(cfg).items()}
+    for scene, (chosen, passing) in page.items():
+        mine = sweeps._normal(sweeps.scene_engine(cfg, scene))
+        runs = [m for m, e in engines.items() if e == mine]
+        assert runs, f"scenes.{scene}.engine is none of the study's models"
+        assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (scene, runs[0], chosen, passing)

@@ -221,7 +221,7 @@ def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs)
 
 
 def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
-    """config/studies/paper_exact.yaml: the paper's 43 simulations, planned under results_exact/
+    """config/studies/paper_exact.yaml: the paper's 44 simulations, planned under results_exact/
     with the exact solve and fast-forward in their point configs."""
     import yaml
 
@@ -230,7 +230,7 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 43 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 44 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
     base = yaml.safe_load(open(d / "config/paper.yaml"))
     over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
     base["engine"]["integrator"].update(over["engine"]["integrator"])
@@ -245,8 +245,9 @@ def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(t
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/ensemble8.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 8 * 41 + 2 and all(o.startswith("results_ensemble8/runs/") for o in sim), out.stdout[-2000:]
-    assert sum("_seed8.nc" in o for o in sim) == 41
+    # 42 points: gravtime's r = 1e-3 runs the full model (paper.yaml), no longer alpha's s = 3e-5 point
+    assert len(sim) == 8 * 42 + 2 and all(o.startswith("results_ensemble8/runs/") for o in sim), out.stdout[-2000:]
+    assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 42  # _v: a scene's engine
     from hopperflow.sweeps import all_points, engine_config
 
     def deep(a, b):  # as Snakemake merges config files given one after another

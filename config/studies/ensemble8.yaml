@@ -8,6 +8,9 @@
 # unchanged (docs/performance.md).  The single-run illustrations (simpic, intervala) keep one drawn run;
 # simpic's runs to 600 steady exits so that its figure's window (553 expected exits) is whole; gravtime
 # draws the first seed of its eight.  Written to results_ensemble8/ and figures_ensemble8/.
+# The engine below is the top level's; the scenes' own engines of config/paper.yaml (the per-scene models of
+# the scenes study) still apply over it.  The ensemble documented in docs/performance.md ran at 1f32598,
+# before the paper config had them: every scene then ran this engine, without the outlet.
 results_dir: results_ensemble8
 figures_dir: figures_ensemble8
 seeds: [1, 2, 3, 4, 5, 6, 7, 8]
