@@ -115,6 +115,7 @@ def test_study_scenes_runs_on_the_smoke_config(tmp_path):
     n_obs = sum(len(scenes.OBSERVABLES[p["scene"]]["fixed" if "g" in p else "compliance"]) for p in study["probes"])
     assert ds.sizes["row"] == n_obs * (len(study["models"]) - 1)
     assert ds.attrs["chosen_gravity"] in scenes.models(SMOKE)
+    assert ds.attrs["git_commit"] and ds.attrs["hopperflow_version"]  # the table's provenance
     measured = ds.observable.values != "p_clog"  # no clog in the smoke runs: P_clog has no value
     assert (ds.n_full.values[measured] == len(study["seeds"])).all() and np.isfinite(ds.cost_ratio.values).all()
     assert (d / "figures/scenes.pdf").exists() and (d / "results/studies/scenes.csv").read_text().count("\n") > 1

@@ -42,7 +42,7 @@ from scipy import stats
 
 from ..output import atomic_file, cf_dataset, write_atomic
 from ..params import ConfigError, load_params
-from ..provenance import file_attrs
+from ..provenance import file_attrs, provenance
 from ..runfile import SAMPLE_TIME
 from ..summaries import steady_intervals
 from ..sweeps import (
@@ -350,7 +350,7 @@ def _dataset(rows: list[dict], chosen: dict, cpu: dict, overrides: dict | None =
             data[k] = ("row", np.array(v, float), {"long_name": k.replace("_", " "), "units": units[k]})
         else:
             data[k] = ("row", np.array(v, str), {"long_name": k})
-    attrs = {**file_attrs(TITLE), "confidence": CONFIDENCE,
+    attrs = {**file_attrs(TITLE), **provenance(), "confidence": CONFIDENCE,
              **{f"chosen_{s}": m for s, m in chosen.items()},
              **{f"engine_{s}": o for s, o in (overrides or {}).items()},
              **{f"cpu_s_{s}_{m}": c for (s, m), c in cpu.items()}}
