@@ -4,6 +4,8 @@
 # classic codes' scheme) with fast-forward: checked against exact at fixed step
 # at this size by config/studies/paper_ff.yaml (docs/performance.md, "Fidelity and cost").
 # config/studies/paper_exact.yaml switches to the exact solve; more seeds: seeds: [1, 2, 3].
+# The engine below is the top level's; each scene the fidelity study measured runs its chosen model over it
+# (scenes: ... engine, below): the outlet and adaptive steps for most, the full model for gravtime.
 results_dir: results
 figures_dir: figures
 engine:
