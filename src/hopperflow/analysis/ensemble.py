@@ -97,32 +97,30 @@ class StudentT:
 
 @dataclass(frozen=True)
 class LogStudentT:
-    """A positive quantity whose log is loc + scale T (a ratio of positive means, by the delta method on
-    its log): its interval, exp of the t interval, is never negative and is symmetric in the factor, as
+    """A positive quantity whose log is the StudentT ``log`` (a ratio of positive means, by the delta method
+    on its log): its interval, exp of the t interval, is never negative and is symmetric in the factor, as
     the ratio claims' bands are (the delta method on the ratio itself can reach below 0)."""
 
-    loc: float
-    scale: float
-    dof: float
+    log: StudentT
     method = "Student t on the log"
 
     def cdf(self, x):
         x = np.asarray(x, float)
         with np.errstate(divide="ignore", invalid="ignore"):
-            c = StudentT(self.loc, self.scale, self.dof).cdf(np.log(np.where(x > 0, x, 1.0)))
+            c = self.log.cdf(np.log(np.where(x > 0, x, 1.0)))
         return np.where(x > 0, c, 0.0)
 
     def ppf(self, q: float) -> float:
-        return float(np.exp(StudentT(self.loc, self.scale, self.dof).ppf(q)))
+        return float(np.exp(self.log.ppf(q)))
 
     def defined(self) -> bool:
-        return StudentT(self.loc, self.scale, self.dof).defined()
+        return self.log.defined()
 
 
 def log_ratio_t(a: StudentT, b: StudentT) -> LogStudentT | None:
     """a / b of two positive independent means (or functions of means), on the log: None if either is <= 0."""
     t = delta_t(lambda x, y: np.log(x / y) if x > 0 and y > 0 else math.nan, [a, b])
-    return None if t is None else LogStudentT(t.loc, t.scale, t.dof)
+    return None if t is None else LogStudentT(t)
 
 
 @dataclass(frozen=True)

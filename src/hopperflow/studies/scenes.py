@@ -269,7 +269,6 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     """One row per scene, probe, observable and candidate; the chosen model per scene in the attributes."""
     base = os.path.join(results_dir, "studies", "scenes", "runs")
     vals: dict = {}
-    cpu: dict = {}
     run_cpu: dict = {}
     for stem in run_stems(cfg):
         model, rest = stem.split("/")
