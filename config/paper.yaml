@@ -1,11 +1,15 @@
-# Paper fidelity: 500 droplets, RK4 with dt = 0.1, 1000 exits after the
-# transient, one run per parameter point as in the paper, the paper's sweeps
-# (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4 and 2.0).  Viscous `lagged` (the
-# classic codes' scheme) with fast-forward: checked against exact at fixed step
-# at this size by config/studies/paper_ff.yaml (docs/performance.md, "Fidelity and cost").
-# config/studies/paper_exact.yaml switches to the exact solve; more seeds: seeds: [1, 2, 3].
-# The engine below is the top level's; each scene the fidelity study measured runs its chosen model over it
-# (scenes: ... engine, below): the outlet and adaptive steps for most, the full model for gravtime.
+# Paper fidelity with ensembles: 500 droplets, the paper's sweeps (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4
+# and 2.0, fixed g 2e-4 .. 0.1) and eight seeds per sweep point, so that the claims ledger
+# (snakemake claims, docs/reproduction.md) can decide what the runs resolve.  Per run: 300 steady exits under
+# compliance (the paper's one run: 1000), at fixed g 300 exits or 20 clogs within 5e5 time units; simpic one
+# run to 600 steady exits (its figure's 553-exit window whole), intervala one run, gravtime six seeds (its full
+# model costs about ten times the others; the figure draws the first).  The counts were sized on the ledger
+# (docs/performance.md, "Eight seeds per point").
+# The engine below is the top level's (RK4 dt = 0.1, the lagged viscous solve, fast-forward; intervala and the
+# packings run it); each scene the fidelity study measured runs its chosen model over it (scenes: ... engine,
+# below): the outlet and adaptive steps for most, the full model for gravtime.
+# Before the ensembles became its default it ran one seed, 1000 exits per run (git log config/paper.yaml): the
+# studies in docs/ that name an earlier commit ran that config.
 results_dir: results
 figures_dir: figures
 engine:
@@ -16,9 +20,9 @@ engine:
   clog: {quiet_time: 100.0, v_max: 1.0e-5}
   packing: {max_time: 2.0e+5}
   run: {sample_dt: 10.0, transient_window: 50, transient_tol: 0.1, checkpoint_every_s: 300}
-seeds: [1]
-compliance: {exits: 1000, transient_exits: 100, max_time: 5.0e+7}
-fixed: {exits: 2000, transient_exits: 100, clogs: 100, max_time: 2.0e+6}
+seeds: [1, 2, 3, 4, 5, 6, 7, 8]
+compliance: {exits: 300, transient_exits: 100, max_time: 5.0e+7}
+fixed: {exits: 300, transient_exits: 100, clogs: 20, max_time: 5.0e+5}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s wall (docs/performance.md)
 scenes:
@@ -31,12 +35,14 @@ scenes:
     exit_width: 1.4
     rate: 1.0e-3
     stiffness: 3.0e-5
+    compliance: {exits: 600}
     engine: {fastforward: {preconditioner: ilu, reuse_list: true}, integrator: {step: adaptive}}
   intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 100, snapshot_dt: 2.0}   # not studied
   gravtime:
     exit_width: 1.4
     stiffness: 3.0e-5   # simpic's s: the paper's r = 1e-3 curve is that run
     rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+    seeds: [1, 2, 3, 4, 5, 6]
     engine: {hopper: {outlet_length: 5.0, outlet_walls: true}, integrator: {viscous: exact}}
   simpdf:
     exit_width: 1.4
@@ -50,7 +56,7 @@ scenes:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
-    g: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+    g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
     engine: *adaptive_outlet
   alpha:
     exit_widths: [1.4, 2.0]
