@@ -82,7 +82,7 @@ scenes_study:
         hopper: {channel_width: 20.0, outlet_length: 5.0, outlet_walls: true}
         integrator: {method: rk4, step: fixed, dt: 0.1, viscous: exact, tol: 1.0e-8}
         fastforward: {enabled: true, preconditioner: jacobi, reuse_list: false}
-    # the ensemble's step (ensemble8.yaml), with and without the outlet
+    # the adaptive step of the paper config's scenes, with and without the outlet
     - {name: adaptive_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8],
        engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
                 fastforward: {preconditioner: ilu, reuse_list: true}}}

@@ -112,38 +112,50 @@ def test_nothing_agrees_by_default():
     assert _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size), n_runs=3), "7a-w1.4").verdict == UNRESOLVED
 
 
+R = ensemble.RUN_REPLICATES
+
+
 def test_undefined_replicates_count_against_both_verdicts():
-    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
-    reps[:20] = np.nan  # 2% undefined: p for agreement 0.04
+    reps = np.full(R, 0.5)
+    k = int(0.02 * R) - 1
+    reps[:k] = np.nan  # 2% undefined, less the Monte Carlo p-value's 1: p for agreement 0.04
     c = Claim("q", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
-    assert claims.holm([c])[0].verdict == AGREES and c.p_values()[0] == pytest.approx(0.04)
-    reps[:30] = np.nan  # 3%: p 0.06
+    assert claims.holm([c])[0].verdict == AGREES and c.p_values()[0] == pytest.approx(2 * (k + 1) / (R + 1))
+    reps[: int(0.03 * R)] = np.nan  # 3%: p 0.06
     assert claims.holm([replace(c, measured=Measured(0.5, reps.copy(), 8))])[0].verdict == UNRESOLVED
-    reps[:500] = np.nan  # half undefined: not tested at all
+    reps[: R // 2] = np.nan  # half undefined: not tested at all
     assert math.isnan(replace(c, measured=Measured(0.5, reps, 8)).p_values()[0])
 
 
-def _with_p(claim_id, k_outside):
-    """A claim inside [0, 1] but for k of its replicates below it: p for agreement = 2 k / replicates."""
-    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
-    reps[:k_outside] = -1.0
+def _with_p(claim_id, p):
+    """A claim inside [0, 1] but for k of its replicates below it, its p for agreement 2 (k + 1)/(R + 1) = p."""
+    reps = np.full(R, 0.5)
+    reps[: round(p * (R + 1) / 2) - 1] = -1.0
     return Claim(claim_id, "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
+
+
+def test_a_bootstrap_p_value_is_never_below_what_its_replicates_resolve():
+    c = _bootstrap(8)[0]  # every replicate inside the band: p = 2/(R + 1), not 0 (nor the 8 runs' floor, 1e-6)
+    assert c.p_values() == pytest.approx((2 / (R + 1), 1.0))
+    few = [replace(b, measured=Measured(0.5, np.full(100, 0.5), 8)) for b in _bootstrap(8, 10)]
+    assert {v.verdict for v in claims.holm(few)} == {UNRESOLVED}  # 100 replicates: p 0.02, Holm's first 0.005
+    assert {v.verdict for v in claims.holm(_bootstrap(8, 10))} == {AGREES}
 
 
 def test_holm_decides_in_order_of_p_and_stops_at_the_first_failure():
     # p = 0.01, 0.03, 0.034 against 0.05/3, 0.05/2, 0.05: the second fails, so the third (p < 0.05) is not decided
-    got = claims.holm([_with_p("c", 17), _with_p("a", 5), _with_p("b", 15)])
+    got = claims.holm([_with_p("c", 0.034), _with_p("a", 0.01), _with_p("b", 0.03)])
     assert [c.claim_id for c in got] == ["c", "a", "b"]  # the ledger keeps its order
     assert {c.claim_id: c.verdict for c in got} == {"a": AGREES, "b": UNRESOLVED, "c": UNRESOLVED}
     levels = {c.claim_id: c.ci_level for c in got}
     assert levels["a"] == pytest.approx(1 - 0.05 / 3) and levels["b"] == levels["c"] == pytest.approx(1 - 0.05 / 2)
-    assert claims.holm([_with_p("c", 17)])[0].verdict == AGREES  # alone it would pass
-    assert [c.verdict for c in claims.holm([_with_p("a", 5), _with_p("b", 11)])] == [AGREES, AGREES]
+    assert claims.holm([_with_p("c", 0.034)])[0].verdict == AGREES  # alone it would pass
+    assert [c.verdict for c in claims.holm([_with_p("a", 0.01), _with_p("b", 0.022)])] == [AGREES, AGREES]
 
 
 def test_the_table_has_the_ledgers_columns_and_every_verdict():
     ledger = claims.holm([Claim("q", "simpic", "w/d = 1.4", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "pooled",
-                                ALPHA_17, _quantity(np.random.default_rng(3), 1.7, 0.05)), _with_p("u", 400)])
+                                ALPHA_17, _quantity(np.random.default_rng(3), 1.7, 0.05)), _with_p("u", 0.8)])
     rows = list(csv.DictReader(io.StringIO(ledger_file.to_csv(ledger))))
     assert tuple(rows[0]) == claims.COLUMNS
     assert [r["verdict"] for r in rows] == [AGREES, UNRESOLVED] and rows[0]["n_seeds"] == "8"
@@ -154,7 +166,7 @@ def test_the_table_has_the_ledgers_columns_and_every_verdict():
 
 def _bootstrap(n, k=1):
     """k bootstrap claims well inside [0, 1] (every replicate at 0.5) resting on n runs."""
-    reps = np.full(ensemble.RUN_REPLICATES, 0.5)
+    reps = np.full(R, 0.5)
     return [Claim(f"b{i}", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, n)) for i in range(k)]
 
 
@@ -263,3 +275,54 @@ def test_claims_refuses_bad_inputs_in_one_line(smoke_dir, tmp_path, capsys):
     code, err = _main(["claims", *sums[:-1], str(old), "-o", out], capsys)
     assert code == 2 and len(err) == 1 and "predate the ensembles" in err[0], err
     assert not (tmp_path / "c.csv").exists()
+
+
+def _gravity_summary(fixed_fluxes, lr_compliance=0.3, lr_fixed=-0.3, n_runs=8, seed=0) -> xr.Dataset:
+    """A synthetic gravity summary (one exit width): compliance runs at RATES with <g> = 10 r, fixed-g runs
+    at g = 10 f for each of ``fixed_fluxes`` f, and broad likelihood ratios per interval of each kind."""
+    rng = np.random.default_rng(seed)
+    gs = 10 * np.asarray(fixed_fluxes)
+    data = {}
+
+    def put(name, dim, means, noise, replicates=False):
+        per, est, reps, n = [], [], [], []
+        for m in means:
+            p, e = _ensemble_of(rng, m, noise, n_runs)
+            per.append(p), est.append(e.estimate), reps.append(e.replicates), n.append(e.n)
+        dims = ("exit_width", dim)
+        data[name], data[f"{name}_per_seed"], data[f"{name}_n_runs"] = (dims, [est]), (dims + ("run",), [per]), \
+            (dims, [n])
+        if replicates:
+            data[f"{name}_replicates"] = (dims + ("replicate",), [reps])
+
+    put("mean_g", "rate", 10 * RATES, 1e-6)
+    for name in ("g_spread", "count_skewness"):
+        put(name, "rate", np.full(RATES.size, 0.5), 0.01)
+    put("lr_broad_compliance", "rate", np.full(RATES.size, lr_compliance), 0.01, replicates=True)
+    put("fixed_flux", "g", fixed_fluxes, 1e-7)
+    put("p_clog", "g", np.linspace(0.2, 0.01, gs.size), 0.001)
+    put("lr_broad_fixed", "g", np.full(gs.size, lr_fixed), 0.01, replicates=True)
+    return xr.Dataset(data, coords={"exit_width": [1.4], "rate": RATES, "g": gs}, attrs={"stiffness": 1e-4})
+
+
+def _claim(ds, claim_id):
+    c = next(c for c in claims.gravity_claims({"gravity": ds}, np.random.default_rng(0)) if c.claim_id == claim_id)
+    return claims.holm([c])[0]
+
+
+def test_the_matched_flux_comparison_takes_the_nearest_fixed_g_within_a_factor_2():
+    matched = _claim(_gravity_summary([1.5e-4, 1e-3, 1e-2]), "9a-w1.4")  # flux 1.5e-4 against r = 1e-4
+    assert "g = 0.0015 (flux 0.00015)" in matched.scene and matched.verdict == AGREES
+    assert matched.measured.value == pytest.approx(0.6, abs=0.02)  # compliance minus fixed g
+    assert _claim(_gravity_summary([1.5e-4, 1e-3, 1e-2], lr_fixed=0.9), "9a-w1.4").verdict == DISAGREES
+    far = _claim(_gravity_summary([3e-4, 1e-3, 1e-2]), "9a-w1.4")  # the nearest fixed-g flux 3x the rate
+    assert "not within a factor 2" in far.scene and far.verdict == UNRESOLVED and math.isnan(far.measured.value)
+
+
+def test_compliance_above_the_fixed_g_curve_at_low_rates_and_on_it_at_high_rates():
+    # <g> = 10 r under compliance and g = 10 flux at fixed g: on the curve everywhere, so 4a (> 1.2) disagrees
+    ds = _gravity_summary([5e-5, 1e-3, 1e-1])
+    assert _claim(ds, "4a-w1.4").measured.value == pytest.approx(1.0, rel=1e-3)
+    assert _claim(ds, "4a-w1.4").verdict == DISAGREES
+    ds["mean_g_per_seed"][0, 0] *= 2  # compliance needs twice the g at the lowest rate
+    assert _claim(ds, "4a-w1.4").verdict == AGREES

@@ -221,7 +221,7 @@ def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs)
 
 
 def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
-    """config/studies/paper_exact.yaml: the paper's 44 simulations, planned under results_exact/
+    """config/studies/paper_exact.yaml: the paper config's 369 simulations, planned under results_exact/
     with the exact solve and fast-forward in their point configs."""
     import yaml
 
@@ -230,7 +230,7 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 44 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 369 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
     base = yaml.safe_load(open(d / "config/paper.yaml"))
     over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
     base["engine"]["integrator"].update(over["engine"]["integrator"])
@@ -238,16 +238,17 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     assert eng["integrator"]["viscous"] == "exact" and eng["fastforward"]["enabled"] is True
 
 
-def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(tmp_path):
-    """config/studies/ensemble8.yaml: the paper's sweep with 8 seeds (the single-run illustrations simpic and
-    intervala keep one), under results_ensemble8/, adaptive steps, the cheaper implicit step and the ensemble's
-    stop counts."""
+def test_the_paper_config_plans_eight_seeds_of_every_sweep_point_with_the_ensembles_stop_rules(tmp_path):
+    """config/paper.yaml: the paper's sweeps with 8 seeds per point (gravtime's full model 6; the single-run
+    illustration intervala one), the ensemble's stop counts, and each scene's own engine."""
     d = copy_workflow(tmp_path)
-    out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/ensemble8.yaml")
+    out = snakemake(d, "-n", "--configfile", "config/paper.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    # 42 points: gravtime's r = 1e-3 runs the full model (paper.yaml), no longer alpha's s = 3e-5 point
-    assert len(sim) == 8 * 42 + 2 and all(o.startswith("results_ensemble8/runs/") for o in sim), out.stdout[-2000:]
-    assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 42  # _v: a scene's engine
+    # 42 sweep points (gravity 14 compliance + 18 fixed g, alpha's s-sweep 10 more), gravtime 4 rates x 6 seeds,
+    # simpic 8 seeds (claim 1), intervala 1
+    assert len(sim) == 8 * 42 + 6 * 4 + 8 + 1 and all(o.startswith("results/runs/") for o in sim), out.stdout[-2000:]
+    assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 43  # _v: a scene's engine
+    # (42 sweep points and simpic)
     from hopperflow.sweeps import all_points, engine_config
 
     def deep(a, b):  # as Snakemake merges config files given one after another
@@ -256,7 +257,7 @@ def test_ensemble_overlay_plans_eight_seeds_of_every_point_with_adaptive_steps(t
         return a
 
     cfg = {}
-    for f in ("config/config.yaml", "config/paper.yaml", "config/studies/ensemble8.yaml"):
+    for f in ("config/config.yaml", "config/paper.yaml"):
         cfg = deep(cfg, yaml.safe_load(open(d / f)))
     fixed = next(pt for pt in all_points(cfg) if pt.kind == "fixed")
     eng = engine_config(cfg, fixed)

@@ -2,5 +2,5 @@
 # (hopperflow.analysis.ensemble.MIN_RUNS_BOOTSTRAP); the ledger's first Holm step needs 6 (docs/reproduction.md).
 # An overlay:
 #   snakemake --cores all claims --configfile config/config.yaml config/studies/seeds4.yaml
-# simpic and intervala run the first seed only; gravtime runs every seed and draws the first.
+# intervala runs the first seed only; gravtime and simpic run every seed and draw the first.
 seeds: [1, 2, 3, 4]

@@ -26,6 +26,7 @@ those written before the samples' coordinate was renamed ``sample_time``.
 from __future__ import annotations
 
 import math
+import os
 from collections import defaultdict
 
 import numpy as np
@@ -104,9 +105,21 @@ def summarize_chamber(packing_path) -> xr.Dataset:
     return out
 
 
-def summarize_simpic(run_path) -> xr.Dataset:
-    """The snapshot at the end of the transient, each droplet with the time it later exits."""
-    ds, p = load_run(run_path)
+def _one(x) -> np.ndarray:
+    """A grid of one point (0-d object array) holding ``x``."""
+    a = np.empty((), object)
+    a[()] = x
+    return a
+
+
+def summarize_simpic(run_paths) -> xr.Dataset:
+    """The snapshot at the end of the transient of the first seed's run, each droplet with the time it later
+    exits; over every seed's run, alpha of their pooled intervals and the exits in the paper's window
+    (claim 1 of the ledger)."""
+    if isinstance(run_paths, (str, os.PathLike)):
+        run_paths = [run_paths]
+    runs = sorted((load_run(f) + (f,) for f in run_paths), key=lambda x: x[1].run.seed)
+    ds, p, run_path = runs[0]
     if ds.sizes["snapshot"] == 0:
         raise ValueError(f"{run_path}: no snapshot (the run never left its transient)")
     ids = ds.snapshot_droplet_id.values[0]
@@ -114,13 +127,22 @@ def summarize_simpic(run_path) -> xr.Dataset:
     exit_of = dict(zip(ds.droplet_id.values.tolist(), ds.exit_time.values.tolist()))
     t_exit = np.array([exit_of.get(int(i), np.nan) for i in ids[keep]])
     fit = analysis.fit_power_law(steady_intervals(ds) * p.driving.rate)
+    _, _, _, alpha, _, _ = _interval_fits({"all": runs})[0]
+    ratio = ensemble.mean_over_runs([runstats.exit_ratio(r[0], r[1].driving.rate) for r in runs],
+                                    rng=_point_rng(3))
     return cf_dataset(xr.Dataset(
-        {"x": _v("droplet", ds.snapshot_x.values[0][keep], "1", "droplet centre, flow direction", L),
+        {**_ensemble_vars("pooled_alpha", (), _one(alpha), len(runs), "power-law exponent of P(Delta t)",
+                          replicates=True, estimate="power-law exponent of every seed's intervals pooled"),
+         **_ensemble_vars("exit_ratio", (), _one(ratio), len(runs),
+                          f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window",
+                          estimate="that ratio, the mean over runs"),
+         **_seed_var("seed", (), _one(runs), len(runs)),
+         "x": _v("droplet", ds.snapshot_x.values[0][keep], "1", "droplet centre, flow direction", L),
          "y": _v("droplet", ds.snapshot_y.values[0][keep], "1", "droplet centre, transverse", L),
          "radius": _v("droplet", ds.snapshot_radius.values[0][keep], "1", "droplet radius", L),
          "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), "1",
                          "time after the snapshot at which the droplet exits (NaN: not within the run)", T)},
-        attrs={**_attrs("simpic", [run_path]), **_geometry_attrs(p), "rate": p.driving.rate,
+        attrs={**_attrs("simpic", [r[2] for r in runs]), **_geometry_attrs(p), "rate": p.driving.rate,
                "stiffness": p.driving.stiffness, "snapshot_time": float(ds.snapshot_time.values[0]),
                "alpha": fit["alpha"], "alpha_err": fit["alpha_err"], "n_tail": fit["n_tail"]},
     ))

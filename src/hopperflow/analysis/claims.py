@@ -28,7 +28,9 @@ and threshold lives in this module:
 
 A claim's p-value is the smallest error level at which its interval would be decisive: for agreement
 2 max(F(low), 1 - F(high)), for disagreement 2 min(F(high), 1 - F(low)), F the quantity's t or F
-distribution, or the replicates' distribution (then p is resolved to 1/R with R replicates).
+distribution, or the replicates' distribution: with k of R replicates on the wrong side, the Monte Carlo
+p-value 2 (k + 1)/(R + 1), never below 2/(R + 1), so that R replicates cannot decide a level they do not
+resolve.
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolat
 NEARLY_CONSTANT_RATIO = 1.5  # the 10-90% spread "nearly constant": within this factor between the lowest rates
 NO_TREND_RHO = 0.5  # "does not change with flux": |Spearman rho| at most this
 HIGH_RATE = 1e-2  # the paper's "r > 1e-2", where fixing g or r gives the same result
+MATCHED_FLUX_FACTOR = 2.0  # "at matched mean flux": the nearest fixed-g flux within this factor of the rate
 CROSSOVER_STIFFNESS = 1e-3  # the paper's "s >= 1e-3", crossing over to exponential
 
 
@@ -196,11 +199,16 @@ class Claim:
         undefined = self.undefined
         if undefined >= 0.5:
             return math.nan, math.nan
-        below, above = self.band.below(r).mean(), self.band.above(r).mean()  # NaN is in neither
+        n_below, n_above = int(self.band.below(r).sum()), int(self.band.above(r).sum())  # NaN is in neither
+        n_undefined = int(np.isnan(r).sum())
         floor = 2.0 * ensemble.one_run_resample(m.n)  # the smallest two-sided level the bootstrap resolves
-        p_agree = min(1.0, max(floor, 2.0 * (max(below, above) + undefined)))
-        p_dis = min(1.0, max(floor, 2.0 * min(1.0 - below, 1.0 - above)))  # wholly above high, or below low
-        return float(p_agree), float(p_dis)
+
+        def monte_carlo(k):  # k of R replicates in a tail: (k + 1)/(R + 1), never 0 (Davison & Hinkley, ch. 4)
+            return min(1.0, max(floor, 2.0 * (k + 1) / (r.size + 1)))
+
+        p_agree = monte_carlo(max(n_below, n_above) + n_undefined)
+        p_dis = monte_carlo(r.size - max(n_below, n_above))  # wholly above high, or wholly below low
+        return p_agree, p_dis
 
     @property
     def undefined(self) -> float:
@@ -253,15 +261,6 @@ def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]
 
 
 # ---- reading the stored summaries --------------------------------------------------------
-def _coord(ds, dim: str, value: float):
-    """The coordinate of ``dim`` equal to ``value`` (to rounding), or None."""
-    if dim not in ds.coords:
-        return None
-    v = ds[dim].values
-    hit = np.nonzero(np.isclose(v, value, rtol=1e-9, atol=0.0))[0]
-    return v[hit[0]] if hit.size else None
-
-
 def _n(ds, name: str, sel: dict) -> int:
     n = float(ds[f"{name}_n_runs"].sel(sel)) if f"{name}_n_runs" in ds else math.nan
     return int(n) if math.isfinite(n) else 0
@@ -269,7 +268,7 @@ def _n(ds, name: str, sel: dict) -> int:
 
 def pooled(ds, name: str, **sel) -> Measured:
     """A pooled fit stored with its bootstrap replicates over runs (alpha, the broad likelihood ratio)."""
-    reps = ds[f"{name}_replicates"].sel(sel).values if f"{name}_replicates" in ds else _nan_replicates()
+    reps = ds[f"{name}_replicates"].sel(sel).values  # a KeyError: a summary made before the ensembles
     return Measured(float(ds[name].sel(sel)), np.asarray(reps, float), _n(ds, name, sel))
 
 
@@ -324,19 +323,10 @@ def _trend(kind: str) -> str:
 
 # ---- the claims, figure by figure ---------------------------------------------------------
 def simpic_claims(sums: Mapping, rng) -> list[Claim]:
-    """Claim 1: the simpic point (read from the alpha sweep's ensemble there when it has the point)."""
-    sp, al = sums["simpic"], sums["alpha"]
+    """Claim 1: the simpic scene's runs (every seed; its figure draws the first), with the scene's own model."""
+    sp = sums["simpic"]
     w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
-    alpha = Measured(float(sp.attrs["alpha"]), _nan_replicates(), 1)  # the drawn run alone
-    ratio, source = MISSING, "the simpic run alone"
-    w_, s_, r_ = _coord(al, "exit_width", w), _coord(al, "stiffness", s), _coord(al, "rate", r)
-    for name, sel, ok in (("alpha_vs_stiffness", {"stiffness": s_}, math.isclose(al.attrs["fixed_rate"], r)),
-                          ("alpha_vs_rate", {"rate": r_}, math.isclose(al.attrs["fixed_stiffness"], s))):
-        if ok and w_ is not None and None not in sel.values():
-            alpha = pooled(al, name, exit_width=w_, **sel)
-            ratio = mean_of(al, f"exit_ratio_{name}", rng, exit_width=w_, **sel)
-            source = "the alpha sweep's runs at this point"
-            break
+    alpha, ratio, source = pooled(sp, "pooled_alpha"), mean_of(sp, "exit_ratio", rng), "the simpic scene's runs"
     scene = _scene(w=w, r=r, s=s)
     return [
         Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{POOLED} ({source})", _alpha_band(1.7), alpha),
@@ -437,13 +427,18 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
     lr_f = [pooled(gr, "lr_broad_fixed", exit_width=w, g=g) for g in gs]
     if gs.size:
         f = np.array([m.value for m in fluxes])
-        j = int(np.nanargmin(np.abs(np.log(np.where(f > 0, f, np.nan)) - math.log(rates[0])))) \
-            if np.isfinite(np.where(f > 0, f, np.nan)).any() else None
+        dist = np.abs(np.log(np.where(f > 0, f, np.nan)) - math.log(rates[0]))
+        j = int(np.nanargmin(dist)) if np.isfinite(dist).any() else None
+        if j is not None and dist[j] > math.log(MATCHED_FLUX_FACTOR):
+            g_match, j = f"none (the nearest flux, {f[j]:.3g} at g = {gs[j]:g}, not within a factor " \
+                         f"{MATCHED_FLUX_FACTOR:g})", None
+        else:
+            g_match = "none" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
         diff = MISSING if j is None else combine(lambda a, b: a - b, lr_c[0], lr_f[j])
-        g_match = "none" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
         out.append(Claim(_id("9a", w), "gravity, simpdf", f"{scene}, r = {rates[0]:g} vs fixed g = {g_match}",
                          "likelihood ratio per interval (power law / exponential, broad): compliance minus fixed g "
-                         "at matched mean flux", "fixed-g runs closer to exponential (> 0)", "sign",
+                         f"at matched mean flux (the nearest, within a factor {MATCHED_FLUX_FACTOR:g})",
+                         "fixed-g runs closer to exponential (> 0)", "sign",
                          "pooled likelihood ratios; interval: bootstrap over runs", POSITIVE, diff))
     out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
                      "compliance runs change class with flux (< 0)", "sign", _trend("rates"), NEGATIVE,

@@ -50,7 +50,9 @@ from .tails import CLASS_RULE, _broad_comparison, fit_intervals, fit_power_law
 CONFIDENCE = 0.95  # of every interval the study states
 MIN_RUNS_BOOTSTRAP = 4  # fewest runs a bootstrap over runs is made from (resolves one 95% interval)
 MIN_RUNS_SE = 2  # fewest runs a standard error (and a t interval) over runs is stated for
-RUN_REPLICATES = 1000  # resamples of the bootstrap over runs (p-values down to 1e-3 for Holm's steps)
+# resamples of the bootstrap over runs: a bootstrap p-value is resolved to 2/(R + 1) (the Monte Carlo p-value),
+# so R must put that below Holm's first level for a ledger of ~35 claims, 0.05/35 = 0.0014 (R = 4000: 0.0005)
+RUN_REPLICATES = 4000
 
 
 def one_run_resample(n: int) -> float:

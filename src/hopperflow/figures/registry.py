@@ -133,7 +133,7 @@ ALPHA_OPTIONS = (Option("rate", float, "the fixed r of panel (b)", lambda cfg: c
 
 SUMMARIES = {s.name: s for s in (
     Summary("chamber", _chamber_packing, one_input=True, input_kind="packing"),
-    Summary("simpic", _scene_runs("simpic"), one_input=True),
+    Summary("simpic", _scene_runs("simpic")),
     Summary("intervala", _scene_runs("intervala"), one_input=True),
     Summary("gravtime", _scene_runs("gravtime")),
     Summary("simpdf", _scene_runs("simpdf"), options=(BOOTSTRAP,)),
@@ -160,8 +160,8 @@ W/d = {chamber_engine[hopper][channel_width]:g}, with the settled packing
 (exit closed) that the runs at this width start from. Counterpart of the paper's
 sample-chamber schematic (Methods)."""),
     Figure("simpic", SUMMARIES["simpic"], """\
-Droplets at the end of the initial transient, coloured by the time (times r)
-after which each exits: w/d = {scenes[simpic][exit_width]},
+Droplets at the end of the initial transient (the first seed's run), coloured
+by the time (times r) after which each exits: w/d = {scenes[simpic][exit_width]},
 r = {scenes[simpic][rate]},
 s = {scenes[simpic][stiffness]}. The power-law exponent
 α of the run's exit-interval distribution is in the panel title. Counterpart of the
