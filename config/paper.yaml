@@ -1,10 +1,10 @@
 # Paper fidelity with ensembles: 500 droplets, the paper's sweeps (r 1e-4 .. 1e-1, s 1e-5 .. 2e-3, w/d 1.4
 # and 2.0, fixed g 2e-4 .. 0.1) and eight seeds per sweep point, so that the claims ledger
 # (snakemake claims, docs/reproduction.md) can decide what the runs resolve.  Per run: 300 steady exits under
-# compliance (the paper's one run: 1000), at fixed g 300 exits or 20 clogs within 5e5 time units; simpic one
-# run to 600 steady exits (its figure's 553-exit window whole), intervala one run, gravtime six seeds (its full
-# model costs about ten times the others; the figure draws the first).  The counts were sized on the ledger
-# (docs/performance.md, "Eight seeds per point").
+# compliance (the paper's one run: 1000), at fixed g 300 exits or 20 clogs within 5e5 time units; simpic to
+# 600 steady exits (its figure's 553-exit window whole; the figure draws the first seed), intervala one run,
+# gravtime six seeds (its full model costs about ten times the others; the figure draws the first).  The counts
+# were sized on the ledger (docs/performance.md, "Eight seeds per point").
 # The engine below is the top level's (RK4 dt = 0.1, the lagged viscous solve, fast-forward; intervala and the
 # packings run it); each scene the fidelity study measured runs its chosen model over it (scenes: ... engine,
 # below): the outlet and adaptive steps for most, the full model for gravtime.
