@@ -326,3 +326,11 @@ def test_compliance_above_the_fixed_g_curve_at_low_rates_and_on_it_at_high_rates
     assert _claim(ds, "4a-w1.4").verdict == DISAGREES
     ds["mean_g_per_seed"][0, 0] *= 2  # compliance needs twice the g at the lowest rate
     assert _claim(ds, "4a-w1.4").verdict == AGREES
+
+
+def test_the_matched_flux_skips_fixed_g_runs_too_short_for_a_likelihood_ratio():
+    ds = _gravity_summary([1e-4, 1.5e-4, 1e-2])
+    ds["lr_broad_fixed"][0, 0] = np.nan  # g = 0.001 (flux 1e-4): too few steady intervals
+    assert "g = 0.0015 (flux 0.00015)" in _claim(ds, "9a-w1.4").scene
+    ds["lr_broad_fixed"][0, 1] = np.nan
+    assert "not within a factor 2" in _claim(ds, "9a-w1.4").scene  # 1e-2: the nearest left

@@ -427,17 +427,19 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
     lr_f = [pooled(gr, "lr_broad_fixed", exit_width=w, g=g) for g in gs]
     if gs.size:
         f = np.array([m.value for m in fluxes])
-        dist = np.abs(np.log(np.where(f > 0, f, np.nan)) - math.log(rates[0]))
+        has_lr = np.array([math.isfinite(m.value) for m in lr_f])  # too few steady intervals: no ratio
+        dist = np.abs(np.log(np.where((f > 0) & has_lr, f, np.nan)) - math.log(rates[0]))
         j = int(np.nanargmin(dist)) if np.isfinite(dist).any() else None
         if j is not None and dist[j] > math.log(MATCHED_FLUX_FACTOR):
-            g_match, j = f"none (the nearest flux, {f[j]:.3g} at g = {gs[j]:g}, not within a factor " \
-                         f"{MATCHED_FLUX_FACTOR:g})", None
+            g_match, j = f"none (the nearest flux with a ratio, {f[j]:.3g} at g = {gs[j]:g}, not within a " \
+                         f"factor {MATCHED_FLUX_FACTOR:g})", None
         else:
-            g_match = "none" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
+            g_match = "none (no fixed g with a ratio)" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
         diff = MISSING if j is None else combine(lambda a, b: a - b, lr_c[0], lr_f[j])
         out.append(Claim(_id("9a", w), "gravity, simpdf", f"{scene}, r = {rates[0]:g} vs fixed g = {g_match}",
                          "likelihood ratio per interval (power law / exponential, broad): compliance minus fixed g "
-                         f"at matched mean flux (the nearest, within a factor {MATCHED_FLUX_FACTOR:g})",
+                         "at matched mean flux (the nearest fixed g with a ratio, within a factor "
+                         f"{MATCHED_FLUX_FACTOR:g})",
                          "fixed-g runs closer to exponential (> 0)", "sign",
                          "pooled likelihood ratios; interval: bootstrap over runs", POSITIVE, diff))
     out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
