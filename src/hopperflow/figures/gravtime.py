@@ -1,4 +1,5 @@
-"""g against normalised time r t for several rates (the paper's Fig. gravtime)."""
+"""g against normalised time r t for several rates (the paper's Fig. gravtime): the first seed's run drawn, the
+largest g of every seed's run in the legend (the spread over seeds)."""
 
 from .common import np, plt
 
@@ -8,7 +9,13 @@ def draw(s):
     for k, r in enumerate(s.rate.values):
         rt, g = s.rt.values[k], s.g.values[k]
         ok = np.isfinite(rt)
-        ax.plot(rt[ok], g[ok], lw=0.8, label=f"r = {r:g}")
+        label = f"r = {r:g}"
+        if "g_max_per_seed" in s:
+            per = s.g_max_per_seed.values[k]
+            per = per[np.isfinite(per)]
+            if per.size >= 2:
+                label += f", max g over {per.size} seeds {per.mean():.3g} ± {per.std(ddof=1):.2g}"
+        ax.plot(rt[ok], g[ok], lw=0.8, label=label)
     ax.set_xlabel("normalised time  r t")
     ax.set_ylabel("g")
     ax.set_yscale("log")

@@ -175,12 +175,14 @@ paper's Δt schematic."""),
     Figure("gravtime", SUMMARIES["gravtime"], """\
 The driving g against normalised time r t for r = {scenes[gravtime][rates]}
 at s = {scenes[gravtime][stiffness]}, w/d =
-{scenes[gravtime][exit_width]} (first seed). Rising
+{scenes[gravtime][exit_width]} (first seed; the legend gives the largest g of
+every seed's run, mean ± standard deviation). Rising
 stretches are clogs. Counterpart of the paper's Fig. gravtime."""),
     Figure("simpdf", SUMMARIES["simpdf"], """\
 P(Δt) with Δt normalised by r, for r = {scenes[simpdf][rates]}
 at s = {scenes[simpdf][stiffness]} (seeds pooled), with the
-maximum-likelihood power-law tail fit (x_min by KS distance) and an exponential
+maximum-likelihood power-law tail fit (x_min by KS distance; with several seeds
+its 95% bootstrap interval over runs in the legend) and an exponential
 fit. Counterpart of the paper's Fig. simpdf (exponential / intermediate /
 power law, α = 6.5 and 2.1 there)."""),
     Figure("gravity", SUMMARIES["gravity"], """\

@@ -16,8 +16,11 @@ def draw(s):
             xx = np.logspace(np.log10(xm), np.log10(x[ok].max()), 20)
             # power-law tail normalised to the fraction of intervals in it
             frac = float(d.n_tail) / float(d.n_intervals)
-            ax.loglog(xx, frac * (a - 1) / xm * (xx / xm) ** (-a), "-", color="tab:red",
-                      label=f"power law α = {a:.2f} ± {float(d.alpha_err):.2f}")
+            label = f"power law α = {a:.2f} ± {float(d.alpha_err):.2f}"
+            if "alpha_ci_low" in d and np.isfinite(float(d.alpha_ci_low)):  # the spread over seeds
+                label += (f"\n95% over {int(d.alpha_n_runs)} seeds: [{float(d.alpha_ci_low):.2f}, "
+                          f"{float(d.alpha_ci_high):.2f}]")
+            ax.loglog(xx, frac * (a - 1) / xm * (xx / xm) ** (-a), "-", color="tab:red", label=label)
         lam = float(d.exp_rate)
         if np.isfinite(lam):
             xx = np.linspace(x[ok].min(), x[ok].max(), 100)
