@@ -334,3 +334,12 @@ def test_the_matched_flux_skips_fixed_g_runs_too_short_for_a_likelihood_ratio():
     assert "g = 0.0015 (flux 0.00015)" in _claim(ds, "9a-w1.4").scene
     ds["lr_broad_fixed"][0, 1] = np.nan
     assert "not within a factor 2" in _claim(ds, "9a-w1.4").scene  # 1e-2: the nearest left
+
+
+def test_fixed_g_runs_without_a_likelihood_ratio_leave_the_class_trend_to_the_others():
+    ds = _gravity_summary([1e-4, 1e-3, 1e-2, 1e-1])
+    ds["lr_broad_fixed_per_seed"][0, 0] = np.nan  # not read by 9c; the pooled estimate is
+    ds["lr_broad_fixed"][0, 0] = np.nan  # g = 0.001: too few steady intervals
+    ds["lr_broad_fixed_replicates"][0, 0] = np.nan
+    c = _claim(ds, "9c-w1.4")
+    assert "g = 0.01 to 1 (those with a ratio)" in c.scene and np.isfinite(c.measured.value)

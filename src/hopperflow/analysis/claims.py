@@ -425,9 +425,9 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
                          Band(1 / NEARLY_CONSTANT_RATIO, NEARLY_CONSTANT_RATIO), spread))
     lr_c = [pooled(gr, "lr_broad_compliance", exit_width=w, rate=r) for r in rates]
     lr_f = [pooled(gr, "lr_broad_fixed", exit_width=w, g=g) for g in gs]
+    has_lr = np.array([math.isfinite(m.value) for m in lr_f], bool)  # too few steady intervals: no ratio
     if gs.size:
         f = np.array([m.value for m in fluxes])
-        has_lr = np.array([math.isfinite(m.value) for m in lr_f])  # too few steady intervals: no ratio
         dist = np.abs(np.log(np.where((f > 0) & has_lr, f, np.nan)) - math.log(rates[0]))
         j = int(np.nanargmin(dist)) if np.isfinite(dist).any() else None
         if j is not None and dist[j] > math.log(MATCHED_FLUX_FACTOR):
@@ -445,9 +445,12 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
     out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
                      "compliance runs change class with flux (< 0)", "sign", _trend("rates"), NEGATIVE,
                      spearman(rates, lr_c)))
-    out.append(Claim(_id("9c", w), "gravity", _scene(w=w), "rho(g, likelihood ratio) of fixed-g runs",
+    g_lr = gs[has_lr]
+    g_range = f", g = {g_lr.min():g} to {g_lr.max():g} (those with a ratio)" if g_lr.size else ""
+    out.append(Claim(_id("9c", w), "gravity", _scene(w=w) + g_range, "rho(g, likelihood ratio) of fixed-g runs",
                      "fixed-g runs do not change class with flux", f"|rho| <= {NO_TREND_RHO:g}", _trend("fixed g"),
-                     Band(-NO_TREND_RHO, NO_TREND_RHO), spearman(gs, lr_f)))
+                     Band(-NO_TREND_RHO, NO_TREND_RHO),
+                     spearman(g_lr, [m for m, ok in zip(lr_f, has_lr, strict=True) if ok])))
     out.append(Claim(_id("10", w), "ava (g-i)", scene, "rho(r, skewness of exits per window)",
                      "skewness falls towards 0 as the flow becomes smooth (< 0)", "sign",
                      _trend("rates") + " (the gravity sweep's compliance runs)", NEGATIVE,
