@@ -4,7 +4,7 @@
 # compliance (the paper's one run: 1000), at fixed g 300 exits or 20 clogs within 5e5 time units; simpic to
 # 600 steady exits (its figure's 553-exit window whole; the figure draws the first seed), intervala one run,
 # gravtime six seeds (its full model costs about ten times the others; the figure draws the first).  The counts
-# were sized on the ledger (docs/performance.md, "Eight seeds per point").
+# were sized on the ledger (docs/performance.md, "The paper config's ensemble").
 # The engine below is the top level's (RK4 dt = 0.1, the lagged viscous solve, fast-forward; intervala and the
 # packings run it); each scene the fidelity study measured runs its chosen model over it (scenes: ... engine,
 # below): the outlet and adaptive steps for most, the full model for gravtime.
@@ -24,7 +24,7 @@ seeds: [1, 2, 3, 4, 5, 6, 7, 8]
 compliance: {exits: 300, transient_exits: 100, max_time: 5.0e+7}
 fixed: {exits: 300, transient_exits: 100, clogs: 20, max_time: 5.0e+5}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
-resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job here: 586 s wall (docs/performance.md)
+resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # longest job of the ensemble run: 232 s wall (docs/performance.md)
 scenes:
   chamber: {exit_width: 1.4}
   # Each studied scene runs the model the per-scene fidelity study chose for it (docs/generated/scenes.md,
