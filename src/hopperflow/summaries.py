@@ -26,7 +26,6 @@ those written before the samples' coordinate was renamed ``sample_time``.
 from __future__ import annotations
 
 import math
-import os
 from collections import defaultdict
 
 import numpy as np
@@ -116,8 +115,6 @@ def summarize_simpic(run_paths) -> xr.Dataset:
     """The snapshot at the end of the transient of the first seed's run, each droplet with the time it later
     exits; over every seed's run, alpha of their pooled intervals and the exits in the paper's window
     (claim 1 of the ledger)."""
-    if isinstance(run_paths, (str, os.PathLike)):
-        run_paths = [run_paths]
     runs = sorted((load_run(f) + (f,) for f in run_paths), key=lambda x: x[1].run.seed)
     ds, p, run_path = runs[0]
     if ds.sizes["snapshot"] == 0:
@@ -127,7 +124,7 @@ def summarize_simpic(run_paths) -> xr.Dataset:
     exit_of = dict(zip(ds.droplet_id.values.tolist(), ds.exit_time.values.tolist()))
     t_exit = np.array([exit_of.get(int(i), np.nan) for i in ids[keep]])
     fit = analysis.fit_power_law(steady_intervals(ds) * p.driving.rate)
-    _, _, _, alpha, _, _ = _interval_fits({"all": runs})[0]
+    _, alpha = ensemble.pooled_alpha([steady_intervals(r[0]) * r[1].driving.rate for r in runs], rng=_point_rng(0))
     ratio = ensemble.mean_over_runs([runstats.exit_ratio(r[0], r[1].driving.rate) for r in runs],
                                     rng=_point_rng(3))
     return cf_dataset(xr.Dataset(

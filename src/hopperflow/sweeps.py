@@ -210,9 +210,10 @@ def scene_points(cfg: dict, figure: str) -> list[Point]:
     pv = packing_variant(cfg, figure)
     cv = (run_variant(cfg, figure, "compliance"), pv)
     fv = (run_variant(cfg, figure, "fixed"), pv)
-    if figure == "simpic" or figure == "intervala":  # simpic: every seed for claim 1, its figure draws the first
-        return _compliance(sc["exit_width"], sc["rate"], sc["stiffness"], seeds[:1] if figure == "intervala"
-                           else seeds, tag=figure, variant=cv)
+    if figure == "intervala":  # one drawn run; simpic runs every seed for claim 1 and its figure draws the first
+        seeds = seeds[:1]
+    if figure in ("simpic", "intervala"):
+        return _compliance(sc["exit_width"], sc["rate"], sc["stiffness"], seeds, tag=figure, variant=cv)
     if figure in ("gravtime", "simpdf"):
         pts = []
         for r in sc["rates"]:
