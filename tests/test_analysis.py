@@ -12,7 +12,6 @@ from scipy import integrate
 
 from hopperflow.analysis import (
     classify,
-    clog_probability,
     fit_intervals,
     fit_power_law,
     fit_truncated_power_law,
@@ -22,6 +21,7 @@ from hopperflow.analysis import (
     windowed_counts,
 )
 from hopperflow.analysis.gamma import log_upper_gamma
+from hopperflow.analysis.observables import poisson_interval
 from hopperflow.experiments import DataError, load_directory, load_experiment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -129,13 +129,14 @@ def test_windowed_counts_have_mean_ten_and_poisson_skewness():
     assert skew == pytest.approx(1 / math.sqrt(10), abs=0.03)  # Poisson: skewness 1/sqrt(mean)
 
 
-def test_clog_probability_interval_covers_the_truth():
+def test_the_exact_poisson_interval_of_p_clog_covers_at_least_its_level():
     rng = np.random.default_rng(7)
-    P, covered = 0.02, 0
-    for _ in range(400):
-        r = clog_probability(rng.geometric(P, 20))
-        covered += r["p_lo"] <= P <= r["p_hi"]
-    assert 0.60 <= covered / 400 <= 0.78  # a 68% interval
+    P, covered, trials = 0.02, 0, 1000
+    for _ in range(trials):
+        k = rng.binomial(500, P)  # clogs among 500 droplets
+        lo, hi = poisson_interval(k, 500, 0.95)
+        covered += lo <= P <= hi
+    assert covered / trials >= 0.95 - 2 * math.sqrt(0.05 * 0.95 / trials)  # exact: conservative, never below
 
 
 # ---- data input ------------------------------------------------------------

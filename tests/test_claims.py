@@ -51,7 +51,7 @@ def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None) ->
 
 def _verdict(ds, claim_id):
     """The verdict of one claim of the alpha ledger, judged alone."""
-    c = next(c for c in claims.alpha_claims({"alpha": ds}, np.random.default_rng(0)) if c.claim_id == claim_id)
+    c = next(c for c in claims.alpha_claims({"alpha": ds}) if c.claim_id == claim_id)
     return claims.holm([c])[0]
 
 
@@ -188,17 +188,17 @@ def test_a_bootstrap_claim_with_too_few_runs_for_its_level_is_unresolved():
 def test_means_in_the_ledger_get_t_intervals():
     ds = xr.Dataset({"x_per_seed": (("rate", "run"), [[1.0, 2.0, 3.0, 4.0], [2.0, 2.2, 2.4, 2.6]])},
                     coords={"rate": [1e-3, 1e-2]})
-    m = claims.mean_of(ds, "x", np.random.default_rng(0), rate=1e-3)
+    m = claims.mean_of(ds, "x", rate=1e-3)
     assert m.method == "Student t" and m.interval(0.95) == pytest.approx(
         ensemble.mean_over_runs([1.0, 2.0, 3.0, 4.0]).interval(0.95))
-    ratio = claims._ratio(m, claims.mean_of(ds, "x", np.random.default_rng(0), rate=1e-2))
+    ratio = claims.ratio(m, claims.mean_of(ds, "x", rate=1e-2))
     assert ratio.method == "Student t on the log" and ratio.value == pytest.approx(2.5 / 2.3)
     lo, hi = ratio.interval(0.95)
     assert 0 < lo < ratio.value < hi and lo * hi == pytest.approx(ratio.value**2)  # symmetric in the factor
 
 
 def _spread_claim(ds):
-    return next(c for c in claims.alpha_claims({"alpha": ds}, np.random.default_rng(0)) if c.claim_id == "7b-w1.4")
+    return next(c for c in claims.alpha_claims({"alpha": ds}) if c.claim_id == "7b-w1.4")
 
 
 def test_the_spread_near_1e_2_has_an_f_interval_that_can_resolve_at_four_runs():
@@ -300,13 +300,17 @@ def _gravity_summary(fixed_fluxes, lr_compliance=0.3, lr_fixed=-0.3, n_runs=8, s
         put(name, "rate", np.full(RATES.size, 0.5), 0.01)
     put("lr_broad_compliance", "rate", np.full(RATES.size, lr_compliance), 0.01, replicates=True)
     put("fixed_flux", "g", fixed_fluxes, 1e-7)
-    put("p_clog", "g", np.linspace(0.2, 0.01, gs.size), 0.001)
+    droplets = np.full((1, gs.size, n_runs), 1000.0)  # P_clog from 0.2 down to 0.01, per run
+    data["n_droplets_per_seed"] = (("exit_width", "g", "run"), droplets)
+    data["n_clogs_per_seed"] = (("exit_width", "g", "run"),
+                                np.round(droplets * np.linspace(0.2, 0.01, gs.size)[None, :, None]
+                                         + rng.integers(-3, 4, droplets.shape)))
     put("lr_broad_fixed", "g", np.full(gs.size, lr_fixed), 0.01, replicates=True)
     return xr.Dataset(data, coords={"exit_width": [1.4], "rate": RATES, "g": gs}, attrs={"stiffness": 1e-4})
 
 
 def _claim(ds, claim_id):
-    c = next(c for c in claims.gravity_claims({"gravity": ds}, np.random.default_rng(0)) if c.claim_id == claim_id)
+    c = next(c for c in claims.gravity_claims({"gravity": ds}) if c.claim_id == claim_id)
     return claims.holm([c])[0]
 
 

@@ -1,5 +1,6 @@
 """studies/compare.py: two results folders of the same points, run for run."""
 
+import math
 import shutil
 
 import pytest
@@ -27,13 +28,15 @@ def test_a_folder_against_itself_differs_by_zero_and_passes_only_a_margin_wider_
     rows = compare.compare(folders / "ref", folders / "ref")
     stats = {r["observable"]: r for r in rows}
     assert {"mean_g", "flux", "alpha", "intervals (distribution)"} <= set(stats)
-    for o in ("mean_g", "flux", "alpha"):
+    for o in ("mean_g", "flux"):
         r = stats[o]
         assert r["n"] == 3 and r["diff"] == 0.0 and r["ci_low"] == -r["ci_high"] < 0
         assert r["passes"] == (r["ci_high"] < r["margin"])
+    # alpha is the pooled fit the figures publish: its standard error is a bootstrap over runs, which needs 4
+    assert stats["alpha"]["diff"] == 0.0 and math.isnan(stats["alpha"]["ci_low"]) and not stats["alpha"]["passes"]
     assert stats["intervals (distribution)"]["p_same"] == 1.0
     wide = compare.compare(folders / "ref", folders / "ref", {"mean_g": 10.0, "flux": 10.0, "alpha": 10.0})
-    assert all(r["passes"] for r in wide if "passes" in r)
+    assert all(r["passes"] for r in wide if "passes" in r and r["observable"] != "alpha")
 
 
 def test_adaptive_against_fixed_steps_gives_every_row_and_a_table(folders, tmp_path, capsys):

@@ -10,6 +10,7 @@ import xarray as xr
 from conftest import SMALL, params
 
 from hopperflow import summaries
+from hopperflow.analysis.observables import run_samples, run_values
 from hopperflow.cost import measured_runs
 from hopperflow.errors import OutputError
 from hopperflow.experiments import load_experiment
@@ -19,7 +20,6 @@ from hopperflow.preflight import TITLES, input_file
 from hopperflow.run import make_run, simulate
 from hopperflow.runfile import SAMPLE_TIME, open_run
 from hopperflow.state import S_STEPS
-from hopperflow.studies.accuracy import run_observables, run_samples
 
 # a short compliance run on the 60-droplet packing
 RUN = {**SMALL, "driving": {"mode": "compliance", "rate": 1e-2, "stiffness": 1e-3},
@@ -148,9 +148,9 @@ def test_readers_give_the_same_results_on_a_legacy_run_file(files, legacy_run, t
     _same(summaries.summarize_simpdf([new]), summaries.summarize_simpdf([old]))
     a, b = load_experiment(new), load_experiment(old)
     assert np.array_equal(a.exit_times, b.exit_times) and a.phi == b.phi and np.isfinite(a.phi)
-    oa, ob = run_observables(open_run(new)), run_observables(open_run(old))
+    oa, ob = run_values(open_run(new)), run_values(open_run(old))
     assert oa.keys() == ob.keys() and all(np.array_equal(oa[k], ob[k], equal_nan=True) for k in oa)
-    sa, sb = run_samples(open_run(new), 50.0), run_samples(open_run(old), 50.0)
+    sa, sb = run_samples(open_run(new)), run_samples(open_run(old))
     assert all(np.array_equal(sa[k], sb[k]) for k in sa)
     # cost: a benchmark file beside each run
     for name, src in (("new", new), ("old", old)):

@@ -297,7 +297,7 @@ def _run_fit(args) -> int:
              "flux": ex.flux, "phi": ex.phi}
     with progress_bars(disable=not sys.stderr.isatty()) as progress:
         out = fit_report(ex.exit_times, bootstrap=args.bootstrap, gof=args.gof, max_candidates=args.max_candidates,
-                         seed=args.seed, progress=progress, about=about)
+                         seed=args.seed, progress=progress, about=about, exit_intervals=ex.intervals)
     print(json.dumps(out, indent=2, allow_nan=False))
     return 0
 
@@ -468,6 +468,42 @@ def _run_claims(args) -> int:
     return 0
 
 
+# ---- observables: their catalogue, and P_clog's two estimates side by side ---------------------------
+def _add_observables(sub):
+    s = _command(sub, "observables", "write the catalogue of observables, or compare P_clog's estimates",
+                 "Without --p-clog: the table of every observable (hopperflow.analysis.observables.CATALOGUE), as "
+                 "docs/generated/observables.md holds it. With --p-clog GRAVITY_SUMMARY: P_clog at every fixed-g "
+                 "point, the censored estimate against the one it replaced, and claim 6b under each.")
+    s.add_argument("--p-clog", metavar="SUMMARY", help="a gravity summary (results/summaries/gravity.nc)")
+    s.add_argument("-o", "--output", help="write the page here (default: print it)")
+    s.add_argument("--command", default=None, help="the command quoted in the page")
+
+
+def _run_observables(args) -> int:
+    import xarray as xr
+
+    from .analysis import observables, pclog_comparison
+    from .output import write_text_atomic
+
+    if args.output:
+        preflight.output_path(args.output)
+    if args.p_clog:
+        preflight.input_file(args.p_clog, "summary", "observables --p-clog input")
+        gr = xr.load_dataset(args.p_clog, engine="netcdf4")
+        if gr.attrs.get("figure") != "gravity" or "p_clog_uncensored" not in gr:
+            return _fail(f"observables --p-clog input {args.p_clog} is not a gravity summary with both estimates "
+                         f"(it is the {gr.attrs.get('figure')} summary; remake it with hopperflow summarize gravity)")
+        command = args.command or f"hopperflow observables --p-clog {args.p_clog}"
+        text = pclog_comparison.markdown(gr, args.p_clog, command)
+    else:
+        text = observables.catalogue_markdown()
+    if args.output:
+        write_text_atomic(text, args.output, "observables page")
+    else:
+        print(text, end="")
+    return 0
+
+
 # subcommand -> (add its parser, run it), in the order --help lists them
 COMMANDS = {
     "simulate": (_add_simulate, _run_simulate),
@@ -481,6 +517,7 @@ COMMANDS = {
     "study": (_add_study, _run_study),
     "table": (_add_table, _run_table),
     "claims": (_add_claims, _run_claims),
+    "observables": (_add_observables, _run_observables),
 }
 
 

@@ -37,10 +37,9 @@ import itertools
 import math
 from pathlib import Path
 
-import yaml
-
+from .analysis import observables as obs
 from .params import fixed_steps, load_params
-from .runfile import open_run
+from .runfile import open_run, run_config
 from .sweeps import all_points, engine_config
 
 
@@ -55,9 +54,9 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
             row = next(csv.DictReader(f, delimiter="\t"))
         with open_run(nc, lazy=True) as ds:
             out.append({"cpu": float(row.get("cpu_time") or 0.0) or float(row["s"]),
-                        "p": load_params(yaml.safe_load(ds.attrs["config"])), "steps": int(ds.n_steps),
-                        "exits": int(ds.exit_time.size), "time": float(ds.final_time),
-                        "clogs": int(ds.clog_time.size) if "clog_time" in ds else 0,
+                        "p": load_params(run_config(ds)), "steps": int(ds.n_steps),
+                        "exits": obs.clog_counts(ds)[1], "time": float(ds.final_time),
+                        "clogs": obs.clog_counts(ds)[0],
                         "jumped": float(ds.attrs.get("fastforward_jumped_time", 0.0))})
     return out
 

@@ -41,6 +41,12 @@ class Experiment:
     source: str = "experiment"
     time_units: str = "s"
     meta: dict = field(default_factory=dict)
+    flowing: np.ndarray | None = None  # a run's exit intervals where some are not flowing (fixed g, clogs)
+
+    @property
+    def intervals(self) -> np.ndarray:
+        """The exit intervals to analyse: a run's own (observables.exit_intervals), else between the exits."""
+        return self.flowing if self.flowing is not None else np.diff(self.exit_times)
 
     @property
     def flux(self) -> float:
@@ -164,22 +170,20 @@ def load_experiment(path) -> Experiment:
 
 
 def _from_run(path: Path) -> Experiment:
+    from .analysis.observables import exit_intervals, steady_exit_times, steady_phi
     from .params import load_params
-    from .runfile import SAMPLE_TIME, open_run
+    from .runfile import open_run, run_config
 
     try:
         ds = open_run(path)
-        p = load_params(yaml.safe_load(ds.attrs["config"]))
+        p = load_params(run_config(ds))
     except (OSError, KeyError, ValueError) as exc:
         raise DataError(f"{path}: not a hopperflow run file ({exc})") from None
-    steady = ds.steady.values == 1
-    t = _check_times(path, ds.exit_time.values[steady])
-    t0 = ds.attrs.get("transient_end_time", math.nan)
-    phi = math.nan
-    if "phi_exit" in ds and np.isfinite(t0):
-        phi = float(ds.phi_exit.values[ds[SAMPLE_TIME].values > t0].mean())
+    t = _check_times(path, steady_exit_times(ds))
+    phi = steady_phi(ds)
     pid = f"w{p.hopper.exit_width:g} r{p.driving.rate:g} s{p.driving.stiffness:g} seed{p.run.seed}"
     return Experiment(id=pid, exit_times=t, phi=phi, source="simulation", time_units="simulation time",
+                      flowing=exit_intervals(ds),
                       meta={"rate": p.driving.rate, "stiffness": p.driving.stiffness,
                             "exit_width": p.hopper.exit_width, "seed": p.run.seed, "input": "run"})
 

@@ -22,6 +22,7 @@ from .hopper import Hopper
 from .params import ConfigError, fixed_steps, load_params
 from .placement import deposit
 from .radii import initial_radii
+from .runfile import run_config
 
 # parameters a packing depends on; a run using it must agree on all of them
 PACKING_KEYS = (
@@ -110,7 +111,7 @@ def load_packing(path, p) -> dict:
         ds = xr.load_dataset(path, engine="netcdf4")
     except FileNotFoundError:
         raise ConfigError(f"packing file {path} does not exist") from None
-    made = load_params(__import__("yaml").safe_load(ds.attrs["config"]))
+    made = load_params(run_config(ds))
     want, have = _packing_key_values(p), _packing_key_values(made)
     bad = [f"{k.replace('_', '.', 1)}: packing has {have[k]!r}, run wants {want[k]!r}"
            for k in want if want[k] != have[k]]

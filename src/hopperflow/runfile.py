@@ -11,6 +11,7 @@ accuracy study) reads both.
 from __future__ import annotations
 
 import xarray as xr
+import yaml
 
 SAMPLE_TIME = "sample_time"
 # names in run files written before this version -> today's
@@ -36,3 +37,8 @@ def open_run(path, lazy: bool = False) -> xr.Dataset:
     if lazy:
         return current_names(xr.open_dataset(path, engine="netcdf4"))
     return current_names(xr.load_dataset(path, engine="netcdf4"))
+
+
+def run_config(ds) -> dict:
+    """The config a run (or packing) file was made with, as the mapping it was given (its ``config`` attribute)."""
+    return yaml.safe_load(ds.attrs["config"])

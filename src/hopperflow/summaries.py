@@ -33,13 +33,14 @@ import xarray as xr
 import yaml
 
 from . import analysis
-from .analysis import ensemble, runstats
-from .analysis.runstats import SIMPIC_WINDOW_EXITS, steady_exit_times, steady_intervals
+from .analysis import ensemble
+from .analysis import observables as obs
+from .analysis.observables import SIMPIC_WINDOW_EXITS, exit_intervals
 from .hopper import Hopper
 from .output import G_SCALE, L_SCALE, T_SCALE, cf_dataset, int32
 from .params import load_params
 from .provenance import file_attrs, provenance
-from .runfile import SAMPLE_TIME, open_run
+from .runfile import open_run, run_config
 
 TITLE = "hopperflow figure summary"
 T, L, G = T_SCALE, L_SCALE, G_SCALE  # scales of dimensionless model quantities (units "1")
@@ -51,13 +52,12 @@ G_COORD = {"units": "1", "long_name": f"fixed driving g ({G})"}
 SECONDS = ("s", "second", "seconds")
 RUN_DIM = "run"  # the runs (seeds) of one parameter point, padded with NaN where a point has fewer
 REPLICATE_DIM = "replicate"  # the bootstrap resamples of whole runs (analysis.ensemble)
-RESAMPLING_SEED = 0  # of every point's bootstrap over runs (each point its own stream from it)
 LR_BROAD = "log-likelihood ratio per interval, power law over exponential, broad sample (> 0: power law)"
 
 
 def load_run(path):
     ds = open_run(path)
-    return ds, load_params(yaml.safe_load(ds.attrs["config"]))
+    return ds, load_params(run_config(ds))
 
 
 def _geometry_attrs(p) -> dict:
@@ -94,7 +94,7 @@ def _pad(rows, fill=np.nan):
 # ---- schematics ------------------------------------------------------------
 def summarize_chamber(packing_path) -> xr.Dataset:
     ds = xr.load_dataset(packing_path, engine="netcdf4")
-    p = load_params(yaml.safe_load(ds.attrs["config"]))
+    p = load_params(run_config(ds))
     out = cf_dataset(xr.Dataset(
         {"x": _v("droplet", ds.x.values, "1", "droplet centre, flow direction", L),
          "y": _v("droplet", ds.y.values, "1", "droplet centre, transverse", L),
@@ -121,12 +121,12 @@ def summarize_simpic(run_paths) -> xr.Dataset:
         raise ValueError(f"{run_path}: no snapshot (the run never left its transient)")
     ids = ds.snapshot_droplet_id.values[0]
     keep = ids >= 0
-    exit_of = dict(zip(ds.droplet_id.values.tolist(), ds.exit_time.values.tolist()))
-    t_exit = np.array([exit_of.get(int(i), np.nan) for i in ids[keep]])
-    fit = analysis.fit_power_law(steady_intervals(ds) * p.driving.rate)
-    _, alpha = ensemble.pooled_alpha([steady_intervals(r[0]) * r[1].driving.rate for r in runs], rng=_point_rng(0))
-    ratio = ensemble.mean_over_runs([runstats.exit_ratio(r[0], r[1].driving.rate) for r in runs],
-                                    rng=_point_rng(3))
+    t_exit = obs.exit_time_of(ds, ids[keep])
+    fit = analysis.fit_power_law(exit_intervals(ds) * p.driving.rate)
+    _, alpha = ensemble.pooled_alpha([exit_intervals(r[0]) * r[1].driving.rate for r in runs],
+                                     rng=_rng("simpic", "pooled_alpha"))
+    ratio = ensemble.mean_over_runs([obs.exit_ratio(r[0], r[1].driving.rate) for r in runs],
+                                    rng=_rng("simpic", "exit_ratio"))
     return cf_dataset(xr.Dataset(
         {**_ensemble_vars("pooled_alpha", (), _one(alpha), len(runs), "power-law exponent of P(Delta t)",
                           replicates=True, estimate="power-law exponent of every seed's intervals pooled"),
@@ -149,8 +149,7 @@ def summarize_intervala(run_path) -> xr.Dataset:
     """Two snapshots, each the last before one of two successive exits."""
     ds, p = load_run(run_path)
     st = ds.snapshot_time.values
-    et = steady_exit_times(ds)
-    eid = ds.droplet_id.values[ds.steady.values == 1]
+    et, eid = obs.steady_exits(ds)
     if st.size < 2:
         raise ValueError(f"{run_path}: needs at least two snapshots")
     choice = None
@@ -247,17 +246,17 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
     rates = list(groups)
     rt, g = [], []
     for r in rates:
-        ds = groups[r][0][0]
-        rt.append(ds[SAMPLE_TIME].values * r)
-        g.append(ds.g.values)
+        t, trace = obs.g_trace(groups[r][0][0])
+        rt.append(t * r)
+        g.append(trace)
     width = max(len(v) for v in groups.values())
     grids = {k: np.full(len(rates), None, object) for k in ("cv", "max")}
     runs = np.full(len(rates), None, object)
     for j, r in enumerate(rates):
         runs[j] = groups[r]
-        stats = [runstats.g_stats(ds) for ds, _, _ in groups[r]]
+        stats = [obs.g_stats(ds) for ds, _, _ in groups[r]]
         for k in grids:
-            grids[k][j] = ensemble.mean_over_runs([s[k] for s in stats], rng=_point_rng(j))
+            grids[k][j] = ensemble.mean_over_runs([s[k] for s in stats], rng=_rng("gravtime", f"g_{k}", rate=r))
     s = groups[rates[0]][0][1].driving.stiffness
     return cf_dataset(xr.Dataset(
         {"rt": _v(("rate", "sample"), _pad(rt), "1", "normalised time r t (droplets pumped in)"),
@@ -271,19 +270,22 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
     ))
 
 
-def _point_rng(*key):
-    """The resampling stream of one point: fixed, and independent of every other point's."""
-    return np.random.default_rng([RESAMPLING_SEED, *key])
+def _rng(figure: str, quantity: str, **point):
+    """The resampling stream of one quantity at one point, keyed by the point's parameter values (not its place
+    in the grid): adding a point to a sweep leaves every other point's numbers bit for bit."""
+    return ensemble.keyed_rng(figure, quantity, point)
 
 
-def _interval_fits(groups, bootstrap: int = 0):
-    """Per group: (key, pooled normalised intervals, pooled fit, alpha Ensemble, broad-LR Ensemble, runs)."""
+def _interval_fits(groups, figure: str, names: tuple[str, ...], bootstrap: int = 0):
+    """Per group: (key, pooled normalised intervals, pooled fit, alpha Ensemble, broad-LR Ensemble, runs);
+    ``names`` name the parts of a group's key (its parameters)."""
     out = []
-    for k, (key, runs) in enumerate(groups.items()):
+    for key, runs in groups.items():
         r = runs[0][1].driving.rate
-        per_run = [steady_intervals(ds) * r for ds, _, _ in runs]
-        fit, alpha = ensemble.pooled_alpha(per_run, rng=_point_rng(k), bootstrap=bootstrap)
-        lr = ensemble.pooled_broad_lr(per_run, rng=_point_rng(k, 1))
+        point = dict(zip(names, key if isinstance(key, tuple) else (key,), strict=True))
+        per_run = [exit_intervals(ds) * r for ds, _, _ in runs]
+        fit, alpha = ensemble.pooled_alpha(per_run, rng=_rng(figure, "alpha", **point), bootstrap=bootstrap)
+        lr = ensemble.pooled_broad_lr(per_run, rng=_rng(figure, "lr_broad", **point))
         out.append((key, np.concatenate(per_run), fit, alpha, lr, runs))
     return out
 
@@ -292,7 +294,7 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
     """P(Delta t r) for each rate with power-law and exponential fits and the flow class."""
     groups = _group(run_paths, lambda p: p.driving.rate)
     centres, dens, fits = [], [], []
-    fitted = _interval_fits(groups, bootstrap)
+    fitted = _interval_fits(groups, "simpdf", ("rate",), bootstrap)
     for rate, pooled, fit, _, _, _ in fitted:
         c, d, _ = analysis.log_binned_pdf(pooled)
         centres.append(c)
@@ -337,18 +339,14 @@ def _gravity_compliance(cg, widths, rates, width):
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
     for (w, r), runs in cg.items():
         ij = (widths.index(w), rates.index(r))
-        key = (0, *ij)
-        allg = np.concatenate([runstats.steady_g(ds) for ds, _, _ in runs])
-        if allg.size:
-            p10[ij], p90[ij] = np.percentile(allg, [10, 90])
-        st = [runstats.compliance_stats(ds) for ds, _, _ in runs]
-        for q, (name, values) in enumerate((("mean_g", [s["mean"] for s in st]),
-                                            ("g_spread", [s["p90"] - s["p10"] for s in st]),
-                                            ("compliance_flux", [s["flux"] for s in st]),
-                                            ("count_skewness", [s["skew"] for s in st]))):
-            grids[name][ij] = ensemble.mean_over_runs(values, rng=_point_rng(*key, q))
+        p10[ij], p90[ij] = obs.percentiles_pooled([obs.steady_g(ds) for ds, _, _ in runs])
+        st = [obs.g_stats(ds) for ds, _, _ in runs]
+        for name, values in (("mean_g", [s["mean"] for s in st]), ("g_spread", [s["spread"] for s in st]),
+                             ("compliance_flux", [obs.compliance_flux(ds) for ds, _, _ in runs]),
+                             ("count_skewness", [obs.count_skewness(ds) for ds, _, _ in runs])):
+            grids[name][ij] = ensemble.mean_over_runs(values, rng=_rng("gravity", name, w=w, rate=r))
         grids["lr_broad_compliance"][ij] = ensemble.pooled_broad_lr(
-            [steady_intervals(ds) * r for ds, _, _ in runs], rng=_point_rng(*key, 99))
+            [exit_intervals(ds) * r for ds, _, _ in runs], rng=_rng("gravity", "lr_broad_compliance", w=w, rate=r))
         grids["runs"][ij] = runs
     dims = ("exit_width", "rate")
     return {
@@ -368,41 +366,50 @@ def _gravity_compliance(cg, widths, rates, width):
 
 
 def _gravity_fixed(fg, widths, gs, width):
-    """Per (exit width, g): the flux while flowing and P_clog as means over runs, pooled clog counts, LR."""
+    """Per (exit width, g): the flux while flowing as a mean over runs; P_clog and <s> as the censored ratio
+    over runs (observables.p_clog), with the exact pooled interval and the old estimator beside it; the LR."""
     shape = (len(widths), len(gs))
-    nclog, nexit, plo, phi = (np.full(shape, np.nan) for _ in range(4))
-    names = ("fixed_flux", "p_clog", "lr_broad_fixed")
+    nclog, nexit, elo, ehi = (np.full(shape, np.nan) for _ in range(4))
+    names = ("fixed_flux", "p_clog", "p_clog_uncensored", "mean_avalanche", "lr_broad_fixed")
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
+    counts_per = np.full(shape + (width, 2), np.nan)
     for (w, g), runs in fg.items():
         ij = (widths.index(w), gs.index(g))
-        st = [runstats.fixed_stats(ds) for ds, _, _ in runs]
-        grids["fixed_flux"][ij] = ensemble.mean_over_runs([s["flux"] for s in st], rng=_point_rng(1, *ij, 0))
-        pc = grids["p_clog"][ij] = ensemble.mean_over_runs([s["p_clog"] for s in st], rng=_point_rng(1, *ij, 1))
-        grids["lr_broad_fixed"][ij] = ensemble.pooled_broad_lr([steady_intervals(ds) for ds, _, _ in runs],
-                                                                rng=_point_rng(1, *ij, 2))
+        counts = [obs.clog_counts(ds) for ds, _, _ in runs]
+        counts_per[ij][: len(runs)] = counts
+        grids["fixed_flux"][ij] = ensemble.mean_over_runs([obs.fixed_flux(ds) for ds, _, _ in runs],
+                                                          rng=_rng("gravity", "fixed_flux", w=w, g=g))
+        grids["p_clog"][ij] = obs.p_clog(counts, rng=_rng("gravity", "p_clog", w=w, g=g))
+        grids["p_clog_uncensored"][ij] = ensemble.mean_over_runs(
+            [obs.p_clog_uncensored(ds) for ds, _, _ in runs], rng=_rng("gravity", "p_clog_uncensored", w=w, g=g))
+        grids["mean_avalanche"][ij] = obs.mean_avalanche(counts, rng=_rng("gravity", "mean_avalanche", w=w, g=g))
+        grids["lr_broad_fixed"][ij] = ensemble.pooled_broad_lr([exit_intervals(ds) for ds, _, _ in runs],
+                                                                rng=_rng("gravity", "lr_broad_fixed", w=w, g=g))
         grids["runs"][ij] = runs
-        cp = analysis.clog_probability(np.concatenate([ds.clog_exits.values for ds, _, _ in runs]))
-        total = sum(ds.exit_time.size for ds, _, _ in runs)
-        nclog[ij], nexit[ij] = cp["n_clogs"], total
-        if pc.n >= ensemble.MIN_RUNS_SE:  # 68% interval: the standard error over runs
-            plo[ij], phi[ij] = pc.estimate - pc.se, pc.estimate + pc.se
-        elif cp["n_clogs"]:  # one run: the exact (beta) interval of its clogs
-            plo[ij], phi[ij] = cp["p_lo"], cp["p_hi"]
-        else:  # no clog seen: 95% upper bound by the rule of three
-            plo[ij], phi[ij] = 0.0, 3.0 / max(total, 1)
-    pclog = _estimates_of(grids["p_clog"])
-    pclog[pclog == 0] = np.nan  # no clog seen: the figure draws the upper bound
+        nclog[ij], nexit[ij] = sum(k for k, _ in counts), sum(t for _, t in counts)
+        elo[ij], ehi[ij] = obs.p_clog_exact(counts)
     dims = ("exit_width", "g")
+    per_seed = dims + (RUN_DIM,)
     return {
-        "p_clog": _v(dims, pclog, "1", "clogging probability per droplet, 1/<N>, mean over runs (NaN: no clog)"),
-        "p_clog_lo": _v(dims, plo, "1", "lower end of the 68% interval (standard error over runs, or exact)"),
-        "p_clog_hi": _v(dims, phi, "1", "upper end of the interval (rule of three if no clog)"),
-        "n_clogs": _v(dims, nclog, "1", "clogs observed"),
-        "n_exits": _v(dims, nexit, "1", "droplets exited in the fixed-g runs"),
+        "p_clog_exact_low": _v(dims, elo, "1", "P_clog: lower end of the exact 95% Poisson interval, every run's "
+                               "droplets pooled (assumes one P for all)"),
+        "p_clog_exact_high": _v(dims, ehi, "1", "P_clog: upper end of that interval (no clog seen: the one-sided "
+                                "95% bound -ln(0.05)/droplets)"),
+        "n_clogs": _v(dims, nclog, "1", "clogs observed, every run"),
+        "n_exits": _v(dims, nexit, "1", "droplets passed, every run (after the last clog too)"),
+        "n_clogs_per_seed": _v(per_seed, counts_per[..., 0], "1", "clogs observed, each run"),
+        "n_droplets_per_seed": _v(per_seed, counts_per[..., 1], "1", "droplets passed, each run"),
         **_seed_var("seed_fixed", dims, grids["runs"], width),
         **_ensemble_vars("fixed_flux", dims, grids["fixed_flux"], width, "flux over flowing time", scale=RATE,
                          estimate="fixed-g mean flux <r> over flowing time, mean over runs"),
-        **_ensemble_vars("p_clog", dims, grids["p_clog"], width, "clogging probability per droplet"),
+        **_ensemble_vars("p_clog", dims, grids["p_clog"], width, "clogging probability per droplet",
+                         estimate="clogging probability per droplet: clogs over droplets passed, summed over runs "
+                                  "(censored maximum likelihood; 0: no clog seen, see p_clog_exact_high)"),
+        **_ensemble_vars("p_clog_uncensored", dims, grids["p_clog_uncensored"], width,
+                         "clogs over droplets before the last clog (the biased estimate used before)",
+                         estimate="the biased estimate used before, mean over runs (for comparison only)"),
+        **_ensemble_vars("mean_avalanche", dims, grids["mean_avalanche"], width, "mean avalanche size <s>",
+                         estimate="mean avalanche size: droplets passed over clogs, summed over runs (inf: no clog)"),
         **_ensemble_vars("lr_broad_fixed", dims, grids["lr_broad_fixed"], width, LR_BROAD, replicates=True,
                          estimate=LR_BROAD),
     }
@@ -443,8 +450,10 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
                 sd[i, j] = per.std(ddof=1) if per.size > 1 else np.nan
                 bs[i, j] = fit.get("alpha_boot_std", np.nan)
                 grids["alpha"][i, j], grids["runs"][i, j] = alpha, runs
-                ratios = [runstats.exit_ratio(ds, p.driving.rate) for ds, p, _ in runs]
-                grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_point_rng(2, axis == "rate", i, j))
+                ratios = [obs.exit_ratio(ds, p.driving.rate) for ds, p, _ in runs]
+                w_, r_, s_ = key_of(w, v)
+                grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_rng("alpha", "exit_ratio", w=w_, rate=r_,
+                                                                               stiffness=s_))
     dims = ("exit_width", axis)
     return {name: _v(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
             f"{name}_err": _v(dims, e, "1", "standard error of the pooled fit"),
@@ -460,7 +469,8 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
 def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0) -> xr.Dataset:
     """alpha versus r (at stiffness) and versus s (at rate), for each exit width."""
     groups = _group(run_paths, lambda p: (p.hopper.exit_width, p.driving.rate, p.driving.stiffness))
-    fits = {k: (fit, alpha, runs) for k, _, fit, alpha, _, runs in _interval_fits(groups, bootstrap)}
+    fits = {k: (fit, alpha, runs) for k, _, fit, alpha, _, runs in
+            _interval_fits(groups, "alpha", ("w", "rate", "stiffness"), bootstrap)}
     widths = sorted({k[0] for k in fits})
     rates = sorted({k[1] for k in fits if math.isclose(k[2], stiffness)})
     stiffs = sorted({k[2] for k in fits if math.isclose(k[1], rate)})
@@ -500,7 +510,7 @@ def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int =
 
     exps = [load_experiment(p) for p in inputs]
     rng = np.random.default_rng(seed)
-    fits = [analysis.fit_intervals(analysis.intervals(e.exit_times), rng=rng, bootstrap=bootstrap, gof=gof)
+    fits = [analysis.fit_intervals(e.intervals, rng=rng, bootstrap=bootstrap, gof=gof)
             for e in exps]
     skews, windows = [], []
     for e in exps:
@@ -521,7 +531,7 @@ def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int =
             counts.append(analysis.windowed_counts(e.exit_times)[1])
         except ValueError:
             counts.append(np.zeros(0))
-        dt = analysis.intervals(e.exit_times)
+        dt = e.intervals
         mean = dt.mean() if dt.size else 1.0
         c, d, _ = analysis.log_binned_pdf(dt / mean)
         pdf_x.append(c)

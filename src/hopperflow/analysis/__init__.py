@@ -5,10 +5,10 @@ it into the versioned JSON of ``hopperflow fit`` (schema: fit.schema.json).
 The pieces are in ``intervals`` (Delta t, PDFs, windowed counts), ``tails``
 (power law, exponential, truncated power law, likelihood ratios,
 classification), ``xmin`` (the x_min scan), ``resampling`` (bootstrap,
-goodness of fit), ``report`` and ``clogging`` (P_clog, flux while flowing).
+goodness of fit), ``report``; every published observable of a run, and over
+runs, is in ``observables`` (with ``ensemble``, the estimator over runs).
 """
 
-from .clogging import clog_probability, flowing_flux
 from .intervals import ccdf, cumulative_exits, intervals, log_binned_pdf, windowed_counts
 from .report import SCHEMA_VERSION, fit_report, fit_schema, progress_bars
 from .tails import (
@@ -28,8 +28,8 @@ from .tails import (
 )
 
 __all__ = [
-    "CLASS_RULE", "SCHEMA_VERSION", "bootstrap_alpha", "ccdf", "check_fit_options", "classify", "clog_probability",
+    "CLASS_RULE", "SCHEMA_VERSION", "bootstrap_alpha", "ccdf", "check_fit_options", "classify",
     "cumulative_exits", "fit_exponential", "fit_intervals", "fit_power_law", "fit_report", "fit_schema",
-    "fit_truncated_power_law", "flowing_flux", "gof_pvalue", "intervals", "likelihood_ratio", "log_binned_pdf",
+    "fit_truncated_power_law", "gof_pvalue", "intervals", "likelihood_ratio", "log_binned_pdf",
     "power_law_alpha", "power_law_sample", "progress_bars", "truncated_power_law_sample", "windowed_counts",
 ]

@@ -43,10 +43,10 @@ import numpy as np
 from scipy import stats
 
 from . import ensemble
+from . import observables as obs
 
 CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together (Holm)
 MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
-CLAIMS_SEED = 0  # of the bootstrap replicates the claims draw from stored per-seed values
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
            "tolerance", "test", "verdict", "ci_level", "undefined", "ci_method")
@@ -272,12 +272,29 @@ def pooled(ds, name: str, **sel) -> Measured:
     return Measured(float(ds[name].sel(sel)), np.asarray(reps, float), _n(ds, name, sel))
 
 
-def mean_of(ds, name: str, rng, **sel) -> Measured:
+def _rng(ds, name: str, sel: dict):
+    """The replicates' stream of one stored quantity at one point: keyed by the summary, the quantity and the
+    point's coordinates, so adding or reordering claims changes no other claim's replicates."""
+    return ensemble.keyed_rng("claims", ds.attrs.get("figure", ""), name, {k: float(v) for k, v in sel.items()})
+
+
+def mean_of(ds, name: str, **sel) -> Measured:
     """The mean over runs of a stored per-seed value: its t distribution, and replicates of resampled runs
     (for a rank correlation over points)."""
-    e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=rng)
+    e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=_rng(ds, name, sel))
+    return _t_measured(e)
+
+
+def _t_measured(e: ensemble.Ensemble) -> Measured:
     t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
     return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None)
+
+
+def p_clog_of(ds, **sel) -> Measured:
+    """P_clog at one fixed-g point from the stored clogs and droplets of each run (observables.p_clog: the
+    censored ratio over runs, its standard error from the runs, t at n - 1)."""
+    counts = np.stack([ds[f"{v}_per_seed"].sel(sel).values for v in ("n_clogs", "n_droplets")], axis=-1)
+    return _t_measured(obs.p_clog(counts, rng=_rng(ds, "p_clog", sel)))
 
 
 def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
@@ -291,7 +308,7 @@ def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
     return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None)
 
 
-def _ratio(a: Measured, b: Measured) -> Measured:
+def ratio(a: Measured, b: Measured) -> Measured:
     """a / b; of means, its interval from the delta method on the log (``ensemble.log_ratio_t``)."""
     m = combine(lambda x, y: x / y, a, b)
     t = ensemble.log_ratio_t(a.dist, b.dist) if m.dist is not None else None
@@ -322,11 +339,11 @@ def _trend(kind: str) -> str:
 
 
 # ---- the claims, figure by figure ---------------------------------------------------------
-def simpic_claims(sums: Mapping, rng) -> list[Claim]:
+def simpic_claims(sums: Mapping) -> list[Claim]:
     """Claim 1: the simpic scene's runs (every seed; its figure draws the first), with the scene's own model."""
     sp = sums["simpic"]
     w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
-    alpha, ratio, source = pooled(sp, "pooled_alpha"), mean_of(sp, "exit_ratio", rng), "the simpic scene's runs"
+    alpha, ratio, source = pooled(sp, "pooled_alpha"), mean_of(sp, "exit_ratio"), "the simpic scene's runs"
     scene = _scene(w=w, r=r, s=s)
     return [
         Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{POOLED} ({source})", _alpha_band(1.7), alpha),
@@ -336,23 +353,23 @@ def simpic_claims(sums: Mapping, rng) -> list[Claim]:
     ]
 
 
-def gravtime_claims(sums: Mapping, rng) -> list[Claim]:
+def gravtime_claims(sums: Mapping) -> list[Claim]:
     """Claim 2: sawtooth at low r, steady at high r; the two lowest rates reach similar maximal g."""
     gt = sums["gravtime"]
     rates = np.sort(gt.rate.values)
     scene = _scene(w=gt.attrs["exit_width_d"], s=gt.attrs["stiffness"])
-    cv = spearman(rates, [mean_of(gt, "g_cv", rng, rate=r) for r in rates])
+    cv = spearman(rates, [mean_of(gt, "g_cv", rate=r) for r in rates])
     out = [Claim("2a", "gravtime", scene, "rho(r, sd(g)/<g>)", "< 0 (sawtooth at r = 1e-3, nearly steady at the "
                  "highest rates)", "sign", _trend("rates"), NEGATIVE, cv)]
     if rates.size >= 2:
-        mx = _ratio(mean_of(gt, "g_max", rng, rate=rates[0]), mean_of(gt, "g_max", rng, rate=rates[1]))
+        mx = ratio(mean_of(gt, "g_max", rate=rates[0]), mean_of(gt, "g_max", rate=rates[1]))
         out.append(Claim("2b", "gravtime", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
                          "max g at the lowest rate over max g at the next", "similar (ratio ~ 1)",
                          f"ratio within a factor {SIMILAR_RATIO:g}", MEAN, Band(1 / SIMILAR_RATIO, SIMILAR_RATIO), mx))
     return out
 
 
-def simpdf_claims(sums: Mapping, rng) -> list[Claim]:
+def simpdf_claims(sums: Mapping) -> list[Claim]:
     """Claim 3: power law (alpha ~ 2.1) at the lowest rate, alpha ~ 6.5 in between, exponential at the highest."""
     sd = sums["simpdf"]
     rates = np.sort(sd.rate.values)
@@ -394,7 +411,7 @@ def _fixed_g_at(r: float, gs: np.ndarray, fluxes: Sequence[Measured]) -> Measure
     return combine(curve, *fluxes)
 
 
-def _gravity_width_claims(gr, w, rng) -> list[Claim]:
+def _gravity_width_claims(gr, w) -> list[Claim]:
     """Claims 4, 5, 9, 10 at one exit width of the gravity sweep."""
     rates = gr.rate.values[np.isfinite(gr.mean_g.sel(exit_width=w).values)]
     gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
@@ -402,23 +419,23 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
     out = []
     if not rates.size:
         return out
-    fluxes = [mean_of(gr, "fixed_flux", rng, exit_width=w, g=g) for g in gs]
+    fluxes = [mean_of(gr, "fixed_flux", exit_width=w, g=g) for g in gs]
     scene = _scene(w=w, s=s)
     curve = ("<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation; "
              "below the lowest fixed-g flux, the line through the two lowest extended)")
     for r in rates:
         if r != rates[0] and r <= HIGH_RATE:
             continue
-        ratio = _ratio(mean_of(gr, "mean_g", rng, exit_width=w, rate=r), _fixed_g_at(r, gs, fluxes))
+        on_curve = ratio(mean_of(gr, "mean_g", exit_width=w, rate=r), _fixed_g_at(r, gs, fluxes))
         low = r == rates[0]
         out.append(Claim(_id("4a", w) if low else _id("4b", w, r), "gravity (a)", _scene(w=w, r=r, s=s), curve,
                          "above the fixed-g curve" if low else "on the fixed-g curve",
                          f"ratio > {ON_CURVE_RATIO:g}" if low else f"ratio within a factor {ON_CURVE_RATIO:g}",
                          MEAN, Band(ON_CURVE_RATIO, math.inf, open_low=True) if low
-                         else Band(1 / ON_CURVE_RATIO, ON_CURVE_RATIO), ratio))
+                         else Band(1 / ON_CURVE_RATIO, ON_CURVE_RATIO), on_curve))
     if rates.size >= 2:
-        spread = _ratio(mean_of(gr, "g_spread", rng, exit_width=w, rate=rates[0]),
-                        mean_of(gr, "g_spread", rng, exit_width=w, rate=rates[1]))
+        spread = ratio(mean_of(gr, "g_spread", exit_width=w, rate=rates[0]),
+                        mean_of(gr, "g_spread", exit_width=w, rate=rates[1]))
         out.append(Claim(_id("5", w), "gravity (a)", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
                          "10-90% spread of g at the lowest rate over that at the next", "nearly constant (~ 1)",
                          f"ratio within a factor {NEARLY_CONSTANT_RATIO:g}", MEAN,
@@ -454,36 +471,42 @@ def _gravity_width_claims(gr, w, rng) -> list[Claim]:
     out.append(Claim(_id("10", w), "ava (g-i)", scene, "rho(r, skewness of exits per window)",
                      "skewness falls towards 0 as the flow becomes smooth (< 0)", "sign",
                      _trend("rates") + " (the gravity sweep's compliance runs)", NEGATIVE,
-                     spearman(rates, [mean_of(gr, "count_skewness", rng, exit_width=w, rate=r) for r in rates])))
+                     spearman(rates, [mean_of(gr, "count_skewness", exit_width=w, rate=r) for r in rates])))
     return out
 
 
-def gravity_claims(sums: Mapping, rng) -> list[Claim]:
+def gravity_claims(sums: Mapping) -> list[Claim]:
     """Claims 4, 5, 9, 10 per exit width; claim 6 (P_clog against g, and between widths)."""
     gr = sums["gravity"]
     widths = gr.exit_width.values
     out = []
     for w in widths:
-        out += _gravity_width_claims(gr, w, rng)
+        out += _gravity_width_claims(gr, w)
     for w in widths:
         gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
-        pc = [mean_of(gr, "p_clog", rng, exit_width=w, g=g) for g in gs]
+        pc = [p_clog_of(gr, exit_width=w, g=g) for g in gs]
         out.append(Claim(_id("6a", w), "gravity (b)", _scene(w=w), "rho(g, P_clog)", "P_clog falls as g rises (< 0)",
                          "sign", _trend("fixed g"), NEGATIVE, spearman(gs, pc)))
     if widths.size >= 2 and gr.g.size:
         narrow, wide = widths.min(), widths.max()
-
-        def total(w):
-            parts = [mean_of(gr, "p_clog", rng, exit_width=w, g=g) for g in gr.g.values]
-            return combine(lambda *p: sum(p), *parts)
-
         out.append(Claim("6b", "gravity (b)", f"w/d = {narrow:g} / {wide:g}", "sum over g of P_clog, narrow over wide",
                          f"higher for w/d {narrow:g} (> 1)", "ratio > 1", MEAN, Band(1.0, math.inf, open_low=True),
-                         _ratio(total(narrow), total(wide))))
+                         p_clog_width_ratio(gr)))
     return out
 
 
-def alpha_claims(sums: Mapping, rng) -> list[Claim]:
+def p_clog_width_ratio(gr, p_clog: Callable = p_clog_of) -> Measured:
+    """Claim 6b's quantity: the sum over g of P_clog at the narrowest width over that at the widest, P_clog read
+    by ``p_clog(gr, exit_width=, g=)`` (the ledger's censored estimate unless another is given)."""
+    widths = gr.exit_width.values
+
+    def total(w):
+        return combine(lambda *p: sum(p), *[p_clog(gr, exit_width=w, g=g) for g in gr.g.values])
+
+    return ratio(total(widths.min()), total(widths.max()))
+
+
+def alpha_claims(sums: Mapping) -> list[Claim]:
     """Claims 7 and 8: alpha rises with r and with s; uncertainty near r ~ 1e-2; exponential for s >= 1e-3."""
     al = sums["alpha"]
     out = []
@@ -524,6 +547,5 @@ LEDGER = (simpic_claims, gravtime_claims, simpdf_claims, gravity_claims, alpha_c
 
 def evaluate(sums: Mapping, confidence: float = CONFIDENCE) -> list[Claim]:
     """Every claim read from the summaries (name -> Dataset, SUMMARIES) with its Holm verdict."""
-    rng = np.random.default_rng(CLAIMS_SEED)
-    claims = [c for part in LEDGER for c in part(sums, rng)]
+    claims = [c for part in LEDGER for c in part(sums)]
     return holm(claims, confidence)

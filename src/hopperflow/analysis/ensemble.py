@@ -38,8 +38,10 @@ with the estimate.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +55,7 @@ MIN_RUNS_SE = 2  # fewest runs a standard error (and a t interval) over runs is 
 # resamples of the bootstrap over runs: a bootstrap p-value is resolved to 2/(R + 1) (the Monte Carlo p-value),
 # so R must put that below Holm's first level for a ledger of ~35 claims, 0.05/35 = 0.0014 (R = 4000: 0.0005)
 RUN_REPLICATES = 4000
+RESAMPLING_SEED = 0  # of every resampling stream (keyed_rng)
 
 
 def one_run_resample(n: int) -> float:
@@ -234,8 +237,31 @@ def resample_indices(n: int, count: int, rng) -> np.ndarray:
     return rng.integers(0, n, (count, n))
 
 
-def _rng(rng):
+def default_rng(rng):
     return np.random.default_rng(0) if rng is None else rng
+
+
+def _key_part(k):
+    """A key's part as text that is the same for equal parameter values (floats to 12 significant digits)."""
+    if isinstance(k, bool | np.bool_):
+        return str(bool(k))
+    if isinstance(k, int | np.integer):
+        return str(int(k))
+    if isinstance(k, float | np.floating):
+        return f"{float(k):.12g}"
+    if isinstance(k, Mapping):
+        return [[str(a), _key_part(b)] for a, b in sorted(k.items())]
+    if isinstance(k, tuple | list):
+        return [_key_part(x) for x in k]
+    return str(k)
+
+
+def keyed_rng(*key) -> np.random.Generator:
+    """The resampling stream of what it resamples, named by ``key`` (a figure, a quantity, its parameter values;
+    a claim's id): the same key gives the same stream wherever it is drawn, and adding or reordering other
+    points or claims changes no other stream (the key's SHA-256 seeds the generator with RESAMPLING_SEED)."""
+    digest = hashlib.sha256(json.dumps(_key_part(list(key))).encode()).digest()
+    return np.random.default_rng([RESAMPLING_SEED, *np.frombuffer(digest[:16], np.uint32).tolist()])
 
 
 def mean_over_runs(values, replicates: int = RUN_REPLICATES, rng=None,
@@ -248,7 +274,7 @@ def mean_over_runs(values, replicates: int = RUN_REPLICATES, rng=None,
     est = float(v.mean()) if n else math.nan
     se = float(v.std(ddof=1) / math.sqrt(n)) if n >= MIN_RUNS_SE else math.nan
     if n >= min_runs:
-        reps = v[resample_indices(n, replicates, _rng(rng))].mean(axis=1)
+        reps = v[resample_indices(n, replicates, default_rng(rng))].mean(axis=1)
     else:
         reps = np.full(replicates, math.nan)
     return Ensemble(est, every, reps, n, se, float(n - 1) if n >= MIN_RUNS_SE else math.nan)
@@ -260,11 +286,11 @@ def bootstrap_runs(runs: Sequence, statistic: Callable[[list], float], replicate
     n = len(runs)
     if n < min_runs:
         return np.full(replicates, math.nan)
-    idx = resample_indices(n, replicates, _rng(rng))
+    idx = resample_indices(n, replicates, default_rng(rng))
     return np.array([statistic([runs[i] for i in row]) for row in idx], float)
 
 
-def _replicate_sd(reps: np.ndarray) -> float:
+def replicate_sd(reps: np.ndarray) -> float:
     """The spread of the replicates that are finite (NaN if fewer than half are)."""
     ok = reps[np.isfinite(reps)]
     return float(np.std(ok, ddof=1)) if ok.size > 1 and 2 * ok.size > reps.size else math.nan
@@ -282,11 +308,11 @@ def pooled_alpha(run_intervals: Sequence, replicates: int = RUN_REPLICATES, rng=
                  min_runs: int = MIN_RUNS_BOOTSTRAP) -> tuple[dict, Ensemble]:
     """Every fit of the pooled intervals (``fit_intervals``, ``bootstrap`` resamples of the x_min choice),
     and alpha as an Ensemble: the pooled alpha, each run's alpha, refits of resampled runs."""
-    rng = _rng(rng)
+    rng = default_rng(rng)
     fit = fit_intervals(_pool(run_intervals), rng=rng, bootstrap=bootstrap)
     per_run = np.array([fit_power_law(np.asarray(x, float))["alpha"] for x in run_intervals], float)
     reps = bootstrap_runs(list(run_intervals), _alpha, replicates, rng, min_runs)
-    se = _replicate_sd(reps)
+    se = replicate_sd(reps)
     return fit, Ensemble(float(fit["alpha"]), per_run, reps, len(run_intervals), se)
 
 
@@ -314,7 +340,7 @@ def pooled_broad_lr(run_intervals: Sequence, replicates: int = RUN_REPLICATES, r
     runs = list(run_intervals)
     per_run = np.array([broad_lr(x) for x in runs], float)
     reps = bootstrap_runs(runs, lambda rs: broad_lr(_pool(rs)), replicates, rng, min_runs)
-    return Ensemble(broad_lr(_pool(runs)), per_run, reps, len(runs), _replicate_sd(reps))
+    return Ensemble(broad_lr(_pool(runs)), per_run, reps, len(runs), replicate_sd(reps))
 
 
 def grid_arrays(grid: np.ndarray, width: int, confidence: float = CONFIDENCE) -> dict[str, np.ndarray]:

@@ -46,8 +46,10 @@ def json_ready(v):
 
 
 def fit_report(exit_times, *, bootstrap: int = 100, gof: int = 100, max_candidates: int = MAX_CANDIDATES,
-               seed: int = 0, progress: Progress | None = None, about: dict | None = None) -> dict:
-    """Every fit of the intervals between the exit times, as the schema's JSON-ready dict.
+               seed: int = 0, progress: Progress | None = None, about: dict | None = None,
+               exit_intervals=None) -> dict:
+    """Every fit of the intervals between the exit times (or of ``exit_intervals`` where given: a run's own,
+    observables.exit_intervals), as the schema's JSON-ready dict.
 
     bootstrap, gof, max_candidates, seed: as ``hopperflow fit``'s options
     (ConfigError, naming the option, when out of range); progress(stage,
@@ -60,7 +62,8 @@ def fit_report(exit_times, *, bootstrap: int = 100, gof: int = 100, max_candidat
     if extra:
         raise ValueError(f"about: unknown keys {extra}; allowed: {', '.join(ABOUT_KEYS)}")
     t = np.asarray(exit_times, float)
-    res = fit_intervals(intervals(t), rng=np.random.default_rng(seed), bootstrap=bootstrap, gof=gof,
+    dt = intervals(t) if exit_intervals is None else np.asarray(exit_intervals, float)
+    res = fit_intervals(dt, rng=np.random.default_rng(seed), bootstrap=bootstrap, gof=gof,
                         max_candidates=max_candidates, progress=progress)
     if set(res) - set(FIT_KEYS):  # a new key must go into the schema (and SCHEMA_VERSION up) first
         raise AssertionError(f"fit_intervals keys not in the report: {sorted(set(res) - set(FIT_KEYS))}")

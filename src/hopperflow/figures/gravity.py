@@ -18,14 +18,12 @@ def draw(s):
         f = d.fixed_flux.values
         okf = np.isfinite(f) & (f > 0)
         a.plot(f[okf], d.g.values[okf], "-", lw=2.0, color=colour(w), alpha=0.6, label=f"fixed g, w/d = {w:g}")
-        pc = d.p_clog.values
-        okp = np.isfinite(pc)
-        lo = np.clip(pc - d.p_clog_lo.values, 0, None)
-        hi = np.clip(d.p_clog_hi.values - pc, 0, None)
-        b.errorbar(pc[okp], d.g.values[okp], xerr=[lo[okp], hi[okp]], fmt=marker(w), color=colour(w),
-                   mfc="none", label=f"w/d = {w:g}")
-        up = ~okp & np.isfinite(d.p_clog_hi.values)
-        b.plot(d.p_clog_hi.values[up], d.g.values[up], "<", color=colour(w), mfc="none", ms=5)
+        pc, elo, ehi = d.p_clog.values, d.p_clog_exact_low.values, d.p_clog_exact_high.values
+        okp = np.isfinite(pc) & (pc > 0)
+        b.errorbar(pc[okp], d.g.values[okp], xerr=[(pc - elo)[okp], (ehi - pc)[okp]], fmt=marker(w),
+                   color=colour(w), mfc="none", label=f"w/d = {w:g}")
+        up = (pc == 0) & np.isfinite(ehi)  # no clog seen: the estimate is 0, drawn as its upper bound
+        b.plot(ehi[up], d.g.values[up], "<", color=colour(w), mfc="none", ms=5)
     a.set_xscale("log")
     a.set_yscale("log")
     a.set_xlabel("flux rate r")
@@ -33,7 +31,7 @@ def draw(s):
     a.set_title(f"(a) s = {s.attrs['stiffness']:g}", fontsize=9, loc="left")
     a.legend(fontsize=7)
     b.set_xscale("log")
-    b.set_xlabel("P_clog  (◁: upper bound, no clog seen)")
+    b.set_xlabel("P_clog, exact 95% interval  (◁: upper bound, no clog seen)")
     b.set_title("(b) fixed g", fontsize=9, loc="left")
     b.legend(fontsize=7)
     fig.tight_layout()

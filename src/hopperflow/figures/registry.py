@@ -190,8 +190,10 @@ power law, α = 6.5 and 2.1 there)."""),
 {scenes[gravity][stiffness]}) with bars from the 10th to the
 90th percentile of g; lines: the mean flux of fixed-g runs (flowing time only), drawn
 between the measured g only (claim 4a of the ledger extends the lowest segment below them).
-(b) Clogging probability per droplet P_clog = 1/<N> from the fixed-g runs
-(open triangles: upper bounds where no clog was seen). Exit widths
+(b) Clogging probability per droplet from the fixed-g runs, P_clog = clogs /
+droplets passed over every seed (the droplets after a run's last clog
+counted: censored data), with its exact 95% Poisson interval (open
+triangles: the 95% upper bound where no clog was seen). Exit widths
 {scenes[gravity][exit_widths]}. Counterpart of the paper's Fig. gravity."""),
     Figure("alpha", SUMMARIES["alpha"], """\
 Power-law exponent α of P(Δt): (a) against r at s =

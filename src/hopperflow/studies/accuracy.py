@@ -18,7 +18,9 @@ Two kinds of error:
 - statistical: full runs (``accuracy.exits`` exits, every seed) of the
   candidates in ``accuracy.statistical``: mean g, mean flux and the tail
   exponent alpha of the exit intervals (compliance), P_clog and the flowing
-  flux (fixed g).  Each is a mean over seeds with its standard error; a
+  flux (fixed g).  Each is estimated as the figures publish it
+  (analysis.observables.point_estimate: alpha pooled, P_clog the censored
+  ratio, the others means over seeds) with its standard error; a
   candidate is "within noise" of the reference when the difference is at
   most twice the combined standard error.  The distributions of the exit
   intervals and of g where clogs break are compared too, by a two-sample
@@ -38,14 +40,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..analysis import observables as obs
 from ..analysis.comparison import OBSERVABLES, two_sample_p, within_noise
+from ..analysis.ensemble import keyed_rng
 from ..driving import chamber_g
 from ..engine import Engine, SimulationError
 from ..output import cf_dataset
 from ..params import ConfigError, load_params
 from ..provenance import file_attrs, provenance
 from ..radii import CUT_SIGMAS
-from ..runfile import SAMPLE_TIME, open_run
+from ..runfile import open_run
 from ..stability import dt_limit
 from ..sweeps import Point, _merge, engine_config
 
@@ -262,49 +266,11 @@ def _candidate_vars(cands):
 
 
 # ---- statistical errors -------------------------------------------------------
-def run_observables(ds: xr.Dataset) -> dict:
-    """The statistical observables of one finished run."""
-    from ..analysis.clogging import clog_probability, flowing_flux
-    from ..analysis.tails import fit_power_law
-    from ..summaries import steady_exit_times, steady_intervals
-
-    t_end = float(ds.final_time)
-    t0 = float(ds.attrs["transient_end_time"])
-    t0 = 0.0 if not math.isfinite(t0) else t0
-    if ds.attrs["driving_mode"] == "compliance":
-        steady = ds[SAMPLE_TIME].values > t0
-        n = steady_exit_times(ds).size
-        iv = steady_intervals(ds)
-        alpha = fit_power_law(iv)["alpha"] if iv.size >= 20 else math.nan
-        return {"mean_g": float(ds.g.values[steady].mean()), "flux": n / (t_end - t0) if t_end > t0 else math.nan,
-                "alpha": float(alpha)}
-    pc = clog_probability(ds.clog_exits.values)
-    return {"p_clog": pc["p_clog"],
-            "flux": flowing_flux(ds.exit_time.values, ds.clog_time.values, ds.unclog_time.values, 0.0, t_end)}
+# (each run's observables and samples, and their estimates over runs, are analysis.observables')
 
 
-def run_samples(ds: xr.Dataset, clog_time: float) -> dict:
-    """Samples for two-sample tests: steady exit intervals, and g when a clog breaks.
-
-    A compliance run's clog is an exit interval longer than ``clog_time``
-    (clog.quiet_time); it breaks at the exit that ends it, and g there is
-    interpolated from the g samples.  Fixed-g runs: the intervals only.
-    """
-    from ..summaries import steady_intervals
-
-    iv = steady_intervals(ds)
-    out = {"intervals": iv, "g_break": np.array([])}
-    if ds.attrs["driving_mode"] == "compliance":
-        t0 = float(ds.attrs["transient_end_time"])
-        t = np.sort(ds.exit_time.values)
-        t = t[t > t0] if math.isfinite(t0) else t
-        if t.size > 1:
-            ends = t[1:][np.diff(t) > clog_time]
-            out["g_break"] = np.interp(ends, ds[SAMPLE_TIME].values, ds.g.values)
-    return out
-
-
-def _bench_cpu(tsv) -> float:
+def bench_cpu(tsv) -> float:
+    """CPU seconds of one job from its Snakemake benchmark file (wall seconds if it has no CPU column)."""
     with open(tsv) as f:
         row = next(csv.DictReader(f, delimiter="\t"))
     return float(row.get("cpu_time") or 0.0) or float(row["s"])
@@ -322,14 +288,13 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
     cost = np.full(shape, np.nan)
     tests = {k: np.full(shape, np.nan) for k in ("ks_intervals_p", "ks_g_break_p", "ks_intervals_p_base",
                                                     "ks_g_break_p_base", "n_intervals", "n_g_break")}
-    clog_time = load_params(cfg["engine"]).clog.quiet_time
     by = by_name(cfg)
     for a, s in enumerate(sc):
         runs = {name: [open_run(f"{results_dir}/{stat_stem(s, name, k)}.nc") for k in acc["seeds"]]
                 for name in names}
         per_run = {}
         for name in names:
-            smp = [run_samples(ds, clog_time) for ds in runs[name]]
+            smp = [obs.run_samples(ds) for ds in runs[name]]
             per_run[name] = {q: [x[q] for x in smp] for q in ("intervals", "g_break")}
         for b, name in enumerate(names):
             base = candidate_name({**by[name], "fastforward": False}) if by[name].get("fastforward") else None
@@ -339,21 +304,19 @@ def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset
                 if base in per_run:
                     tests[f"ks_{q}_p_base"][a, b] = two_sample_p(per_run[name][q], per_run[base][q])
         for b, name in enumerate(names):
-            vals = [run_observables(ds) for ds in runs[name]]
-            cpu = [_bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
+            cpu = [bench_cpu(f"{bench_dir}/{stat_stem(s, name, k)}.tsv") for k in acc["seeds"]]
             cost[a, b] = float(np.mean(cpu))
-            for o in vals[0]:
-                x = np.array([v[o] for v in vals], float)
-                x = x[np.isfinite(x)]
-                if x.size:
-                    mean[o][a, b] = x.mean()
-                    sem[o][a, b] = x.std(ddof=1) / math.sqrt(x.size) if x.size > 1 else np.nan
+            for o in obs.kind_observables(runs[name][0]):
+                if o not in mean:
+                    continue
+                e = obs.point_estimate(o, runs[name], rng=keyed_rng("accuracy", s, name, o))
+                mean[o][a, b], sem[o][a, b] = e.estimate, e.se
     data = {"cost": (("scene", "candidate"), cost, {"units": "s", "long_name": "mean CPU time of a run, core-s"})}
     for o in OBSERVABLES:
         err = np.abs(mean[o] - mean[o][:, :1])
         noise = np.sqrt(sem[o] ** 2 + sem[o][:, :1] ** 2)
-        data[o] = (("scene", "candidate"), mean[o], {"long_name": f"{o}, mean over seeds"})
-        data[f"{o}_sem"] = (("scene", "candidate"), sem[o], {"long_name": f"{o}, standard error over seeds"})
+        data[o] = (("scene", "candidate"), mean[o], {"long_name": f"{o} over seeds, as published (observables)"})
+        data[f"{o}_sem"] = (("scene", "candidate"), sem[o], {"long_name": f"{o}, standard error from the seeds"})
         data[f"{o}_error"] = (("scene", "candidate"), err, {"long_name": f"|{o} - reference|"})
         data[f"{o}_noise"] = (("scene", "candidate"), noise, {"long_name": "combined standard error"})
     data["ks_intervals_p"] = (("scene", "candidate"), tests["ks_intervals_p"],

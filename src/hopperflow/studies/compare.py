@@ -8,7 +8,7 @@ fixed against adaptive steps: a config overlay with its own
 ``results_dir``).  Every run file under ``runs/`` present in both is
 matched by name; runs are grouped by point (the name without ``_seed<k>``).
 Per point and observable (compliance: ⟨g⟩, flux, α; fixed g: flux,
-P_clog; studies.accuracy.run_observables) the test is the scenes study's
+P_clog; each estimated as the figures publish it, analysis.observables.point_estimate) the test is the scenes study's
 equivalence test (studies.scenes.equivalence: the 90% interval of the
 difference of the means over runs, Welch, inside the margin stated before
 running; relative margins but α's, which is absolute); the distributions of
@@ -27,14 +27,15 @@ import re
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
-import yaml
 
 from ..analysis.comparison import two_sample_p
+from ..analysis.ensemble import keyed_rng
+from ..analysis.observables import point_estimate, run_samples
 from ..output import write_text_atomic
 from ..provenance import module_command
-from .accuracy import _bench_cpu, run_observables, run_samples
-from .scenes import ABSOLUTE, equivalence
+from ..runfile import open_run
+from .accuracy import bench_cpu
+from .scenes import ABSOLUTE, Side, equivalence
 
 MARGINS = {"mean_g": 0.05, "flux": 0.05, "alpha": 0.15, "p_clog": 0.25}
 OBSERVABLES = {"compliance": ("mean_g", "flux", "alpha"), "fixed": ("flux", "p_clog")}
@@ -56,19 +57,13 @@ def _cpu(folder: Path, bench: Path | None, rel: str) -> float:
     base = bench if bench is not None else (
         folder / "benchmarks" if (folder / "benchmarks").is_dir() else folder.parent / "benchmarks")
     tsv = base / "simulate" / Path(rel).relative_to("runs").with_suffix(".tsv")
-    return _bench_cpu(tsv) if tsv.exists() else math.nan
+    return bench_cpu(tsv) if tsv.exists() else math.nan
 
 
 def _side(folder: Path, bench: Path | None, rels: list[str]):
-    obs, samples, cpu = [], [], []
-    for rel in rels:
-        with xr.open_dataset(folder / rel, engine="netcdf4") as ds:
-            quiet = float(yaml.safe_load(ds.attrs["config"])["clog"]["quiet_time"])
-            obs.append(run_observables(ds))
-            samples.append(run_samples(ds, quiet))
-            mode = ds.attrs["driving_mode"]
-        cpu.append(_cpu(folder, bench, rel))
-    return obs, samples, np.array(cpu), mode
+    runs = [open_run(folder / rel) for rel in rels]
+    cpu = np.array([_cpu(folder, bench, rel) for rel in rels])
+    return runs, [run_samples(ds) for ds in runs], cpu, runs[0].attrs["driving_mode"]
 
 
 def compare(ref: Path, cand: Path, margins: dict | None = None, ref_bench: Path | None = None,
@@ -83,29 +78,20 @@ def compare(ref: Path, cand: Path, margins: dict | None = None, ref_bench: Path 
         common = {"point": point, "n": len(rels), "n_cpu": int(both.sum()),
                   "cost_ratio": float(cc[both].sum() / rc[both].sum()) if both.any() else math.nan}
         for o in OBSERVABLES[mode]:
-            f = np.array([x[o] for x in ro], float)
-            c = np.array([x[o] for x in co], float)
-            fm = float(np.nanmean(f)) if np.isfinite(f).any() else math.nan
-            margin = margins[o] if o in ABSOLUTE else margins[o] * abs(fm)
+            f = point_estimate(o, ro, rng=keyed_rng("compare", point, "reference", o))
+            c = point_estimate(o, co, rng=keyed_rng("compare", point, "candidate", o))
+            fe, ce = Side.of(f), Side.of(c)
+            margin = margins[o] if o in ABSOLUTE else margins[o] * abs(fe.estimate)
             eq = equivalence(f, c, margin)
             eq["passes"] = eq["equivalent"]  # shown equivalent: this tool has no fallback for unresolvable rows
-            rows.append({**common, "observable": o, "ref_mean": fm, "ref_se": _se(f), "cand_mean": _mean(c),
-                         "cand_se": _se(c), "margin": margin, **eq})
+            rows.append({**common, "observable": o, "ref_mean": fe.estimate, "ref_se": math.sqrt(fe.var),
+                         "cand_mean": ce.estimate, "cand_se": math.sqrt(ce.var), "margin": margin, **eq})
         for kind in ("intervals", "g_break"):
             a, b = [s[kind] for s in rs], [s[kind] for s in cs]
             if sum(x.size for x in a) >= 5:
                 rows.append({**common, "observable": f"{kind} (distribution)",
                              "p_same": two_sample_p(a, b)})
     return rows
-
-
-def _mean(x) -> float:
-    return float(np.nanmean(x)) if np.isfinite(x).any() else math.nan
-
-
-def _se(x) -> float:
-    x = x[np.isfinite(x)]
-    return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
 
 
 def markdown(rows: list[dict], title: str, command: str = "") -> str:

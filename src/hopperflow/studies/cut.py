@@ -41,6 +41,7 @@ from ..output import write_atomic
 from ..params import load_params
 from ..provenance import history
 from ..run import CHUNK_STEPS_MAX, sample_steps
+from ..runfile import run_config
 
 ILLUSTRATIONS = ("simpic_", "intervala_")
 ENCODING_KEYS = ("chunksizes", "contiguous", "original_shape", "preferred_chunks")  # of the source's layout
@@ -73,7 +74,7 @@ def stop_time(ds: xr.Dataset, exits: int, clogs: int | None = None) -> tuple[flo
 def check_grid(ds: xr.Dataset, where: str) -> None:
     """Refuse a run whose stop checks fall between its samples (a chunk shorter than its sample interval):
     its cut could not be placed where the shorter run would have stopped."""
-    every = sample_steps(load_params(yaml.safe_load(ds.attrs["config"])))
+    every = sample_steps(load_params(run_config(ds)))
     if every > CHUNK_STEPS_MAX:
         raise SystemExit(f"{where}: run.sample_dt / integrator.dt = {every} steps is above the {CHUNK_STEPS_MAX} "
                          "steps between the run's stop checks, which are then not all stored: it cannot be cut")
@@ -92,7 +93,7 @@ def cut_run(ds: xr.Dataset, exits: int, clogs: int | None = None) -> xr.Dataset 
         out = out.isel(snapshot=np.flatnonzero(ds.snapshot_time.values <= t))
     out["final_time"] = xr.DataArray(t, attrs=ds.final_time.attrs)
     out["removal_time"] = out.removal_time.where(out.removal_time <= t)  # NaN: still present at the cut
-    cfg = yaml.safe_load(ds.attrs["config"])
+    cfg = run_config(ds)
     before = {"exits": cfg["run"]["exits"], "clogs": cfg["run"].get("clogs")}
     cfg["run"]["exits"] = exits
     if clogs is not None:

@@ -4,7 +4,7 @@
 
 Each group is the run files one glob matches (the seeds of one parameter
 point under one model).  Per group: the steady exit intervals of every run
-(summaries.steady_intervals) pooled into one tail fit with x_min chosen by
+(analysis.observables.exit_intervals) pooled into one tail fit with x_min chosen by
 the KS scan (analysis.tails.fit_power_law), its uncertainty from a
 bootstrap over whole runs (analysis.ensemble.pooled_alpha), and each run's
 own fit, whose spread shows the run-to-run noise.  Then alpha at fixed
@@ -26,10 +26,10 @@ import numpy as np
 import xarray as xr
 
 from ..analysis.ensemble import bootstrap_runs, pooled_alpha
+from ..analysis.observables import exit_intervals
 from ..analysis.tails import power_law_alpha
 from ..output import write_text_atomic
 from ..provenance import module_command
-from ..summaries import steady_intervals
 
 QUANTILES = (50, 70, 80, 90, 95)
 REPLICATES = 1000
@@ -39,7 +39,7 @@ def load_intervals(paths) -> list[np.ndarray]:
     out = []
     for f in sorted(paths):
         with xr.open_dataset(f, engine="netcdf4") as ds:
-            out.append(np.asarray(steady_intervals(ds), float))
+            out.append(np.asarray(exit_intervals(ds), float))
     return out
 
 

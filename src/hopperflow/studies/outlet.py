@@ -30,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.clogging import clog_probability
+from ..analysis import observables as obs
+from ..output import run_dataset
 from ..packing import make_packing
 from ..params import load_params
 from ..run import make_run
@@ -113,11 +114,9 @@ SCENE_POINTS = {  # observable -> driving and stop rules (the default config's)
 
 
 def _observable(run) -> float:
-    r = run.rec
-    if run.fixed:
-        return clog_probability(np.asarray(r.clog_exits))["p_clog"] if r.clog_exits else math.nan
-    t = np.asarray(r.sample_time)
-    return float(np.mean(np.asarray(r.sample_g)[t > run.transient_end])) if run.transient_end else math.nan
+    """P_clog (fixed g) or <g> (compliance) of one finished run, read as the figures read it."""
+    ds = run_dataset(run)
+    return obs.p_clog_run(ds) if run.fixed else obs.g_stats(ds)["mean"]
 
 
 def scenes(seeds: int, on_row=None) -> str:

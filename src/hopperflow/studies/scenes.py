@@ -34,17 +34,19 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 import yaml
 from scipy import stats
 
+from ..analysis import ensemble
+from ..analysis import observables as obs
 from ..output import atomic_file, cf_dataset, write_atomic
 from ..params import ConfigError, load_params
 from ..provenance import file_attrs, provenance
-from ..runfile import SAMPLE_TIME
-from ..summaries import steady_intervals
+from ..runfile import open_run
 from ..sweeps import (
     _digest,
     _merge,
@@ -56,8 +58,7 @@ from ..sweeps import (
     study_model_engines,
     study_model_seeds,
 )
-from .accuracy import _bench_cpu
-from .accuracy import run_observables as basic_observables
+from .accuracy import bench_cpu
 
 TITLE = "hopperflow per-scene fidelity study"
 CONFIDENCE = 0.90  # two one-sided 5% tests
@@ -191,29 +192,42 @@ def validate(cfg: dict) -> None:
             raise ConfigError(f"scenes_study model {model} at {label}: {exc}") from None
 
 
-def run_observables(ds: xr.Dataset) -> dict:
-    """Every observable a scene may read, from one finished run."""
-    out = basic_observables(ds)
-    if ds.attrs["driving_mode"] == "compliance":
-        t0 = float(ds.attrs["transient_end_time"])
-        t0 = 0.0 if not math.isfinite(t0) else t0
-        g = ds.g.values[ds[SAMPLE_TIME].values > t0]
-        quiet = _clog_quiet_time(ds)
-        out.update({"g_p10": float(np.percentile(g, 10)) if g.size else math.nan,
-                    "g_p90": float(np.percentile(g, 90)) if g.size else math.nan,
-                    "g_max": float(g.max()) if g.size else math.nan,
-                    # clog cycles: rises of g with no exit for longer than clog.quiet_time
-                    "n_cycles": float((steady_intervals(ds) > quiet).sum())})
-    return out
+@dataclass(frozen=True)
+class Side:
+    """One model's estimate of one observable at one probe: the estimate, its variance, the runs behind it
+    (``n``, of ``runs`` given), whether every run gave a value (``complete``) and whether any did (``any``)."""
+
+    estimate: float
+    var: float
+    n: int
+    complete: bool
+    any: bool
+    runs: int
+
+    @classmethod
+    def of(cls, x) -> Side:
+        """From an Ensemble (observables.point_estimate: a mean over runs or a pooled fit) or from an array of
+        per-run values (their mean)."""
+        if isinstance(x, ensemble.Ensemble):
+            per = np.asarray(x.per_run, float)
+            if math.isfinite(x.t_dof):  # a mean over runs (or a ratio of sums over runs)
+                return cls(x.estimate, x.se**2, x.n, bool(per.size and np.isfinite(per).all()),
+                           bool(np.isfinite(per).any()), per.size)
+            ok = math.isfinite(x.estimate)  # a pooled fit: its variance from the bootstrap over runs
+            return cls(x.estimate, x.se**2, x.n, ok and math.isfinite(x.se), ok, per.size)
+        v = np.asarray(x, float)
+        f = v[np.isfinite(v)]
+        var = float(f.var(ddof=1) / f.size) if f.size > 1 else math.nan
+        return cls(float(f.mean()) if f.size else math.nan, var, int(f.size), bool(v.size and f.size == v.size),
+                   bool(f.size), v.size)
 
 
-def _clog_quiet_time(ds) -> float:
-    return float(yaml.safe_load(ds.attrs["config"])["clog"]["quiet_time"])
+def equivalence(full, cand, margin: float) -> dict:
+    """Difference of the estimates, its CONFIDENCE interval, the two one-sided tests' p, and the verdict.
 
-
-def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
-    """Difference of means, its CONFIDENCE interval, the two one-sided tests' p, and the verdict.
-
+    ``full`` and ``cand``: each an Ensemble from observables.point_estimate (so a study compares the very
+    estimate a figure publishes: a pooled alpha with its bootstrap standard error, a mean with s/sqrt(n)), or
+    an array of per-run values (their mean).  Degrees of freedom by Welch-Satterthwaite at n - 1 per side.
     ``equivalent``: the interval lies inside (-margin, margin).  ``different``: it excludes 0.
     ``resolvable``: the full model's own noise would let a candidate as noisy as it show equivalence
     (its interval for a zero difference, t sqrt(2) SE_full, narrower than the margin); this depends on
@@ -223,29 +237,27 @@ def equivalence(full: np.ndarray, cand: np.ndarray, margin: float) -> dict:
     against the model: any such run on either side fails, unless it is undefined in every run of both
     (``undefined``: nothing to compare, the figure draws neither).
     """
-    f, c = np.asarray(full, float), np.asarray(cand, float)
+    f, c = Side.of(full), Side.of(cand)
     out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan,
            "resolvable": False, "equivalent": False, "different": False, "undefined": False, "passes": False}
-    if f.size and c.size and not np.isfinite(f).any() and not np.isfinite(c).any():
+    if f.runs and c.runs and not f.any and not c.any:
         # undefined in every run of both (no clog seen at a high g): the figure draws no point for either
         return {**out, "undefined": True, "passes": True}
-    defined = np.isfinite(f).all() and np.isfinite(c).all()
-    f, c = f[np.isfinite(f)], c[np.isfinite(c)]
-    if f.size < 2 or c.size < 2 or not math.isfinite(margin):
-        return out
-    vf, vc = f.var(ddof=1) / f.size, c.var(ddof=1) / c.size
-    se = math.sqrt(vf + vc)
-    d = float(c.mean() - f.mean())
+    defined = f.complete and c.complete
+    d = float(c.estimate - f.estimate)
+    if f.n < 2 or c.n < 2 or not math.isfinite(margin) or not (math.isfinite(f.var) and math.isfinite(c.var)):
+        return {**out, "diff": d}  # no standard error (a pooled fit needs ensemble.MIN_RUNS_BOOTSTRAP runs)
+    se = math.sqrt(f.var + c.var)
     if se == 0.0:
         lo = hi = d
         p = 0.0 if abs(d) < margin else 1.0
     else:
-        df = (vf + vc) ** 2 / (vf**2 / (f.size - 1) + vc**2 / (c.size - 1))
+        df = (f.var + c.var) ** 2 / (f.var**2 / (f.n - 1) + c.var**2 / (c.n - 1))
         q = stats.t.ppf(0.5 + CONFIDENCE / 2, df)
         lo, hi = d - q * se, d + q * se
         # two one-sided tests: H0 d <= -margin and H0 d >= margin; p is the larger of the two
         p = float(max(stats.t.sf((d + margin) / se, df), stats.t.cdf((d - margin) / se, df)))
-    resolvable = bool(stats.t.ppf(0.5 + CONFIDENCE / 2, 2 * f.size - 2) * math.sqrt(2 * vf) < margin)
+    resolvable = bool(stats.t.ppf(0.5 + CONFIDENCE / 2, 2 * f.n - 2) * math.sqrt(2 * f.var) < margin)
     equivalent, different = bool(defined and -margin < lo and hi < margin), bool(lo > 0 or hi < 0)
     return {"diff": d, "ci_low": lo, "ci_high": hi, "p_equivalence": p, "resolvable": resolvable,
             "equivalent": equivalent, "different": different, "undefined": False,
@@ -268,17 +280,22 @@ def scene_override(cfg: dict, model: str) -> dict:
 def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     """One row per scene, probe, observable and candidate; the chosen model per scene in the attributes."""
     base = os.path.join(results_dir, "studies", "scenes", "runs")
-    vals: dict = {}
+    runs: dict = {}
     run_cpu: dict = {}
     for stem in run_stems(cfg):
         model, rest = stem.split("/")
         label = rest.rsplit("_seed", 1)[0]
-        with xr.open_dataset(os.path.join(base, stem + ".nc"), engine="netcdf4") as ds:
-            obs = run_observables(ds)
-        for k, v in obs.items():
-            vals.setdefault((model, label, k), []).append(v)
+        runs.setdefault((model, label), []).append(open_run(os.path.join(base, stem + ".nc")))
         tsv = os.path.join(bench_dir, "studies", "scenes", "runs", stem + ".tsv")
-        run_cpu.setdefault((model, label), []).append(_bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+        run_cpu.setdefault((model, label), []).append(bench_cpu(tsv) if os.path.exists(tsv) else math.nan)
+    estimates: dict = {}
+
+    def estimate(model, run, o):  # each observable as the figures publish it (observables.point_estimate)
+        if (model, run, o) not in estimates:
+            estimates[model, run, o] = obs.point_estimate(o, runs[(model, run)],
+                                                          rng=ensemble.keyed_rng("scenes", model, run, o))
+        return estimates[model, run, o]
+
     # a scene's cost: the mean CPU of one run (models may have different seed counts) summed over its
     # probes, as if it ran alone (a run two scenes share counts for each)
     cpu = {(scene, model): sum(float(np.mean(run_cpu[(model, run_label(cfg, scene, label))]))
@@ -294,18 +311,16 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
             for label, p in probes(cfg, scene).items():
                 kind = _kind(p)
                 run = run_label(cfg, scene, label)
-                for obs in OBSERVABLES[scene][kind]:
-                    f = np.array(vals[(full, run, obs)])
-                    c = np.array(vals[(model, run, obs)])
-                    fm = float(np.nanmean(f)) if np.isfinite(f).any() else math.nan
-                    margin = _margin(cfg, obs, fm)
+                for o in OBSERVABLES[scene][kind]:
+                    f, c = estimate(full, run, o), estimate(model, run, o)
+                    fs, cs = Side.of(f), Side.of(c)
+                    margin = _margin(cfg, o, fs.estimate)
                     eq = equivalence(f, c, margin)
                     ok &= eq["passes"]
-                    rows.append({"scene": scene, "probe": label, "observable": obs, "model": model,
-                                 "full_mean": fm, "full_se": _se(f), "model_mean": _mean(c), "model_se": _se(c),
-                                 "margin": margin, "n_full": int(np.isfinite(f).sum()),
-                                 "n_model": int(np.isfinite(c).sum()),
-                                 "cost_ratio": cpu[(scene, model)] / cpu[(scene, full)], **eq})
+                    rows.append({"scene": scene, "probe": label, "observable": o, "model": model,
+                                 "full_mean": fs.estimate, "full_se": math.sqrt(fs.var), "model_mean": cs.estimate,
+                                 "model_se": math.sqrt(cs.var), "margin": margin, "n_full": fs.n,
+                                 "n_model": cs.n, "cost_ratio": cpu[(scene, model)] / cpu[(scene, full)], **eq})
             # chosen only if measurably cheaper than the full model (a run without a benchmark file has no cost)
             if ok and cpu[(scene, model)] < cpu[(scene, full)]:
                 passing.append((cpu[(scene, model)], model))
@@ -313,17 +328,6 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
     overrides = {scene: yaml.safe_dump(scene_override(cfg, m), default_flow_style=None, sort_keys=True).strip()
                  for scene, m in chosen.items()}
     return _dataset(rows, chosen, cpu, overrides)
-
-
-def _mean(x) -> float:
-    x = np.asarray(x, float)
-    return float(np.nanmean(x)) if np.isfinite(x).any() else math.nan
-
-
-def _se(x) -> float:
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
 
 
 FLAGS = {"passes": "equivalent where resolvable, else no difference detected",

@@ -1,0 +1,221 @@
+"""One definition of every observable (analysis.observables): censored clogging statistics against their known
+answers, flowing intervals, resampling streams keyed by what they resample, and no second definition anywhere."""
+
+import ast
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from hopperflow import summaries
+from hopperflow.analysis import claims, ensemble
+from hopperflow.analysis import observables as obs
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "src" / "hopperflow"
+GAP = 500.0  # a clog's duration in the synthetic runs (detection and reset), far above any flowing interval
+
+
+def _fixed_run(sizes, tail: int, stop: str = "max_time") -> xr.Dataset:
+    """A fixed-g run file's clogging variables: avalanches of ``sizes`` droplets (one per time unit), each
+    followed by a clog lasting GAP, then ``tail`` droplets before the run ends (censored)."""
+    t, clog, unclog, now = [], [], [], 0.0
+    for s in sizes:
+        for _ in range(int(s)):
+            now += 1.0
+            t.append(now)
+        clog.append(now)
+        now += GAP
+        unclog.append(now)
+    for _ in range(tail):
+        now += 1.0
+        t.append(now)
+    return xr.Dataset(
+        {"exit_time": ("exit", np.array(t, float)), "steady": ("exit", np.ones(len(t), np.int8)),
+         "droplet_id": ("exit", np.arange(len(t))), "clog_exits": ("clog", np.asarray(sizes, np.int64)),
+         "clog_time": ("clog", np.array(clog, float)), "unclog_time": ("clog", np.array(unclog, float)),
+         "final_time": now + 0.5},
+        attrs={"driving_mode": "fixed", "transient_end_time": 0.0, "stop_reason": stop,
+               "config": yaml.safe_dump({"clog": {"quiet_time": 100.0}})})
+
+
+def _bernoulli_run(rng, p: float, droplets: int) -> xr.Dataset:
+    """A run of ``droplets`` droplets, each followed by a clog with probability p (a run capped by max_time)."""
+    clogs = np.flatnonzero(rng.random(droplets) < p)
+    sizes = np.diff(np.r_[-1, clogs]) if clogs.size else np.zeros(0, int)
+    return _fixed_run(sizes, droplets - int(sizes.sum()))
+
+
+def test_p_clog_counts_the_droplets_after_the_last_clog():
+    ds = _fixed_run([10, 30], tail=60)
+    assert obs.clog_counts(ds) == (2, 100)
+    assert obs.p_clog_run(ds) == pytest.approx(2 / 100)
+    assert obs.p_clog_uncensored(ds) == pytest.approx(2 / 40)  # the old estimate drops the 60 after the last
+    sizes, seen = obs.avalanche_sizes(ds)
+    assert sizes.tolist() == [10, 30, 60] and seen.tolist() == [True, True, False]
+
+
+def test_no_clog_gives_zero_with_its_exact_upper_bound():
+    ds = _fixed_run([], tail=300)
+    assert obs.p_clog_run(ds) == 0.0
+    lo, hi = obs.p_clog_exact([obs.clog_counts(ds)])
+    assert lo == 0.0 and hi == pytest.approx(-math.log(0.05) / 300)  # about 3/300, the rule of three
+    assert math.isinf(obs.mean_avalanche([obs.clog_counts(ds)] * 4).estimate)
+
+
+def test_a_run_that_stops_on_its_last_clog_has_nothing_censored():
+    sizes, seen = obs.avalanche_sizes(_fixed_run([5, 7], tail=0, stop="clogs"))
+    assert sizes.tolist() == [5, 7] and seen.all()
+
+
+def test_the_censored_p_clog_is_unbiased_where_the_old_estimate_is_not():
+    """Short capped runs (200 droplets, P = 0.01: two clogs a run) are where dropping the censored droplets
+    biases P_clog upward; clogs over droplets passed is unbiased (k is binomial in the droplets)."""
+    rng = np.random.default_rng(3)
+    P, runs = 0.01, [_bernoulli_run(rng, 0.01, 200) for _ in range(2000)]
+    new = obs.p_clog([obs.clog_counts(ds) for ds in runs]).estimate
+    old = np.mean([obs.p_clog_uncensored(ds) for ds in runs])
+    se = math.sqrt(P / (2000 * 200))  # of the pooled new estimate
+    assert new == pytest.approx(P, abs=3 * se)
+    assert old > 1.5 * P  # the old estimate of the same runs, far above
+
+
+def test_the_interval_of_p_clog_over_eight_runs_covers_near_its_level():
+    """The ratio estimator's t interval over 8 runs of 2000 droplets at P = 0.005 (10 clogs a run)."""
+    rng = np.random.default_rng(4)
+    P, covered, trials = 0.005, 0, 400
+    for _ in range(trials):
+        k = rng.binomial(2000, P, 8)
+        lo, hi = obs.p_clog(np.c_[k, np.full(8, 2000)], replicates=10).interval(0.95)
+        covered += lo <= P <= hi
+    assert abs(covered / trials - 0.95) <= 3 * math.sqrt(0.05 * 0.95 / trials)
+
+
+def test_the_mean_avalanche_size_is_one_over_p_clog():
+    counts = [(3, 300), (5, 420), (2, 250), (4, 380)]
+    pc, s = obs.p_clog(counts), obs.mean_avalanche(counts)
+    assert s.estimate == pytest.approx(1350 / 14) and s.estimate == pytest.approx(1 / pc.estimate)
+    assert s.se == pytest.approx(pc.se / pc.estimate**2)
+
+
+def test_kaplan_meier_by_hand_and_against_the_geometric_survival():
+    runs = [(np.array([2, 3]), np.array([True, True])), (np.array([3, 5]), np.array([False, True]))]
+    s, surv = obs.avalanche_survival(runs)
+    # at risk 4, one ends at 2: 3/4; at 3 (the censored 3 still at risk), 3 at risk, one ends: 1/2
+    assert s.tolist() == [2, 3, 5] and surv.tolist() == pytest.approx([1.0, 0.75, 0.5])
+    rng = np.random.default_rng(5)
+    every = [obs.avalanche_sizes(_bernoulli_run(rng, 0.1, 60)) for _ in range(800)]
+    s, surv = obs.avalanche_survival(every)
+    for size in (5, 10, 20):  # a clog follows each droplet with probability 0.1: P(S >= s) = 0.9**(s - 1)
+        assert surv[np.searchsorted(s, size)] == pytest.approx(0.9 ** (size - 1), abs=0.03)
+
+
+def test_fixed_g_intervals_are_flowing_only_and_compliance_keeps_its_clogs():
+    ds = _fixed_run([10, 30], tail=60)
+    iv = obs.exit_intervals(ds)
+    assert iv.size == 99 - 2 and (iv == 1.0).all()  # the two intervals across a clog (GAP + 1) are gone
+    ds.attrs["driving_mode"] = "compliance"
+    iv = obs.exit_intervals(ds)
+    assert iv.size == 99 and (iv > GAP).sum() == 2  # compliance: its clogs are the avalanches
+
+
+def test_a_keyed_stream_depends_on_its_key_only():
+    a = ensemble.keyed_rng("gravity", "p_clog", {"w": 1.4, "g": 0.001}).random(3)
+    b = ensemble.keyed_rng("gravity", "p_clog", {"g": 0.001, "w": 1.4}).random(3)  # order of the point's keys
+    c = ensemble.keyed_rng("gravity", "p_clog", {"w": 1.4, "g": 0.002}).random(3)
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert np.array_equal(a, ensemble.keyed_rng("gravity", "p_clog", {"w": 1.4, "g": 0.1 / 100}).random(3))
+
+
+def _with_rate(src: Path, dest: Path, rate: float) -> Path:
+    """A copy of a compliance run file posing as a run at another rate (a new sweep point)."""
+    ds = xr.load_dataset(src)
+    cfg = yaml.safe_load(ds.attrs["config"])
+    cfg["driving"]["rate"] = rate
+    ds.attrs["config"] = yaml.safe_dump(cfg)
+    ds.to_netcdf(dest)
+    return dest
+
+
+def test_adding_a_rate_or_a_claim_leaves_every_other_number_bit_for_bit(smoke_dir, tmp_path, monkeypatch):
+    runs = sorted((smoke_dir / "results" / "runs").rglob("*.nc"))
+    gravity = [f for f in runs if "compliance" in f.parts or "fixed" in f.parts]
+    comp = next(f for f in gravity if "compliance" in f.parts)
+    before = summaries.summarize_gravity(gravity)
+    extra = [_with_rate(comp, tmp_path / f"extra{k}.nc", r) for k, r in enumerate((2.5e-4, 7.7e-2))]
+    after = summaries.summarize_gravity(gravity + extra)  # new rates below and above: every index shifts
+    assert after.sizes["rate"] == before.sizes["rate"] + 2
+    for name, v in before.data_vars.items():
+        assert np.array_equal(v.values, after[name].sel({d: before[d] for d in v.dims if d in before.coords}).values,
+                              equal_nan=True), name
+    sums = {s: xr.load_dataset(smoke_dir / "results" / "summaries" / f"{s}.nc") for s in claims.SUMMARIES}
+    first = {c.claim_id: c.measured for c in claims.evaluate(sums)}
+
+    def extra_claim(s):  # a new claim, read first
+        return [claims.Claim("0", "gravity", "", "<g>", "", "", "", claims.POSITIVE,
+                             claims.mean_of(s["gravity"], "mean_g", exit_width=s["gravity"].exit_width.values[0],
+                                            rate=s["gravity"].rate.values[0]))]
+
+    monkeypatch.setattr(claims, "LEDGER", (extra_claim, *claims.LEDGER[::-1]))  # and every other reordered
+    second = {c.claim_id: c.measured for c in claims.evaluate(sums)}
+    assert set(second) == set(first) | {"0"}
+    for cid, m in first.items():
+        assert np.array_equal(m.replicates, second[cid].replicates, equal_nan=True), cid
+        assert m.value == second[cid].value or (math.isnan(m.value) and math.isnan(second[cid].value)), cid
+
+
+# ---- one definition: no other module computes an observable from a run's variables ------------------
+RUN_VARIABLES = {"exit_time", "clog_exits", "clog_time", "unclog_time", "arch_size", "steady", "phi_exit",
+                 "removal_time", "g"}
+ALLOWED = {  # module -> why it may read a run's variables directly
+    "analysis/observables.py": "the definitions",
+    "output.py": "writes run files",
+    "studies/cut.py": "cuts run files at a time (a file operation, not an observable)",
+    "figures": "reads figure summaries (their g coordinate, simpic's exit times), not runs",
+    "analysis/claims.py": "reads figure summaries (the gravity summary's g coordinate), not runs",
+    "analysis/pclog_comparison.py": "reads the gravity summary (its g coordinate), not runs",
+}
+
+
+def _run_variable_reads(src: str) -> set[str]:
+    """Run variables a module reads: ``x.<variable>.values`` or ``.size``, ``x[SAMPLE_TIME]``, the transient."""
+    hits = set()
+    for n in ast.walk(ast.parse(src)):
+        if isinstance(n, ast.Attribute) and n.attr in ("values", "size") and isinstance(n.value, ast.Attribute) \
+                and n.value.attr in RUN_VARIABLES:
+            hits.add(n.value.attr)
+        if isinstance(n, ast.Constant) and n.value == "transient_end_time":
+            hits.add(n.value)
+        if isinstance(n, ast.Subscript) and isinstance(n.slice, ast.Name) and n.slice.id == "SAMPLE_TIME":
+            hits.add("SAMPLE_TIME")
+    return hits
+
+
+def _allowed(rel: str) -> bool:
+    return rel in ALLOWED or rel.split("/")[0] in ALLOWED
+
+
+@pytest.mark.parametrize("path", sorted(PACKAGE.rglob("*.py")), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_module_but_observables_computes_an_observable_from_a_run(path):
+    rel = path.relative_to(PACKAGE).as_posix()
+    if not _allowed(rel):
+        assert not _run_variable_reads(path.read_text()), f"{rel} reads a run's variables: use analysis.observables"
+
+
+def test_the_one_definition_check_is_not_vacuous(tmp_path):
+    copy = tmp_path / "summaries.py"
+    shutil.copy(PACKAGE / "summaries.py", copy)
+    copy.write_text(copy.read_text() + "\n\ndef f(ds):\n    return ds.clog_exits.values.sum()\n")
+    assert _run_variable_reads(copy.read_text()) == {"clog_exits"}
+    assert _run_variable_reads("def f(ds):\n    return ds.attrs['transient_end_time']\n")
+
+
+def test_the_observables_page_is_the_catalogue():
+    page = ROOT / "docs" / "generated" / "observables.md"
+    assert page.read_text() == obs.catalogue_markdown(), "regenerate it: hopperflow observables -o " + str(page)
+    functions = {name for o in obs.CATALOGUE for name in o.function.replace("(", " ").replace(",", " ").split()}
+    assert {"p_clog", "exit_intervals", "compliance_flux", "fixed_flux", "avalanche_survival"} <= functions
