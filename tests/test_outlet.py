@@ -1,4 +1,4 @@
-"""The outlet beyond the exit (hopper.outlet_length, hopper.outlet_walls; MODEL.md "The outlet").
+"""The outlet beyond the exit (hopper.outlet_length, hopper.outlet_walls; docs/model.md, "Geometry").
 
 A droplet past the exit line keeps every interaction until its centre passes
 x = outlet_length d; it is counted once, when its centre crosses x = 0; the

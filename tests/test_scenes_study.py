@@ -178,7 +178,7 @@ def test_the_override_a_scene_needs_to_run_a_model_gives_that_models_engine():
         over = scenes.scene_override(cfg, model)
         cfg2 = copy.deepcopy(cfg)
         cfg2["scenes"]["gravity"]["engine"] = over
-        assert sweeps._normal(sweeps.scene_engine(cfg2, "gravity")) == sweeps._normal(
+        assert sweeps.normal_engine(sweeps.scene_engine(cfg2, "gravity")) == sweeps.normal_engine(
             sweeps.study_model_engines(cfg)[model])
 
 
@@ -207,9 +207,9 @@ def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed(
     cfg = yaml.safe_load(open("config/paper.yaml"))
     page = _study_page()
     assert set(page) == set(scenes.study_scenes(cfg))
-    engines = {m: sweeps._normal(e) for m, e in sweeps.study_model_engines(cfg).items()}
+    engines = {m: sweeps.normal_engine(e) for m, e in sweeps.study_model_engines(cfg).items()}
     for scene, (chosen, passing) in page.items():
-        mine = sweeps._normal(sweeps.scene_engine(cfg, scene))
+        mine = sweeps.normal_engine(sweeps.scene_engine(cfg, scene))
         runs = [m for m, e in engines.items() if e == mine]
         assert runs, f"scenes.{scene}.engine is none of the study's models"
         assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (scene, runs[0], chosen, passing)

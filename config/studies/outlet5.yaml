@@ -1,4 +1,4 @@
-# The original code's outlet (hopper.outlet_length 5 d between walls as wide as the exit; MODEL.md "The outlet")
+# The original code's outlet (hopper.outlet_length 5 d between walls as wide as the exit; docs/model.md, "Geometry")
 # over any config, written to results_outlet/: the outlet side of the low-rate alpha check (docs/reproduction.md,
 # "The low-rate alpha"), for example
 #   snakemake --cores all --configfile config/paper.yaml config/studies/n150.yaml config/studies/outlet5.yaml \

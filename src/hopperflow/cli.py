@@ -342,7 +342,7 @@ def _run_study(args) -> int:
     import yaml
 
     from . import yamlio
-    from .output import write_atomic
+    from .output import write_atomic, write_text_atomic
 
     preflight.output_path(args.output)
     if args.csv:
@@ -353,7 +353,7 @@ def _run_study(args) -> int:
         ds = stability.run_study()
         write_atomic(ds, args.output)
         if args.csv:
-            Path(args.csv).write_text(stability.to_table(ds))
+            write_text_atomic(stability.to_table(ds), args.csv)
         return 0
     from .studies import accuracy
 

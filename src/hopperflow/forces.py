@@ -1,4 +1,4 @@
-"""Forces on each droplet: contact, walls and driving (MODEL.md).
+"""Forces on each droplet: contact, walls and driving (docs/model.md, "Forces and velocities").
 
 On droplet i, for every overlapping j (|r_i - r_j| < R_i + R_j):
     F_contact = F0 (1 - |r_i - r_j| / (R_i + R_j)) (r_i - r_j)/|r_i - r_j|

@@ -1,10 +1,10 @@
 """The hopper: funnel walls, exit-corner obstacles, a straight channel.
 
-Geometry (MODEL.md).  The exit is the segment x = 0, |y| <= w/2.  Two funnel
+Geometry (docs/model.md, "Geometry").  The exit is the segment x = 0, |y| <= w/2.  Two funnel
 walls rise from the exit corners (0, +-w/2) into x < 0 at angle theta to the
 flow axis (+x) until they meet the channel walls |y| = W/2 at x = x_meet; the
 channel is open at the back (x -> -inf).  Beyond the exit lies the outlet
-(``hopper.outlet_length`` L, in d; MODEL.md "The outlet"): a droplet is
+(``hopper.outlet_length`` L, in d; docs/model.md, "Geometry"): a droplet is
 removed once it is wholly past the exit line and its centre is past x = L d,
 so with L = 0 (the default) it leaves as soon as it is wholly out.  With
 ``hopper.outlet_walls`` the walls |y| = w/2 continue from the exit corners to

@@ -232,6 +232,18 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, what: str = "output") 
         ds.to_netcdf(tmp, engine="netcdf4")
 
 
+def csv_text(header, rows) -> str:
+    """A CSV table as text (the csv module: fields with commas, quotes or newlines are quoted)."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    return buf.getvalue()
+
+
 def write_text_atomic(text: str, path: str | os.PathLike, what: str = "table") -> None:
     """A text file (a generated Markdown table) written like the NetCDF outputs: whole or not at all."""
     with atomic_file(path, what) as tmp, open(tmp, "w") as f:

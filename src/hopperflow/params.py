@@ -60,7 +60,7 @@ def _between(lo: float, hi: float, lo_open=False, hi_open=False):
     return check
 
 
-# section -> key -> Key.  The defaults are MODEL.md's.
+# section -> key -> Key.  The defaults are those of docs/model.md.
 SPEC: dict[str, dict[str, Key]] = {
     "droplets": {
         "n": Key("int", 500, _ge(1), ">= 1"),
@@ -75,7 +75,7 @@ SPEC: dict[str, dict[str, Key]] = {
                              "wider than any packing a machine holds) and > exit_width"),
         "wall_force": Key("str", "linear", choices=("linear", "inverse")),
         "exit_blocked": Key("bool", False),
-        # the outlet beyond the exit (MODEL.md "The outlet"); a packing is made with the exit closed,
+        # the outlet beyond the exit (docs/model.md, "Geometry"); a packing is made with the exit closed,
         # so these stay out of the packing's keys
         "outlet_length": Key("float", 0.0, _between(0, 1e3), "in [0, 1e3] (units of d: droplets wholly past the "
                              "exit line are removed once their centre passes x = outlet_length d; 0 = at once)"),

@@ -1,6 +1,6 @@
 """Putting droplets into the hopper without overlap.
 
-``back_position`` is the replacement rule (MODEL.md): a droplet of radius R
+``back_position`` is the replacement rule (docs/model.md, "Exits and outflow bookkeeping"): a droplet of radius R
 at transverse position y slides in from the open back (x -> -inf) along +x
 and stops at its first contact with a droplet already present, or with the
 funnel walls if nothing is in its way.  It never overlaps anything.

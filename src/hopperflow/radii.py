@@ -1,6 +1,6 @@
 """Droplet radii: a Gaussian of relative width ``polydispersity``, truncated.
 
-Convention (MODEL.md): radii ~ Normal(mean, (p mean)^2) truncated at +-3
+Convention (docs/model.md, "Units and droplets"): radii ~ Normal(mean, (p mean)^2) truncated at +-3
 sigma (values outside are redrawn, so there are no atoms at the cut), and the
 initial sample is rescaled so its mean is exactly ``mean``.  Replacement
 droplets are single fresh draws from the same truncated Gaussian.

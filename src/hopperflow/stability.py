@@ -1,4 +1,4 @@
-"""Explicit-step stability of the overdamped dynamics (MODEL.md, Integration).
+"""Explicit-step stability of the overdamped dynamics (docs/model.md, "Time stepping").
 
 A lone droplet of radius R pressed on a wall relaxes at rate
     linear wall law:  lambda = F0 / (b_plate R^3)

@@ -89,7 +89,7 @@ def packing_file(results_dir: str, name: str) -> str:
     return f"{results_dir}/packings/{name}.nc"
 
 
-def _merge(base: dict, extra: dict) -> dict:
+def merge_config(base: dict, extra: dict) -> dict:
     """base updated section by section with extra, with every key sorted.
 
     Sorting makes the result independent of the order keys were written in
@@ -108,13 +108,13 @@ PACKING_SECTIONS = ("droplets", "hopper", "packing")
 OUTLET_KEYS = ("outlet_length", "outlet_walls")
 
 
-def _digest(blob) -> str:
+def config_digest(blob) -> str:
     return hashlib.sha256(json.dumps(blob, sort_keys=True).encode()).hexdigest()[:8]
 
 
 def scene_engine(cfg: dict, scene: str) -> dict:
     """The engine config of a scene: its own ``engine`` mapping merged over the top-level one."""
-    return _merge(cfg["engine"], cfg["scenes"][scene].get("engine") or {})
+    return merge_config(cfg["engine"], cfg["scenes"][scene].get("engine") or {})
 
 
 def scene_stops(cfg: dict, scene: str, kind: str) -> dict:
@@ -131,14 +131,14 @@ def _normal_text(engine_json: str) -> str:
     return json.dumps(load_params(json.loads(engine_json)).as_dict(), sort_keys=True)
 
 
-def _normal(engine: dict) -> dict:
+def normal_engine(engine: dict) -> dict:
     """Every engine key with its value as the engine reads it (defaults filled in, numbers as numbers),
     so that a key written at its default value, or written differently, changes no digest."""
     return json.loads(_normal_text(json.dumps(engine, sort_keys=True)))
 
 
 def _packing_part(engine: dict) -> dict:
-    norm = _normal(engine)
+    norm = normal_engine(engine)
     part = {sec: dict(norm[sec]) for sec in PACKING_SECTIONS}
     for k in OUTLET_KEYS:
         part["hopper"].pop(k, None)
@@ -149,7 +149,7 @@ def engine_packing_variant(cfg: dict, engine: dict) -> str:
     """"" if runs with this engine config start from the top level's packings, else the digest of what
     makes their packings differ."""
     mine = _packing_part(engine)
-    return "" if mine == _packing_part(_merge(cfg["engine"], {})) else _digest(mine)
+    return "" if mine == _packing_part(merge_config(cfg["engine"], {})) else config_digest(mine)
 
 
 def packing_variant(cfg: dict, scene: str) -> str:
@@ -170,21 +170,21 @@ def study_model_engines(cfg: dict) -> dict[str, dict]:
     models = (cfg.get("scenes_study") or {}).get("models") or []
     if not models:
         return {}
-    full = _merge(cfg["engine"], models[0]["engine"])
-    return {m["name"]: full if k == 0 else _merge(full, m["engine"]) for k, m in enumerate(models)}
+    full = merge_config(cfg["engine"], models[0]["engine"])
+    return {m["name"]: full if k == 0 else merge_config(full, m["engine"]) for k, m in enumerate(models)}
 
 
 def run_variant(cfg: dict, scene: str, kind: str) -> str:
     """"" if the scene's runs of this kind use the top level's settings, else their digest."""
-    engine, stops = _normal(scene_engine(cfg, scene)), scene_stops(cfg, scene, kind)
-    if engine == _normal(_merge(cfg["engine"], {})) and stops == cfg[kind]:
+    engine, stops = normal_engine(scene_engine(cfg, scene)), scene_stops(cfg, scene, kind)
+    if engine == normal_engine(merge_config(cfg["engine"], {})) and stops == cfg[kind]:
         return ""
-    return _digest({"engine": engine, "stops": stops})
+    return config_digest({"engine": engine, "stops": stops})
 
 
 def _variants(cfg: dict) -> dict[str, tuple[dict, dict]]:
     """Every run variant in use -> (its engine config, its stop rules); "" for the top level's."""
-    out = {kind: {"": (_merge(cfg["engine"], {}), cfg[kind])} for kind in ("compliance", "fixed")}
+    out = {kind: {"": (merge_config(cfg["engine"], {}), cfg[kind])} for kind in ("compliance", "fixed")}
     for scene in RUN_SCENES:
         for kind in out:
             out[kind][run_variant(cfg, scene, kind)] = (scene_engine(cfg, scene), scene_stops(cfg, scene, kind))
@@ -271,12 +271,12 @@ def engine_config(cfg: dict, point: Point) -> dict:
         sc = cfg["scenes"]["intervala"]
         extra["run"]["transient_snapshots"] = sc["snapshots"]
         extra["run"]["transient_snapshot_dt"] = sc["snapshot_dt"]
-    return _merge(engine, extra)
+    return merge_config(engine, extra)
 
 
 def _packing_engines(cfg: dict) -> dict[str, dict]:
     """Every packing variant in use -> an engine config it is settled with ("" for the top level's)."""
-    out = {"": _merge(cfg["engine"], {})}
+    out = {"": merge_config(cfg["engine"], {})}
     for scene in ("chamber", *RUN_SCENES):
         out.setdefault(packing_variant(cfg, scene), scene_engine(cfg, scene))
     for engine in study_model_engines(cfg).values():
@@ -286,7 +286,7 @@ def _packing_engines(cfg: dict) -> dict[str, dict]:
 
 def packing_config(cfg: dict, exit_width: float, seed: int, variant: str = "") -> dict:
     """Engine config for settling the packing shared by every run at this width, seed and packing variant."""
-    return _merge(_packing_engines(cfg)[variant], {"hopper": {"exit_width": float(exit_width)},
+    return merge_config(_packing_engines(cfg)[variant], {"hopper": {"exit_width": float(exit_width)},
                                                    "run": {"seed": int(seed)}})
 
 

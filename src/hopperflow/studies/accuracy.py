@@ -51,7 +51,7 @@ from ..provenance import file_attrs, provenance
 from ..radii import CUT_SIGMAS
 from ..runfile import open_run
 from ..stability import dt_limit
-from ..sweeps import Point, _merge, engine_config
+from ..sweeps import Point, engine_config, merge_config
 
 DIVERGENCE_SAMPLE = 1.0  # g is compared at multiples of this (the shortest common to every dt)
 
@@ -135,7 +135,7 @@ def run_config(cfg: dict, scene: str, name: str, seed: int) -> dict:
     stop = {"exits": acc["exits"], "transient_exits": acc["transient_exits"], "max_time": acc["max_time"]}
     if pt.kind == "fixed":
         stop["clogs"] = acc["clogs"]
-    return _merge(base, {**overrides(by_name(cfg)[name]), "run": stop})
+    return merge_config(base, {**overrides(by_name(cfg)[name]), "run": stop})
 
 
 
@@ -165,9 +165,9 @@ def _warm_state(cfg, scene, seed, packing):
     from ..packing import load_packing
 
     acc = cfg["accuracy"]
-    eng = _merge(engine_config(cfg, scene_point(cfg, scene, seed)), overrides(candidates(cfg)[0]))
+    eng = merge_config(engine_config(cfg, scene_point(cfg, scene, seed)), overrides(candidates(cfg)[0]))
     if scene.startswith("r"):
-        eng = _merge(eng, {"driving": {"g_start": float(acc["g_start"])}})
+        eng = merge_config(eng, {"driving": {"g_start": float(acc["g_start"])}})
     p = load_params(eng)
     pk = load_packing(packing, p)
     e = Engine(p, pk["pos"], pk["rad"], pk["ids"], np.random.default_rng([seed, 1]))
@@ -192,7 +192,7 @@ def _window(eng: dict, state, c: dict, window: float, spacing: float):
     pos, rad, ids, a_removed, g0, a_exc0, next_id = state
     base = load_params(eng)
     drive = {"g_start": chamber_g(a_exc0, base.driving.stiffness)} if base.driving.mode == "compliance" else {}
-    p = load_params(_merge(eng, {**overrides(c), "driving": drive}))
+    p = load_params(merge_config(eng, {**overrides(c), "driving": drive}))
     e = Engine(p, pos, rad, ids, np.random.default_rng(0))
     e.a_removed = a_removed
     e.next_id = next_id

@@ -1,4 +1,4 @@
-"""The outlet as a modelling choice, measured (MODEL.md "The outlet").
+"""The outlet as a modelling choice, measured (docs/model.md, "Geometry").
 
     python -m hopperflow.studies.outlet drain  [--seeds 3] [--markdown FILE]
     python -m hopperflow.studies.outlet scenes [--seeds 4] [--markdown FILE]
@@ -137,8 +137,9 @@ def scenes(seeds: int, on_row=None) -> str:
         a, b = (np.array(v) for v in vals.values())
         (ma, sa), (mb, sb) = _mean_se(a), _mean_se(b)
         d, sd = _mean_se(b - a)  # paired by seed: same packing
+        z = f"{d / sd:+.2f}" if sd > 0 else "—"  # no spread at all (no clog in any run: P_clog 0 on both sides)
         lines.append(f"| {label} | {ma:.4g} ± {sa:.2g} | {mb:.4g} ± {sb:.2g} | {d:+.3g} ± {sd:.2g} | "
-                     f"{d / sd:+.2f} | {time.process_time() - t0:.0f} |")
+                     f"{z} | {time.process_time() - t0:.0f} |")
         if on_row:
             on_row("\n".join(lines))
     return "\n".join(lines)

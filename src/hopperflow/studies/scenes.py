@@ -43,16 +43,16 @@ from scipy import stats
 
 from ..analysis import ensemble
 from ..analysis import observables as obs
-from ..output import atomic_file, cf_dataset, write_atomic
+from ..output import atomic_file, cf_dataset, csv_text, write_atomic
 from ..params import ConfigError, load_params
 from ..provenance import file_attrs, provenance
 from ..runfile import open_run
 from ..sweeps import (
-    _digest,
-    _merge,
-    _normal,
     check_override,
+    config_digest,
     engine_packing_variant,
+    merge_config,
+    normal_engine,
     packing_name,
     scene_stops,
     study_model_engines,
@@ -112,7 +112,7 @@ def run_label(cfg: dict, scene: str, label: str) -> str:
     kind = _kind(probes(cfg, scene)[label])
     stops = study_stops(cfg, scene, kind)
     default = {**cfg[kind], **(cfg["scenes_study"].get(kind) or {})}
-    return label if stops == default else f"{label}_x{_digest(stops)}"
+    return label if stops == default else f"{label}_x{config_digest(stops)}"
 
 
 def study_runs(cfg: dict) -> dict[str, tuple[dict, dict]]:
@@ -142,7 +142,7 @@ def run_config(cfg: dict, model: str, label: str, seed: int) -> dict:
         driving = {"mode": "fixed", "g": float(probe["g"])}
     else:
         driving = {"mode": "compliance", "rate": float(probe["rate"]), "stiffness": float(probe["stiffness"])}
-    return _merge(engine, {"hopper": {"exit_width": float(probe["exit_width"])}, "driving": driving, "run": run})
+    return merge_config(engine, {"hopper": {"exit_width": float(probe["exit_width"])}, "driving": driving, "run": run})
 
 
 def run_packing(cfg: dict, model: str, label: str, seed: int) -> str:
@@ -272,7 +272,7 @@ def _margin(cfg, obs: str, full_mean: float) -> float:
 def scene_override(cfg: dict, model: str) -> dict:
     """The ``scenes.<scene>.engine`` mapping that runs a scene with this model: every engine key whose value
     (as the engine reads it) differs from the top level's."""
-    top, mine = _normal(_merge(cfg["engine"], {})), _normal(study_model_engines(cfg)[model])
+    top, mine = normal_engine(merge_config(cfg["engine"], {})), normal_engine(study_model_engines(cfg)[model])
     out = {sec: {k: v for k, v in keys.items() if top.get(sec, {}).get(k) != v} for sec, keys in mine.items()}
     return {sec: keys for sec, keys in out.items() if keys and sec not in ("driving", "run")}
 
@@ -362,11 +362,8 @@ def _dataset(rows: list[dict], chosen: dict, cpu: dict, overrides: dict | None =
 
 
 def to_csv(ds: xr.Dataset) -> str:
-    cols = [v for v in ds.data_vars]
-    lines = [",".join(cols)]
-    for i in range(ds.sizes["row"]):
-        lines.append(",".join(str(ds[c].values[i]) for c in cols))
-    return "\n".join(lines) + "\n"
+    cols = list(ds.data_vars)
+    return csv_text(cols, ([str(ds[c].values[i]) for c in cols] for i in range(ds.sizes["row"])))
 
 
 def write_outputs(ds: xr.Dataset, nc, csv_path) -> None:

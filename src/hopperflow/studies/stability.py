@@ -29,7 +29,7 @@ import xarray as xr
 
 from ..engine import Engine, SimulationError
 from ..hopper import F0
-from ..output import L_SCALE, T_SCALE, cf_dataset, scaled
+from ..output import L_SCALE, T_SCALE, cf_dataset, csv_text, scaled
 from ..params import load_params
 from ..provenance import file_attrs, provenance
 from ..stability import STABILITY_INTERVAL, dt_limit
@@ -166,16 +166,18 @@ def run_study(radii=(0.4, 0.5, 0.7, 1.0, 1.3), methods=("rk4", "rk2", "euler"), 
 
 def to_table(ds: xr.Dataset) -> str:
     """The study as CSV text: one row per measured limit."""
-    lines = ["test,wall_force,method,viscous,smallest_radius,polydispersity,dt_max,dt_bound"]
+    rows = []
     for law in ds.wall_force.values:
         for m in ds.method.values:
             for R in ds.radius.values:
                 d = ds.sel({"wall_force": law, "method": m, "radius": R})  # dict: "method" is also a sel() keyword
-                lines.append(f"lone,{law},{m},exact,{R:g},,{float(d.lone_dt_max):.5g},{float(d.lone_dt_bound):.5g}")
+                rows.append(["lone", law, m, "exact", f"{R:g}", "", f"{float(d.lone_dt_max):.5g}",
+                             f"{float(d.lone_dt_bound):.5g}"])
         for v in ds.viscous.values:
             for pd in ds.polydispersity.values:
                 d = ds.sel(wall_force=law, viscous=v, polydispersity=pd)
                 r0 = float(d.jammed_smallest_radius)
-                lines.append(f"jammed,{law},rk4,{v},{r0:.4g},{pd:g},{float(d.jammed_dt_max):.5g},"
-                             f"{dt_limit('rk4', r0, str(law)):.5g}")
-    return "\n".join(lines) + "\n"
+                rows.append(["jammed", law, "rk4", v, f"{r0:.4g}", f"{pd:g}", f"{float(d.jammed_dt_max):.5g}",
+                             f"{dt_limit('rk4', r0, str(law)):.5g}"])
+    return csv_text(["test", "wall_force", "method", "viscous", "smallest_radius", "polydispersity", "dt_max",
+                     "dt_bound"], rows)
