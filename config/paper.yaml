@@ -116,6 +116,11 @@ scenes_study:
     - {name: adaptive, engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: lagged},
                                 fastforward: {preconditioner: ilu, reuse_list: true},
                                 hopper: {outlet_length: 0.0, outlet_walls: false}}}
+    # the full model's exact solve at the adaptive step, with the outlet: between the full model and
+    # adaptive_outlet (the candidate for gravtime, whose full model is a third of this config's cost)
+    - {name: exact_adaptive_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8],
+       engine: {integrator: {step: adaptive, error_tol: 1.0e-3, viscous: exact},
+                fastforward: {preconditioner: ilu, reuse_list: true}}}
     # the lagged solve at the full model's fixed step, with the outlet and without (this config's own engine)
     - {name: lagged_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8], engine: {integrator: {viscous: lagged}}}
     - {name: lagged, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
