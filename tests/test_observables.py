@@ -131,41 +131,55 @@ def test_a_keyed_stream_depends_on_its_key_only():
     assert np.array_equal(a, ensemble.keyed_rng("gravity", "p_clog", {"w": 1.4, "g": 0.1 / 100}).random(3))
 
 
-def _with_rate(src: Path, dest: Path, rate: float) -> Path:
-    """A copy of a compliance run file posing as a run at another rate (a new sweep point)."""
+def _variant(src: Path, dest: Path, seed: int, rate: float | None = None) -> Path:
+    """A copy of a run file posing as another seed (every fifth exit dropped, from a place the seed sets, so the
+    runs of a point differ and their bootstrap depends on its stream), and at another rate if given."""
     ds = xr.load_dataset(src)
+    keep = np.flatnonzero(np.arange(ds.sizes["exit"]) % 5 != seed % 5)
+    ds = ds.isel(exit=keep)
     cfg = yaml.safe_load(ds.attrs["config"])
-    cfg["driving"]["rate"] = rate
+    cfg["run"]["seed"] = seed
+    if rate is not None:
+        cfg["driving"]["rate"] = rate
     ds.attrs["config"] = yaml.safe_dump(cfg)
     ds.to_netcdf(dest)
     return dest
 
 
-def test_adding_a_rate_or_a_claim_leaves_every_other_number_bit_for_bit(smoke_dir, tmp_path, monkeypatch):
-    runs = sorted((smoke_dir / "results" / "runs").rglob("*.nc"))
-    gravity = [f for f in runs if "compliance" in f.parts or "fixed" in f.parts]
-    comp = next(f for f in gravity if "compliance" in f.parts)
-    before = summaries.summarize_gravity(gravity)
-    extra = [_with_rate(comp, tmp_path / f"extra{k}.nc", r) for k, r in enumerate((2.5e-4, 7.7e-2))]
-    after = summaries.summarize_gravity(gravity + extra)  # new rates below and above: every index shifts
+def test_adding_a_rate_leaves_every_other_points_summary_bit_for_bit(smoke_dir, tmp_path):
+    """Four runs per point (so that every bootstrap over runs is drawn), then two new rates, below and above:
+    every index of the rate axis shifts, and no number of the other points moves."""
+    runs = sorted(f for f in (smoke_dir / "results" / "runs").rglob("*.nc") if {"compliance", "fixed"} & set(f.parts))
+    seeds = [_variant(f, tmp_path / f"{f.stem}_v{k}.nc", k) for f in runs for k in range(1, 5)]
+    comp = next(f for f in runs if "compliance" in f.parts)
+    new = [_variant(comp, tmp_path / f"new{k}_{r:g}.nc", k, r) for r in (2.5e-4, 7.7e-2) for k in range(1, 5)]
+    before, after = summaries.summarize_gravity(seeds), summaries.summarize_gravity(seeds + new)
     assert after.sizes["rate"] == before.sizes["rate"] + 2
+    assert np.isfinite(before.lr_broad_compliance_replicates.values).any()  # the streams were drawn
     for name, v in before.data_vars.items():
-        assert np.array_equal(v.values, after[name].sel({d: before[d] for d in v.dims if d in before.coords}).values,
-                              equal_nan=True), name
-    sums = {s: xr.load_dataset(smoke_dir / "results" / "summaries" / f"{s}.nc") for s in claims.SUMMARIES}
+        old = after[name].sel({d: before[d] for d in v.dims if d in before.coords})
+        assert np.array_equal(v.values, old.values, equal_nan=True), name
+
+
+def test_adding_or_reordering_claims_leaves_every_other_claims_replicates_bit_for_bit(monkeypatch):
+    from test_claims import RATES, _alpha_summary, _gravity_summary
+
+    sums = {"gravity": _gravity_summary([1.5e-4, 1e-3, 1e-2]), "alpha": _alpha_summary(np.linspace(2, 3, RATES.size))}
+    monkeypatch.setattr(claims, "LEDGER", (claims.gravity_claims, claims.alpha_claims))
     first = {c.claim_id: c.measured for c in claims.evaluate(sums)}
+    assert sum(np.isfinite(m.replicates).any() for m in first.values()) >= 10
 
     def extra_claim(s):  # a new claim, read first
+        gr = s["gravity"]
         return [claims.Claim("0", "gravity", "", "<g>", "", "", "", claims.POSITIVE,
-                             claims.mean_of(s["gravity"], "mean_g", exit_width=s["gravity"].exit_width.values[0],
-                                            rate=s["gravity"].rate.values[0]))]
+                             claims.mean_of(gr, "g_spread", exit_width=1.4, rate=RATES[2]))]
 
-    monkeypatch.setattr(claims, "LEDGER", (extra_claim, *claims.LEDGER[::-1]))  # and every other reordered
+    monkeypatch.setattr(claims, "LEDGER", (extra_claim, claims.alpha_claims, claims.gravity_claims))
     second = {c.claim_id: c.measured for c in claims.evaluate(sums)}
     assert set(second) == set(first) | {"0"}
     for cid, m in first.items():
         assert np.array_equal(m.replicates, second[cid].replicates, equal_nan=True), cid
-        assert m.value == second[cid].value or (math.isnan(m.value) and math.isnan(second[cid].value)), cid
+        assert np.array_equal(m.value, second[cid].value, equal_nan=True), cid
 
 
 # ---- one definition: no other module computes an observable from a run's variables ------------------
