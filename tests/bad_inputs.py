@@ -199,6 +199,9 @@ RUNS = [
     key("dt-unstable-rk4", "integrator.dt", "1.0", "integrator.dt = 1 is above the rk4 stability limit"),
     sim("dt-unstable-inverse", "config with dt 0.8 and inverse walls (stable with linear ones)",
         config_text({"integrator.dt": "0.8", "hopper.wall_force": "inverse"}), "above the rk4 stability limit 0.6"),
+    C("dt-unstable-validate", "validate with --set integrator.dt=5.0", "validate c.yaml --set integrator.dt=5.0 "
+      "--set run.sample_dt=5.0",
+      "integrator.dt = 5 is above the rk4 stability limit"),
     C("dt-unstable-pack", "pack with integrator.dt 2.0", "pack bad.yaml -o p.nc --quiet",
       "above the rk4 stability limit", {"bad.yaml": config_text({"integrator.dt": "2.0", "run.sample_dt": "2.0"})}),
     sim("channel-equals-exit", "config with channel_width = exit_width",

@@ -75,6 +75,9 @@ def test_bad_config_stops_before_any_job(tmp_path):
     (d / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
     out = snakemake(d, "-n", "--configfile", "config/bad.yaml", check=False)
     assert out.returncode != 0 and "integrator.dt = 0.0" in out.stdout + out.stderr
+    (d / "config/unstable.yaml").write_text("engine: {integrator: {dt: 5.0}}\n")  # an overlay above the limit
+    out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/unstable.yaml", check=False)
+    assert out.returncode != 0 and "integrator.dt = 5 is above the rk4 stability limit" in out.stdout + out.stderr
     assert not (d / "results").exists()
 
 

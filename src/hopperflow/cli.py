@@ -66,8 +66,15 @@ def _engine_config_args(s):
 
 
 def _params(args):
+    """The engine config of validate, pack and simulate, checked whole before any work: its keys, and its time
+    step against the stability limit of the smallest droplet it can draw (the packing's own radii are checked
+    again when the run starts)."""
+    from .stability import check_dt
+
     overrides = dict(parse_override(s) for s in args.set or [])
-    return load_params(args.config, overrides)
+    p = load_params(args.config, overrides)
+    check_dt(p, ())
+    return p
 
 
 # ---- simulate, pack, validate: one engine config -------------------------------------

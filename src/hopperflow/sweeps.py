@@ -28,6 +28,7 @@ import json
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
+from .stability import check_dt
 
 # the scenes whose figures read simulation runs (scene_points); which figures read them is in figures/registry.py
 RUN_SCENES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
@@ -348,6 +349,6 @@ def validate_points(cfg: dict) -> None:
                 raise ConfigError("\n".join(f"scenes.{scene}.engine: {line}" for line in lines)) from None
     for p in all_points(cfg):
         try:
-            load_params(engine_config(cfg, p))
+            check_dt(load_params(engine_config(cfg, p)), ())  # the one line pack and simulate would give
         except ConfigError as exc:
             raise ConfigError(f"simulation point {p.name}: {exc}") from None
