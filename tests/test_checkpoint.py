@@ -123,6 +123,7 @@ def test_a_signal_writes_a_checkpoint_and_the_same_command_resumes_bit_for_bit(s
     lines = [ln for ln in err.splitlines() if not ln.startswith("hopperflow: warning:")]  # the test packing's
     assert len(lines) == 1 and "Traceback" not in err and "checkpoint written" in lines[0]
     assert ck.exists() and not out.exists()
-    assert subprocess.run(command(out), capture_output=True, timeout=300).returncode == 0
+    resumed = subprocess.run(command(out), capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0 and f"resuming from checkpoint {ck} at t = " in resumed.stderr
     assert not ck.exists()
     assert_same_data(ref, out)

@@ -77,3 +77,12 @@ def test_stability_table_from_a_small_study():
     assert "`snakemake docs --configfile c.yaml`" in text and "`results/studies/stability.nc`" in text
     assert "| euler | 1 | 1.9964 | 2 |" in text  # Euler: measured within 0.2% of the bound 2/rate
     assert "| linear | lagged | 0 | 1 |" in text
+
+
+def test_a_figure_given_another_figures_summary_says_which_summary_it_is(smoke_dir, tmp_path, capsys):
+    from hopperflow import cli
+
+    code = cli.main(["figure", "alpha", str(smoke_dir / "results/summaries/gravity.nc"), "-o", str(tmp_path / "a.pdf")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "is the gravity summary; alpha reads the alpha summary" in err[0], err
+    assert not (tmp_path / "a.pdf").exists()

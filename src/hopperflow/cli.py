@@ -200,6 +200,10 @@ def _run_figure(args) -> int:
         return _fail(f"figure {fig.name}: {args.summary} is not a NetCDF file (expected the study's output)")
     preflight.output_path(args.output)
     ds = xr.load_dataset(args.summary, engine="netcdf4")
+    made_from = ds.attrs.get("figure")  # a summary names the summary it is
+    if isinstance(fig.reads, Summary) and made_from and made_from != fig.reads.name:
+        return _fail(f"figure {fig.name}: {args.summary} is the {made_from} summary; {fig.name} reads the "
+                     f"{fig.reads.name} summary ({fig.reads.path}, hopperflow summarize {fig.reads.name} ...)")
     try:
         figure = draw(args.figure, ds)
     except (KeyError, AttributeError, IndexError) as exc:

@@ -303,6 +303,8 @@ def _start(p, output, packing, stop: StopRequests, quiet: bool):
         st = blob["engine"]
         run = Run(p, Engine(p, st["pos"], st["rad"], st["ids"], np.random.default_rng([p.run.seed, 1])))
         ckpt.restore(run, blob)
+        progress.note(f"resuming from checkpoint {ck} at t = {run.e.time:.6g} "
+                      f"({len(run.rec.exit_time)} exits, {len(run.rec.clog_time)} clogs so far)")
     else:
         shown = PackingProgress(p, quiet) if packing is None else None
 
