@@ -451,9 +451,8 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
                 bs[i, j] = fit.get("alpha_boot_std", np.nan)
                 grids["alpha"][i, j], grids["runs"][i, j] = alpha, runs
                 ratios = [obs.exit_ratio(ds, p.driving.rate) for ds, p, _ in runs]
-                w_, r_, s_ = key_of(w, v)
-                grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_rng("alpha", "exit_ratio", w=w_, rate=r_,
-                                                                               stiffness=s_))
+                point = dict(zip(("w", "rate", "stiffness"), key_of(w, v), strict=True))  # as _interval_fits keys
+                grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_rng("alpha", "exit_ratio", **point))
     dims = ("exit_width", axis)
     return {name: _v(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
             f"{name}_err": _v(dims, e, "1", "standard error of the pooled fit"),
