@@ -188,6 +188,9 @@ RUN_VARIABLES = {"exit_time", "clog_exits", "clog_time", "unclog_time", "arch_si
 ALLOWED = {  # module -> why it may read a run's variables directly
     "analysis/observables.py": "the definitions",
     "output.py": "writes run files",
+    "run.py": "records the run (its Records are what output.py writes)",
+    "progress.py": "the progress bar's count of exits so far",
+    "bench_exits.py": "the benchmark's count of exits so far (CPU per exit), not a published observable",
     "studies/cut.py": "cuts run files at a time (a file operation, not an observable)",
     "figures": "reads figure summaries (their g coordinate, simpic's exit times), not runs",
     "analysis/claims.py": "reads figure summaries (the gravity summary's g coordinate), not runs",
@@ -196,16 +199,31 @@ ALLOWED = {  # module -> why it may read a run's variables directly
 
 
 def _run_variable_reads(src: str) -> set[str]:
-    """Run variables a module reads: ``x.<variable>.values`` or ``.size``, ``x[SAMPLE_TIME]``, the transient."""
+    """Run variables a module reads: ``x.<variable>`` (``x.g`` only as ``.g.values``, ``.g.data``: g is also a
+    parameter), ``x["<variable>"]``, ``x[SAMPLE_TIME]``, ``x.sizes["clog"]``, and the attribute
+    ``transient_end_time`` read from ``.attrs``."""
     hits = set()
+
+    def attrs_of(node) -> bool:
+        return isinstance(node, ast.Attribute) and node.attr == "attrs"
+
     for n in ast.walk(ast.parse(src)):
-        if isinstance(n, ast.Attribute) and n.attr in ("values", "size") and isinstance(n.value, ast.Attribute) \
-                and n.value.attr in RUN_VARIABLES:
-            hits.add(n.value.attr)
-        if isinstance(n, ast.Constant) and n.value == "transient_end_time":
-            hits.add(n.value)
+        if isinstance(n, ast.Attribute) and n.attr in RUN_VARIABLES - {"g"}:
+            hits.add(n.attr)
+        if isinstance(n, ast.Attribute) and n.attr in ("values", "data", "size") \
+                and isinstance(n.value, ast.Attribute) and n.value.attr == "g":
+            hits.add("g")
+        if isinstance(n, ast.Subscript) and isinstance(n.slice, ast.Constant):
+            key = n.slice.value
+            if key in RUN_VARIABLES - {"g"} or (key == "transient_end_time" and attrs_of(n.value)) or (
+                    key == "clog" and isinstance(n.value, ast.Attribute) and n.value.attr == "sizes"):
+                hits.add(key)
         if isinstance(n, ast.Subscript) and isinstance(n.slice, ast.Name) and n.slice.id == "SAMPLE_TIME":
             hits.add("SAMPLE_TIME")
+        if isinstance(n, ast.Call) and isinstance(n.func, ast.Attribute) and n.func.attr == "get" \
+                and attrs_of(n.func.value) and n.args and isinstance(n.args[0], ast.Constant) \
+                and n.args[0].value == "transient_end_time":
+            hits.add("transient_end_time")
     return hits
 
 
@@ -226,6 +244,8 @@ def test_the_one_definition_check_is_not_vacuous(tmp_path):
     copy.write_text(copy.read_text() + "\n\ndef f(ds):\n    return ds.clog_exits.values.sum()\n")
     assert _run_variable_reads(copy.read_text()) == {"clog_exits"}
     assert _run_variable_reads("def f(ds):\n    return ds.attrs['transient_end_time']\n")
+    assert _run_variable_reads("def f(ds):\n    return len(ds['exit_time'])\n") == {"exit_time"}
+    assert not _run_variable_reads("def f(t0):\n    return {'transient_end_time': t0, 'g': p.driving.g}\n")
 
 
 def test_the_observables_page_is_the_catalogue():

@@ -201,12 +201,17 @@ def test_outlet_keys_leave_the_packing_alone(small_packing):
 
 
 def test_drain_window_rates_count_droplets_left_by_removal():
-    from hopperflow.studies.outlet import window_rates
+    import xarray as xr
+
+    from hopperflow.analysis.observables import discharge_rates
+
+    def run(removals, exits):  # a drained run's removal times (NaN: an exited droplet still in the outlet)
+        return xr.Dataset({"removal_time": ("exit", np.r_[removals, np.full(exits - len(removals), np.nan)])})
 
     # 10 droplets removed one per time unit from t = 1: 10 -> 6 left takes 4 units after t = 0 ... 5
-    rates = window_rates(np.arange(1.0, 11.0), 10, edges=(10, 6, 2, 0))
+    rates = discharge_rates(run(np.arange(1.0, 11.0), 10), 10, (10, 6, 2, 0))
     assert rates[0] == pytest.approx(4 / 4.0) and rates[1] == pytest.approx(4 / 4.0)
-    assert np.isnan(window_rates(np.arange(1.0, 4.0), 10, edges=(10, 6, 2))[1])  # never got to 2 left
+    assert np.isnan(discharge_rates(run(np.arange(1.0, 4.0), 5), 10, (10, 6, 2))[1])  # never got to 2 left
 
 
 def test_scene_study_runs_end_to_end_on_a_tiny_hopper(monkeypatch):

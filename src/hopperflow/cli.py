@@ -5,12 +5,14 @@
     hopperflow validate CONFIG.yaml [--set key=value ...]    # print the full, validated config
     hopperflow summarize SUMMARY INPUT.nc ... -o summary.nc [--rate R --stiffness S] [--bootstrap N]
     hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
+    hopperflow show RUN.nc [-o run.pdf] [--snapshot K]       # one run on one page (and the PNG)
     hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
     hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
     hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
     hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
     hopperflow table STUDY STUDY.nc -o TABLE.md [--config CONFIG.yaml]  # a study's table as Markdown
     hopperflow claims SUMMARY.nc ... -o claims.csv [--markdown claims.md] [--figure claims.pdf]  # the paper's claims
+    hopperflow observables [--p-clog gravity.nc] [-o page.md]  # every observable's definition; P_clog old vs new
 
 Each command's own --help lists its options.  Exit status: 0 done, 2 bad
 input (one line per problem, before any work), 1 a failed run or write,
@@ -212,6 +214,30 @@ def _run_figure(args) -> int:
         raise DataError(f"figure {fig.name} cannot be drawn from {args.summary} ({type(exc).__name__}: {exc}): "
                         f"it reads {fig.reads.path} ({made_by})") from None
     save(figure, args.output)
+    return 0
+
+
+# ---- show: one run on one page ---------------------------------------------------------
+def _add_show(sub):
+    s = _command(sub, "show", "one run on one page: g(t) or the exit rate, exits, P(Delta t) with its fit, a snapshot",
+                 "Writes a PDF and the PNG beside it (default: RUN.pdf beside the run file).")
+    s.add_argument("run", help="a run file (hopperflow simulate's output)")
+    s.add_argument("-o", "--output", help="the PDF (default: the run file's name with .pdf)")
+    s.add_argument("--snapshot", type=int, default=-1, help="which snapshot to draw (default -1: the last)")
+
+
+def _run_show(args) -> int:
+    from pathlib import Path
+
+    from .figures.common import save
+    from .figures.show import draw
+    from .quicklook import summarize_run
+
+    preflight.input_file(args.run, "run", "show input")
+    out = Path(args.output) if args.output else Path(args.run).with_suffix(".pdf")
+    preflight.output_path(out)
+    for f in save(draw(summarize_run(args.run, args.snapshot)), out):
+        print(f)
     return 0
 
 
@@ -522,6 +548,7 @@ COMMANDS = {
     "validate": (_add_validate, _run_validate),
     "summarize": (_add_summarize, _run_summarize),
     "figure": (_add_figure, _run_figure),
+    "show": (_add_show, _run_show),
     "estimate-cost": (_add_estimate_cost, _run_estimate_cost),
     "fit": (_add_fit, _run_fit),
     "export": (_add_export, _run_export),

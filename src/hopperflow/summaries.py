@@ -60,7 +60,7 @@ def load_run(path):
     return ds, load_params(run_config(ds))
 
 
-def _geometry_attrs(p) -> dict:
+def geometry_attrs(p) -> dict:
     h = Hopper.from_params(p)
     return {"half_exit": h.half_exit, "half_channel": h.half_channel, "theta_rad": h.theta, "x_meet": h.x_meet,
             "exit_width_d": p.hopper.exit_width, "channel_width_d": p.hopper.channel_width,
@@ -69,7 +69,7 @@ def _geometry_attrs(p) -> dict:
             "outlet_end": h.outlet_end, "outlet_walls": int(h.outlet_walls)}
 
 
-def _attrs(figure: str, sources) -> dict:
+def summary_attrs(figure: str, sources) -> dict:
     return {**file_attrs(TITLE), "figure": figure, "sources": "\n".join(str(s) for s in sources), **provenance()}
 
 
@@ -99,7 +99,7 @@ def summarize_chamber(packing_path) -> xr.Dataset:
         {"x": _v("droplet", ds.x.values, "1", "droplet centre, flow direction", L),
          "y": _v("droplet", ds.y.values, "1", "droplet centre, transverse", L),
          "radius": _v("droplet", ds.radius.values, "1", "droplet radius", L)},
-        attrs={**_attrs("chamber", [packing_path]), **_geometry_attrs(p), "n_droplets": int(ds.sizes["droplet"])},
+        attrs={**summary_attrs("chamber", [packing_path]), **geometry_attrs(p), "n_droplets": int(ds.sizes["droplet"])},
     ))
     return out
 
@@ -139,7 +139,7 @@ def summarize_simpic(run_paths) -> xr.Dataset:
          "radius": _v("droplet", ds.snapshot_radius.values[0][keep], "1", "droplet radius", L),
          "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), "1",
                          "time after the snapshot at which the droplet exits (NaN: not within the run)", T)},
-        attrs={**_attrs("simpic", [r[2] for r in runs]), **_geometry_attrs(p), "rate": p.driving.rate,
+        attrs={**summary_attrs("simpic", [r[2] for r in runs]), **geometry_attrs(p), "rate": p.driving.rate,
                "stiffness": p.driving.stiffness, "snapshot_time": float(ds.snapshot_time.values[0]),
                "alpha": fit["alpha"], "alpha_err": fit["alpha_err"], "n_tail": fit["n_tail"]},
     ))
@@ -175,7 +175,7 @@ def summarize_intervala(run_path) -> xr.Dataset:
         data[f"{name}_radius"] = _v(f"{name}_droplet", r, "1", f"droplet radius, {name} snapshot", L)
         data[f"{name}_id"] = _count(f"{name}_droplet", ids, f"{name}_id", f"droplet identifier, {name} snapshot")
     return cf_dataset(xr.Dataset(data, attrs={
-        **_attrs("intervala", [run_path]), **_geometry_attrs(p),
+        **summary_attrs("intervala", [run_path]), **geometry_attrs(p),
         "first_snapshot_time": float(st[sa]), "second_snapshot_time": float(st[sb]),
         "first_exit_time": float(et[k]), "second_exit_time": float(et[k + 1]),
         "first_exit_id": int(eid[k]), "second_exit_id": int(eid[k + 1]), "delta_t": float(et[k + 1] - et[k]),
@@ -265,7 +265,7 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
          **_ensemble_vars("g_cv", ("rate",), grids["cv"], width, "relative spread of g in steady state, sd/mean"),
          **_ensemble_vars("g_max", ("rate",), grids["max"], width, "largest g in steady state", scale=G)},
         coords={"rate": ("rate", np.array(rates), RATE_COORD)},
-        attrs={**_attrs("gravtime", run_paths), "stiffness": s,
+        attrs={**summary_attrs("gravtime", run_paths), "stiffness": s,
                "exit_width_d": groups[rates[0]][0][1].hopper.exit_width},
     ))
 
@@ -327,7 +327,8 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
          **_ensemble_vars("alpha", ("rate",), alpha_grid, width, "power-law tail exponent", replicates=True),
          **_ensemble_vars("lr_broad", ("rate",), lr_grid, width, LR_BROAD, replicates=True)},
         coords={"rate": ("rate", rates, RATE_COORD)},
-        attrs={**_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness, "exit_width_d": p0.hopper.exit_width},
+        attrs={**summary_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness,
+               "exit_width_d": p0.hopper.exit_width},
     ))
 
 
@@ -431,7 +432,7 @@ def summarize_gravity(run_paths) -> xr.Dataset:
         coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
                 "rate": ("rate", np.array(rates), RATE_COORD),
                 "g": ("g", np.array(gs), G_COORD)},
-        attrs={**_attrs("gravity", run_paths), "stiffness": a0.driving.stiffness},
+        attrs={**summary_attrs("gravity", run_paths), "stiffness": a0.driving.stiffness},
     ))
 
 
@@ -480,7 +481,8 @@ def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0
         coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
                 "rate": ("rate", np.array(rates), RATE_COORD),
                 "stiffness": ("stiffness", np.array(stiffs), STIFFNESS_COORD)},
-        attrs={**_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate, "bootstrap": bootstrap},
+        attrs={**summary_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate,
+               "bootstrap": bootstrap},
     ))
 
 
@@ -582,7 +584,7 @@ def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int =
     coords = {"experiment": ("experiment", ex, {"units": "1", "long_name": "experiment number, in input order"}),
               "example": ("example", list(EXAMPLE_LABELS), {"long_name": "kind of flow the example shows"})}
     return cf_dataset(xr.Dataset(data, coords=coords,
-                                 attrs={**_attrs("experiments", inputs), "time_units": units,
+                                 attrs={**summary_attrs("experiments", inputs), "time_units": units,
                                         "classification_rule": yaml.safe_dump(analysis.CLASS_RULE),
                                         "bootstrap": bootstrap, "gof": gof}))
 

@@ -88,6 +88,18 @@ def exit_intervals(ds) -> np.ndarray:
     return flowing_intervals(ds) if is_fixed(ds) else intervals(steady_exit_times(ds))
 
 
+def exit_times(ds) -> np.ndarray:
+    """Every exit time of the run, transient included, in order (a run's cumulative exits)."""
+    return np.sort(ds.exit_time.values)
+
+
+def clog_stretches(ds) -> tuple[np.ndarray, np.ndarray]:
+    """(start, end) of each fixed-g clog: the last exit before it, and its detection and arch reset."""
+    if "clog_time" not in ds:
+        return np.zeros(0), np.zeros(0)
+    return ds.clog_time.values, ds.unclog_time.values
+
+
 def steady_exits(ds) -> tuple[np.ndarray, np.ndarray]:
     """(times, droplet ids) of the exits after the transient, in time order (what Fig. intervala picks from)."""
     keep = ds.steady.values == 1
@@ -173,6 +185,14 @@ def exit_ratio(ds, rate: float) -> float:
     window = min(SIMPIC_WINDOW_EXITS / rate, float(ds.final_time) - t0)
     t = steady_exit_times(ds)
     return float(((t > t0) & (t <= t0 + window)).sum() / (rate * window)) if window > 0 else math.nan
+
+
+def discharge_rates(ds, n: int, counts_left) -> np.ndarray:
+    """A draining run of ``n`` droplets: droplets removed per unit time between successive ``counts_left``
+    (droplets still in the hopper, from n down), by the removal times; NaN where a count was never reached."""
+    t = np.sort(ds.removal_time.values[np.isfinite(ds.removal_time.values)])
+    t_at = [0.0 if k == n else (t[n - k - 1] if n - k - 1 < t.size else math.nan) for k in counts_left]
+    return np.array([(a - b) / (t1 - t0) for a, b, t0, t1 in zip(counts_left, counts_left[1:], t_at, t_at[1:])])
 
 
 def quiet_time(ds) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogFormatterSciNotation, LogLocator, NullFormatter  # noqa: E402
 
 from ..provenance import provenance  # noqa: E402
 
@@ -52,8 +54,29 @@ def draw_disks(ax, x, y, r, colours, **kw):
     return pc
 
 
+def tidy_log_ticks(ax) -> None:
+    """Log axes whose tick labels cannot overlap: labels at decades when the axis spans two or more, at 1, 2
+    and 5 times a decade when it spans less, at every mantissa when less than one decade shows (plain numbers,
+    which stay short); never on minor ticks (matplotlib labels those on short axes, and they collide)."""
+    for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        lo, hi = sorted(lim)
+        if axis.get_scale() != "log" or not lo > 0:
+            continue
+        span = math.log10(hi / lo)
+        axis.set_minor_formatter(NullFormatter())
+        if span >= 2:
+            axis.set_major_locator(LogLocator(base=10, numticks=12))
+            axis.set_major_formatter(LogFormatterSciNotation())
+            continue
+        subs = (1.0, 2.0, 5.0) if span >= 0.8 else (1.0, 2.0, 3.0, 5.0) if span >= 0.4 else tuple(range(1, 10))
+        axis.set_major_locator(LogLocator(base=10, subs=subs, numticks=30))
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+
+
 def save(fig, path) -> list[Path]:
-    """Write ``path`` (PDF) and the PNG beside it, atomically, with provenance metadata."""
+    """Write ``path`` (PDF) and the PNG beside it, atomically, with provenance metadata (log axes tidied)."""
+    for ax in fig.axes:
+        tidy_log_ticks(ax)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     prov = provenance()

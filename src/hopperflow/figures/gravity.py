@@ -31,7 +31,7 @@ def draw(s):
     a.set_title(f"(a) s = {s.attrs['stiffness']:g}", fontsize=9, loc="left")
     a.legend(fontsize=7)
     b.set_xscale("log")
-    b.set_xlabel("P_clog, exact 95% interval  (◁: upper bound, no clog seen)")
+    b.set_xlabel("P_clog, exact 95%  (◁: bound, no clog)")
     b.set_title("(b) fixed g", fontsize=9, loc="left")
     b.legend(fontsize=7)
     fig.tight_layout()

@@ -21,4 +21,5 @@ def draw(s):
     ax.set_yscale("log")
     ax.set_title(f"w/d = {s.attrs['exit_width_d']:g}, s = {s.attrs['stiffness']:g}", fontsize=9)
     ax.legend(fontsize=8)
+    fig.tight_layout()
     return fig

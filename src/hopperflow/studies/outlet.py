@@ -58,13 +58,6 @@ def drain_params(seed: int, outlet: dict, n: int = DRAIN_N):
     })
 
 
-def window_rates(removal_times, n: int, edges=DRAIN_WINDOWS) -> np.ndarray:
-    """Discharge rate (droplets per time unit) between successive counts left; NaN where not reached."""
-    t = np.sort(np.asarray(removal_times, float))
-    t_at = [0.0 if k == n else (t[n - k - 1] if n - k - 1 < t.size else np.nan) for k in edges]
-    return np.array([(a - b) / (t1 - t0) for a, b, t0, t1 in zip(edges, edges[1:], t_at, t_at[1:])])
-
-
 def drain(seeds: int) -> tuple[str, dict]:
     rates = {name: [] for name in OUTLETS}
     clogged = {name: 0 for name in OUTLETS}
@@ -74,7 +67,7 @@ def drain(seeds: int) -> tuple[str, dict]:
             run = make_run(drain_params(seed, outlet), pk)
             run.execute()
             clogged[name] += run.stop_reason == "clogged"
-            rates[name].append(window_rates(run.rec.removal_time, DRAIN_N))
+            rates[name].append(obs.discharge_rates(run_dataset(run), DRAIN_N, DRAIN_WINDOWS))
     head = " | ".join(f"{a} to {b} left" for a, b in zip(DRAIN_WINDOWS, DRAIN_WINDOWS[1:]))
     lines = [f"| outlet | {head} | clogged runs |", "|---" * (len(DRAIN_WINDOWS) + 1) + "|"]
     base = np.array(rates["none"])
