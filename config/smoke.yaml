@@ -46,7 +46,7 @@ accuracy:
   max_time: 3000.0
 # per-scene fidelity study (snakemake study_scenes): one scene, two probes, a tiny grid, for the tests
 scenes_study:
-  seeds: [1, 2]
+  seeds: [1, 2, 3, 4]   # the pooled g percentiles need 4 runs for a bootstrap standard error
   models:   # the first is the full model; each later one an override of it
     - {name: full, engine: {integrator: {viscous: exact}, hopper: {outlet_length: 5.0, outlet_walls: true}}}
     - {name: lagged_no_outlet, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from conftest import ROOT
 
-from hopperflow import summaries, sweeps, tables
+from hopperflow import sweeps, tables
 from hopperflow.figures import registry
 
 CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
@@ -26,7 +26,7 @@ def test_every_figure_has_a_module_that_draws(name):
 @pytest.mark.parametrize("name", registry.SUMMARIES)
 def test_every_summary_has_its_function_and_takes_its_options(name):
     s = registry.SUMMARIES[name]
-    params = inspect.signature(getattr(summaries, f"summarize_{name}")).parameters
+    params = inspect.signature(getattr(importlib.import_module(s.module), f"summarize_{name}")).parameters
     assert {o.name for o in s.options} <= set(params)
 
 

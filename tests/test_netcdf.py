@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 from conftest import SMALL, params
 
-from hopperflow import summaries
+from hopperflow import experiment_summary, summaries
 from hopperflow.analysis.observables import run_samples, run_values
 from hopperflow.cost import measured_runs
 from hopperflow.errors import OutputError
@@ -37,7 +37,7 @@ def files(small_packing, tmp_path_factory):
     out = {"run": run, "packing": small_packing}
     for name, ds in (("gravtime", summaries.summarize_gravtime([run])), ("simpdf", summaries.summarize_simpdf([run])),
                      ("chamber", summaries.summarize_chamber(small_packing)),
-                     ("experiments", summaries.summarize_experiments([run], bootstrap=2))):
+                     ("experiments", experiment_summary.summarize_experiments([run], bootstrap=2))):
         out[name] = d / f"{name}.nc"
         write_atomic(ds, out[name])
     return out

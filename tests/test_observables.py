@@ -103,10 +103,13 @@ def test_the_mean_avalanche_size_is_one_over_p_clog():
 
 
 def test_kaplan_meier_by_hand_and_against_the_geometric_survival():
-    runs = [(np.array([2, 3]), np.array([True, True])), (np.array([3, 5]), np.array([False, True]))]
+    runs = [(np.array([2, 3]), np.array([True, True])), (np.array([3, 5]), np.array([False, True])),
+            (np.array([7]), np.array([False]))]
     s, surv = obs.avalanche_survival(runs)
-    # at risk 4, one ends at 2: 3/4; at 3 (the censored 3 still at risk), 3 at risk, one ends: 1/2
-    assert s.tolist() == [2, 3, 5] and surv.tolist() == pytest.approx([1.0, 0.75, 0.5])
+    # at risk 5, one ends at 2: 4/5; at 3 (the censored 3 still at risk) 4, one ends: 3/5; at 5, 2 at risk
+    # (5 and the censored 7), one ends: 3/10, which holds to the censored 7
+    assert s.tolist() == [2, 3, 5, 7] and surv.tolist() == pytest.approx([1.0, 0.8, 0.6, 0.3])
+    assert obs.avalanche_survival(runs, sizes=[0, 4, 6])[1].tolist() == pytest.approx([1.0, 0.6, 0.3])
     rng = np.random.default_rng(5)
     every = [obs.avalanche_sizes(_bernoulli_run(rng, 0.1, 60)) for _ in range(800)]
     s, surv = obs.avalanche_survival(every)

@@ -167,7 +167,7 @@ def test_models_may_have_seeds_of_their_own():
     assert len(scenes.run_stems(cfg)) == n_runs * sum(per_model.values())
     bad = copy.deepcopy(cfg)
     bad["scenes_study"]["models"][1]["seeds"] = [1]
-    with pytest.raises(ConfigError, match=r"scenes_study.models\[1\].seeds: at least 2"):
+    with pytest.raises(ConfigError, match=r"scenes_study.models\[1\].seeds: at least 4 \(alpha, g_p10, g_p90 are pooled"):
         scenes.validate(bad)
 
 

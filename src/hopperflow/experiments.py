@@ -42,6 +42,7 @@ class Experiment:
     time_units: str = "s"
     meta: dict = field(default_factory=dict)
     flowing: np.ndarray | None = None  # a run's exit intervals where some are not flowing (fixed g, clogs)
+    run_flux: float | None = None  # a run's own flux (observables: steady, or while flowing at fixed g)
 
     @property
     def intervals(self) -> np.ndarray:
@@ -50,6 +51,9 @@ class Experiment:
 
     @property
     def flux(self) -> float:
+        """Exits per unit time: a run's own flux, else (n - 1)/(t_last - t_first) of the exits."""
+        if self.run_flux is not None:
+            return self.run_flux
         t = self.exit_times
         return (t.size - 1) / (t[-1] - t[0]) if t.size > 1 and t[-1] > t[0] else math.nan
 
@@ -170,7 +174,14 @@ def load_experiment(path) -> Experiment:
 
 
 def _from_run(path: Path) -> Experiment:
-    from .analysis.observables import exit_intervals, steady_exit_times, steady_phi
+    from .analysis.observables import (
+        compliance_flux,
+        exit_intervals,
+        fixed_flux,
+        is_fixed,
+        steady_exit_times,
+        steady_phi,
+    )
     from .params import load_params
     from .runfile import open_run, run_config
 
@@ -183,7 +194,7 @@ def _from_run(path: Path) -> Experiment:
     phi = steady_phi(ds)
     pid = f"w{p.hopper.exit_width:g} r{p.driving.rate:g} s{p.driving.stiffness:g} seed{p.run.seed}"
     return Experiment(id=pid, exit_times=t, phi=phi, source="simulation", time_units="simulation time",
-                      flowing=exit_intervals(ds),
+                      flowing=exit_intervals(ds), run_flux=fixed_flux(ds) if is_fixed(ds) else compliance_flux(ds),
                       meta={"rate": p.driving.rate, "stiffness": p.driving.stiffness,
                             "exit_width": p.hopper.exit_width, "seed": p.run.seed, "input": "run"})
 

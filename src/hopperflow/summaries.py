@@ -30,7 +30,6 @@ from collections import defaultdict
 
 import numpy as np
 import xarray as xr
-import yaml
 
 from . import analysis
 from .analysis import ensemble
@@ -49,7 +48,6 @@ RATE_COORD = {"units": "1", "long_name": f"flux rate r ({RATE})"}
 WIDTH_COORD = {"units": "1", "long_name": "exit width w/d (units of the mean droplet diameter d)"}
 STIFFNESS_COORD = {"units": "1", "long_name": "stiffness s (per simulation length unit squared)"}
 G_COORD = {"units": "1", "long_name": f"fixed driving g ({G})"}
-SECONDS = ("s", "second", "seconds")
 RUN_DIM = "run"  # the runs (seeds) of one parameter point, padded with NaN where a point has fewer
 REPLICATE_DIM = "replicate"  # the bootstrap resamples of whole runs (analysis.ensemble)
 LR_BROAD = "log-likelihood ratio per interval, power law over exponential, broad sample (> 0: power law)"
@@ -73,17 +71,17 @@ def summary_attrs(figure: str, sources) -> dict:
     return {**file_attrs(TITLE), "figure": figure, "sources": "\n".join(str(s) for s in sources), **provenance()}
 
 
-def _v(dims, data, units, long_name, scale=None):
+def var(dims, data, units, long_name, scale=None):
     return (dims, data, {"units": units, "long_name": f"{long_name} ({scale})" if scale else long_name})
 
 
-def _count(dims, data, name, long_name):
+def count_var(dims, data, name, long_name):
     """A count or index: int32 when every value is an integer, float when NaN marks a missing one."""
     a = np.asarray(data)
-    return _v(dims, int32(a, name) if a.dtype.kind in "iu" else a, "1", long_name)
+    return var(dims, int32(a, name) if a.dtype.kind in "iu" else a, "1", long_name)
 
 
-def _pad(rows, fill=np.nan):
+def pad_rows(rows, fill=np.nan):
     width = max((len(r) for r in rows), default=0)
     out = np.full((len(rows), width), fill, float)
     for k, r in enumerate(rows):
@@ -96,9 +94,9 @@ def summarize_chamber(packing_path) -> xr.Dataset:
     ds = xr.load_dataset(packing_path, engine="netcdf4")
     p = load_params(run_config(ds))
     out = cf_dataset(xr.Dataset(
-        {"x": _v("droplet", ds.x.values, "1", "droplet centre, flow direction", L),
-         "y": _v("droplet", ds.y.values, "1", "droplet centre, transverse", L),
-         "radius": _v("droplet", ds.radius.values, "1", "droplet radius", L)},
+        {"x": var("droplet", ds.x.values, "1", "droplet centre, flow direction", L),
+         "y": var("droplet", ds.y.values, "1", "droplet centre, transverse", L),
+         "radius": var("droplet", ds.radius.values, "1", "droplet radius", L)},
         attrs={**summary_attrs("chamber", [packing_path]), **geometry_attrs(p), "n_droplets": int(ds.sizes["droplet"])},
     ))
     return out
@@ -134,10 +132,10 @@ def summarize_simpic(run_paths) -> xr.Dataset:
                           f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window",
                           estimate="that ratio, the mean over runs"),
          **_seed_var("seed", (), _one(runs), len(runs)),
-         "x": _v("droplet", ds.snapshot_x.values[0][keep], "1", "droplet centre, flow direction", L),
-         "y": _v("droplet", ds.snapshot_y.values[0][keep], "1", "droplet centre, transverse", L),
-         "radius": _v("droplet", ds.snapshot_radius.values[0][keep], "1", "droplet radius", L),
-         "exit_time": _v("droplet", t_exit - float(ds.snapshot_time.values[0]), "1",
+         "x": var("droplet", ds.snapshot_x.values[0][keep], "1", "droplet centre, flow direction", L),
+         "y": var("droplet", ds.snapshot_y.values[0][keep], "1", "droplet centre, transverse", L),
+         "radius": var("droplet", ds.snapshot_radius.values[0][keep], "1", "droplet radius", L),
+         "exit_time": var("droplet", t_exit - float(ds.snapshot_time.values[0]), "1",
                          "time after the snapshot at which the droplet exits (NaN: not within the run)", T)},
         attrs={**summary_attrs("simpic", [r[2] for r in runs]), **geometry_attrs(p), "rate": p.driving.rate,
                "stiffness": p.driving.stiffness, "snapshot_time": float(ds.snapshot_time.values[0]),
@@ -170,10 +168,10 @@ def summarize_intervala(run_path) -> xr.Dataset:
                       ds.snapshot_radius.values[s][keep], ids[keep])
     data = {}
     for name, (x, y, r, ids) in rows.items():
-        data[f"{name}_x"] = _v(f"{name}_droplet", x, "1", f"droplet centre x, {name} snapshot", L)
-        data[f"{name}_y"] = _v(f"{name}_droplet", y, "1", f"droplet centre y, {name} snapshot", L)
-        data[f"{name}_radius"] = _v(f"{name}_droplet", r, "1", f"droplet radius, {name} snapshot", L)
-        data[f"{name}_id"] = _count(f"{name}_droplet", ids, f"{name}_id", f"droplet identifier, {name} snapshot")
+        data[f"{name}_x"] = var(f"{name}_droplet", x, "1", f"droplet centre x, {name} snapshot", L)
+        data[f"{name}_y"] = var(f"{name}_droplet", y, "1", f"droplet centre y, {name} snapshot", L)
+        data[f"{name}_radius"] = var(f"{name}_droplet", r, "1", f"droplet radius, {name} snapshot", L)
+        data[f"{name}_id"] = count_var(f"{name}_droplet", ids, f"{name}_id", f"droplet identifier, {name} snapshot")
     return cf_dataset(xr.Dataset(data, attrs={
         **summary_attrs("intervala", [run_path]), **geometry_attrs(p),
         "first_snapshot_time": float(st[sa]), "second_snapshot_time": float(st[sb]),
@@ -214,16 +212,16 @@ def _ensemble_vars(name, dims, grid, width: int, long_name: str, units: str = "1
     ``estimate`` (its long name) the estimate itself as ``<name>``."""
     arr = ensemble.grid_arrays(grid, width)
     level = f"{ensemble.CONFIDENCE:.0%} {ensemble.grid_method(grid)}"
-    out = {f"{name}_per_seed": _v(dims + (RUN_DIM,), arr["per_run"], units, f"{long_name}, each run", scale),
-           f"{name}_se": _v(dims, arr["se"], units, f"standard error over runs of {long_name}", scale),
-           f"{name}_ci_low": _v(dims, arr["ci_low"], units, f"{long_name}: lower end of the {level}", scale),
-           f"{name}_ci_high": _v(dims, arr["ci_high"], units, f"{long_name}: upper end of the {level}", scale),
-           f"{name}_n_runs": _v(dims, arr["n"], "1", f"runs (seeds) behind {long_name}")}
+    out = {f"{name}_per_seed": var(dims + (RUN_DIM,), arr["per_run"], units, f"{long_name}, each run", scale),
+           f"{name}_se": var(dims, arr["se"], units, f"standard error over runs of {long_name}", scale),
+           f"{name}_ci_low": var(dims, arr["ci_low"], units, f"{long_name}: lower end of the {level}", scale),
+           f"{name}_ci_high": var(dims, arr["ci_high"], units, f"{long_name}: upper end of the {level}", scale),
+           f"{name}_n_runs": var(dims, arr["n"], "1", f"runs (seeds) behind {long_name}")}
     if replicates:
-        out[f"{name}_replicates"] = _v(dims + (REPLICATE_DIM,), arr["replicates"], units,
+        out[f"{name}_replicates"] = var(dims + (REPLICATE_DIM,), arr["replicates"], units,
                                        f"{long_name}, refitted on runs drawn with replacement", scale)
     if estimate:
-        out[name] = _v(dims, arr["estimate"], units, estimate, scale)
+        out[name] = var(dims, arr["estimate"], units, estimate, scale)
     return out
 
 
@@ -237,7 +235,7 @@ def _seed_var(name, dims, grid_runs, width: int) -> dict:
         if grid_runs[idx]:
             s = _run_seeds(grid_runs[idx])
             per[idx][: s.size] = s
-    return {name: _v(dims + (RUN_DIM,), per, "1", "seed of each run (NaN: no run)")}
+    return {name: var(dims + (RUN_DIM,), per, "1", "seed of each run (NaN: no run)")}
 
 
 def summarize_gravtime(run_paths) -> xr.Dataset:
@@ -259,8 +257,8 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
             grids[k][j] = ensemble.mean_over_runs([s[k] for s in stats], rng=_rng("gravtime", f"g_{k}", rate=r))
     s = groups[rates[0]][0][1].driving.stiffness
     return cf_dataset(xr.Dataset(
-        {"rt": _v(("rate", "sample"), _pad(rt), "1", "normalised time r t (droplets pumped in)"),
-         "g": _v(("rate", "sample"), _pad(g), "1", "driving force per R^2", G),
+        {"rt": var(("rate", "sample"), pad_rows(rt), "1", "normalised time r t (droplets pumped in)"),
+         "g": var(("rate", "sample"), pad_rows(g), "1", "driving force per R^2", G),
          **_seed_var("seed", ("rate",), runs, width),
          **_ensemble_vars("g_cv", ("rate",), grids["cv"], width, "relative spread of g in steady state, sd/mean"),
          **_ensemble_vars("g_max", ("rate",), grids["max"], width, "largest g in steady state", scale=G)},
@@ -305,24 +303,24 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
     alpha_grid, lr_grid, runs = (_objects([f[i] for f in fitted]) for i in (3, 4, 5))
     p0 = next(iter(groups.values()))[0][1]
     return cf_dataset(xr.Dataset(
-        {"bin_centre": _v(("rate", "bin"), _pad(centres), "1", "normalised interval r Delta t (log-bin centre)"),
-         "pdf": _v(("rate", "bin"), _pad(dens), "1", "probability density of r Delta t"),
-         "alpha": _v("rate", np.array([f[1]["alpha"] for f in fits]), "1", "power-law tail exponent"),
-         "alpha_err": _v("rate", np.array([f[1]["alpha_err"] for f in fits]), "1", "standard error of alpha"),
-         "xmin": _v("rate", np.array([f[1]["xmin"] for f in fits]), "1", "start of the power-law tail (r Delta t)"),
-         "n_tail": _count("rate", np.array([f[1]["n_tail"] for f in fits]), "n_tail", "intervals in the tail"),
-         "exp_rate": _v("rate", np.array([f[4]["rate"] for f in fits]), "1",
+        {"bin_centre": var(("rate", "bin"), pad_rows(centres), "1", "normalised interval r Delta t (log-bin centre)"),
+         "pdf": var(("rate", "bin"), pad_rows(dens), "1", "probability density of r Delta t"),
+         "alpha": var("rate", np.array([f[1]["alpha"] for f in fits]), "1", "power-law tail exponent"),
+         "alpha_err": var("rate", np.array([f[1]["alpha_err"] for f in fits]), "1", "standard error of alpha"),
+         "xmin": var("rate", np.array([f[1]["xmin"] for f in fits]), "1", "start of the power-law tail (r Delta t)"),
+         "n_tail": count_var("rate", np.array([f[1]["n_tail"] for f in fits]), "n_tail", "intervals in the tail"),
+         "exp_rate": var("rate", np.array([f[4]["rate"] for f in fits]), "1",
                         "exponential fit to all intervals: decay rate of p(r Delta t)"),
-         "n_intervals": _count("rate", np.array([f[3] for f in fits]), "n_intervals", "intervals pooled over seeds"),
-         "flow_class": _v("rate", np.array([f[1]["class"] for f in fits], object), "1",
+         "n_intervals": count_var("rate", np.array([f[3] for f in fits]), "n_intervals", "intervals pooled over seeds"),
+         "flow_class": var("rate", np.array([f[1]["class"] for f in fits], object), "1",
                           "power law / intermediate / exponential (analysis.classify)"),
-         "p_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["p"] for f in fits]), "1",
+         "p_pl_exp": var("rate", np.array([f[1]["pl_vs_exp"]["p"] for f in fits]), "1",
                         "Vuong p-value, power law vs exponential on the tail"),
-         "lr_pl_exp": _v("rate", np.array([f[1]["pl_vs_exp"]["R"] for f in fits]), "1",
+         "lr_pl_exp": var("rate", np.array([f[1]["pl_vs_exp"]["R"] for f in fits]), "1",
                          "log-likelihood ratio, power law vs exponential on the tail"),
-         "exp_rate_tail": _v("rate", np.array([f[2]["rate"] for f in fits]), "1",
+         "exp_rate_tail": var("rate", np.array([f[2]["rate"] for f in fits]), "1",
                              "exponential fitted to the tail (x >= xmin): decay rate"),
-         "lr_broad": _v("rate", np.array([e.estimate for e in lr_grid]), "1", LR_BROAD),
+         "lr_broad": var("rate", np.array([e.estimate for e in lr_grid]), "1", LR_BROAD),
          **_seed_var("seed", ("rate",), runs, width),
          **_ensemble_vars("alpha", ("rate",), alpha_grid, width, "power-law tail exponent", replicates=True),
          **_ensemble_vars("lr_broad", ("rate",), lr_grid, width, LR_BROAD, replicates=True)},
@@ -351,8 +349,8 @@ def _gravity_compliance(cg, widths, rates, width):
         grids["runs"][ij] = runs
     dims = ("exit_width", "rate")
     return {
-        "g_p10": _v(dims, p10, "1", "10th percentile of g, runs pooled", G),
-        "g_p90": _v(dims, p90, "1", "90th percentile of g, runs pooled", G),
+        "g_p10": var(dims, p10, "1", "10th percentile of g, runs pooled", G),
+        "g_p90": var(dims, p90, "1", "90th percentile of g, runs pooled", G),
         **_seed_var("seed_compliance", dims, grids["runs"], width),
         **_ensemble_vars("mean_g", dims, grids["mean_g"], width, "time-averaged g in steady state", scale=G,
                          estimate="time-averaged g in steady state, mean over runs"),
@@ -374,16 +372,20 @@ def _gravity_fixed(fg, widths, gs, width):
     names = ("fixed_flux", "p_clog", "p_clog_uncensored", "mean_avalanche", "lr_broad_fixed")
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
     counts_per = np.full(shape + (width, 2), np.nan)
+    sizes = np.arange(1 + max((int(obs.avalanche_sizes(ds)[0].max(initial=0)) for v in fg.values() for ds, _, _ in v),
+                              default=0))
+    survival = np.full(shape, None, object)
     for (w, g), runs in fg.items():
         ij = (widths.index(w), gs.index(g))
         counts = [obs.clog_counts(ds) for ds, _, _ in runs]
         counts_per[ij][: len(runs)] = counts
         grids["fixed_flux"][ij] = ensemble.mean_over_runs([obs.fixed_flux(ds) for ds, _, _ in runs],
                                                           rng=_rng("gravity", "fixed_flux", w=w, g=g))
-        grids["p_clog"][ij] = obs.p_clog(counts, rng=_rng("gravity", "p_clog", w=w, g=g))
+        grids["p_clog"][ij] = obs.p_clog(counts, rng=_rng("gravity", "p_clog", w=w, g=g))  # <s>: the same resamples
         grids["p_clog_uncensored"][ij] = ensemble.mean_over_runs(
             [obs.p_clog_uncensored(ds) for ds, _, _ in runs], rng=_rng("gravity", "p_clog_uncensored", w=w, g=g))
-        grids["mean_avalanche"][ij] = obs.mean_avalanche(counts, rng=_rng("gravity", "mean_avalanche", w=w, g=g))
+        grids["mean_avalanche"][ij] = obs.mean_avalanche(counts, rng=_rng("gravity", "p_clog", w=w, g=g))
+        survival[ij] = obs.avalanche_survival([obs.avalanche_sizes(ds) for ds, _, _ in runs], sizes)
         grids["lr_broad_fixed"][ij] = ensemble.pooled_broad_lr([exit_intervals(ds) for ds, _, _ in runs],
                                                                 rng=_rng("gravity", "lr_broad_fixed", w=w, g=g))
         grids["runs"][ij] = runs
@@ -391,15 +393,19 @@ def _gravity_fixed(fg, widths, gs, width):
         elo[ij], ehi[ij] = obs.p_clog_exact(counts)
     dims = ("exit_width", "g")
     per_seed = dims + (RUN_DIM,)
-    return {
-        "p_clog_exact_low": _v(dims, elo, "1", "P_clog: lower end of the exact 95% Poisson interval, every run's "
+    km = np.full(shape + (sizes.size,), np.nan)
+    for ij in np.ndindex(shape):
+        if survival[ij] is not None:
+            km[ij] = survival[ij][1]
+    out = {
+        "p_clog_exact_low": var(dims, elo, "1", "P_clog: lower end of the exact 95% Poisson interval, every run's "
                                "droplets pooled (assumes one P for all)"),
-        "p_clog_exact_high": _v(dims, ehi, "1", "P_clog: upper end of that interval (no clog seen: the one-sided "
+        "p_clog_exact_high": var(dims, ehi, "1", "P_clog: upper end of that interval (no clog seen: the one-sided "
                                 "95% bound -ln(0.05)/droplets)"),
-        "n_clogs": _v(dims, nclog, "1", "clogs observed, every run"),
-        "n_exits": _v(dims, nexit, "1", "droplets passed, every run (after the last clog too)"),
-        "n_clogs_per_seed": _v(per_seed, counts_per[..., 0], "1", "clogs observed, each run"),
-        "n_droplets_per_seed": _v(per_seed, counts_per[..., 1], "1", "droplets passed, each run"),
+        "n_clogs": var(dims, nclog, "1", "clogs observed, every run"),
+        "n_exits": var(dims, nexit, "1", "droplets passed, every run (after the last clog too)"),
+        "n_clogs_per_seed": var(per_seed, counts_per[..., 0], "1", "clogs observed, each run"),
+        "n_droplets_per_seed": var(per_seed, counts_per[..., 1], "1", "droplets passed, each run"),
         **_seed_var("seed_fixed", dims, grids["runs"], width),
         **_ensemble_vars("fixed_flux", dims, grids["fixed_flux"], width, "flux over flowing time", scale=RATE,
                          estimate="fixed-g mean flux <r> over flowing time, mean over runs"),
@@ -413,7 +419,15 @@ def _gravity_fixed(fg, widths, gs, width):
                          estimate="mean avalanche size: droplets passed over clogs, summed over runs (inf: no clog)"),
         **_ensemble_vars("lr_broad_fixed", dims, grids["lr_broad_fixed"], width, LR_BROAD, replicates=True,
                          estimate=LR_BROAD),
+        "avalanche_survival": var(dims + ("avalanche_size",), km, "1", "Kaplan-Meier P(S >= s) of the avalanche "
+                                 "sizes, every run pooled, the stretch after a run's last clog censored"),
     }
+    # probabilities keep to [0, 1]; with no clog at all the interval is [0, the exact upper bound]
+    lo, hi = out["p_clog_ci_low"][1], out["p_clog_ci_high"][1]
+    np.clip(lo, 0.0, None, out=lo)
+    none = nclog == 0
+    lo[none], hi[none] = 0.0, ehi[none]
+    return out
 
 
 def summarize_gravity(run_paths) -> xr.Dataset:
@@ -427,11 +441,14 @@ def summarize_gravity(run_paths) -> xr.Dataset:
     gs = sorted({k[1] for k in fg})
     width = max(len(v) for v in every.values())
     a0 = next(iter(cg.values()))[0][1] if cg else next(iter(fg.values()))[0][1]
+    fixed = _gravity_fixed(fg, widths, gs, width)
     return cf_dataset(xr.Dataset(
-        {**_gravity_compliance(cg, widths, rates, width), **_gravity_fixed(fg, widths, gs, width)},
+        {**_gravity_compliance(cg, widths, rates, width), **fixed},
         coords={"exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
                 "rate": ("rate", np.array(rates), RATE_COORD),
-                "g": ("g", np.array(gs), G_COORD)},
+                "g": ("g", np.array(gs), G_COORD),
+                "avalanche_size": ("avalanche_size", np.arange(fixed["avalanche_survival"][1].shape[-1]),
+                                   {"units": "1", "long_name": "avalanche size s (droplets between clogs)"})},
         attrs={**summary_attrs("gravity", run_paths), "stiffness": a0.driving.stiffness},
     ))
 
@@ -455,11 +472,11 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
                 point = dict(zip(("w", "rate", "stiffness"), key_of(w, v), strict=True))  # as _interval_fits keys
                 grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_rng("alpha", "exit_ratio", **point))
     dims = ("exit_width", axis)
-    return {name: _v(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
-            f"{name}_err": _v(dims, e, "1", "standard error of the pooled fit"),
-            f"{name}_seed_sd": _v(dims, sd, "1", "spread of alpha over seeds"),
-            f"{name}_n_tail": _v(dims, n, "1", "intervals in the fitted tail"),
-            f"{name}_boot_std": _v(dims, bs, "1", "bootstrap spread of alpha, x_min re-chosen"),
+    return {name: var(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
+            f"{name}_err": var(dims, e, "1", "standard error of the pooled fit"),
+            f"{name}_seed_sd": var(dims, sd, "1", "spread of alpha over seeds"),
+            f"{name}_n_tail": var(dims, n, "1", "intervals in the fitted tail"),
+            f"{name}_boot_std": var(dims, bs, "1", "bootstrap spread of alpha, x_min re-chosen"),
             **_seed_var(f"{name}_seed", dims, grids["runs"], width),
             **_ensemble_vars(name, dims, grids["alpha"], width, "power-law exponent of P(Delta t)", replicates=True),
             **_ensemble_vars(f"exit_ratio_{name}", dims, grids["ratio"], width,
@@ -484,113 +501,3 @@ def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0
         attrs={**summary_attrs("alpha", run_paths), "fixed_stiffness": stiffness, "fixed_rate": rate,
                "bootstrap": bootstrap},
     ))
-
-
-# ---- experiments (the paper's experimental-analysis figures) ---------------
-EXAMPLE_CLASSES = ("exponential", "intermediate", "power law")  # smooth, intermediate, avalanche
-EXAMPLE_LABELS = ("smooth", "intermediate", "avalanche")
-
-
-def _pick_examples(exps, fits):
-    """One experiment per class (the one with most exits); gaps filled by flux order."""
-    chosen = []
-    for cls in EXAMPLE_CLASSES:
-        ok = [k for k, f in enumerate(fits) if f["class"] == cls and k not in chosen]
-        chosen.append(max(ok, key=lambda k: exps[k].exit_times.size) if ok else None)
-    by_flux = sorted(range(len(exps)), key=lambda k: -exps[k].flux)
-    fallback = {0: by_flux[0], 1: by_flux[len(by_flux) // 2], 2: by_flux[-1]}
-    for slot in range(3):
-        if chosen[slot] is None:
-            chosen[slot] = fallback[slot]
-    return chosen
-
-
-def summarize_experiments(inputs, bootstrap: int = 50, gof: int = 0, seed: int = 0) -> xr.Dataset:
-    """Fits, classes, windowed counts and PDFs of every experiment (runs or user data)."""
-    from .experiments import load_experiment
-
-    exps = [load_experiment(p) for p in inputs]
-    rng = np.random.default_rng(seed)
-    fits = [analysis.fit_intervals(e.intervals, rng=rng, bootstrap=bootstrap, gof=gof)
-            for e in exps]
-    skews, windows = [], []
-    for e in exps:
-        try:
-            w, _, sk = analysis.windowed_counts(e.exit_times)
-        except ValueError:
-            w, sk = np.nan, np.nan
-        windows.append(w)
-        skews.append(sk)
-    picks = _pick_examples(exps, fits)
-    cum_t, cum_n, counts, pdf_x, pdf_y = [], [], [], [], []
-    for k in picks:
-        e = exps[k]
-        t, n = analysis.cumulative_exits(e.exit_times)
-        cum_t.append(t - t[0])
-        cum_n.append(n)
-        try:
-            counts.append(analysis.windowed_counts(e.exit_times)[1])
-        except ValueError:
-            counts.append(np.zeros(0))
-        dt = e.intervals
-        mean = dt.mean() if dt.size else 1.0
-        c, d, _ = analysis.log_binned_pdf(dt / mean)
-        pdf_x.append(c)
-        pdf_y.append(d)
-
-    def col(key, sub=None):
-        return np.array([(f[key][sub] if sub else f[key]) if key in f else np.nan for f in fits], float)
-
-    ex = np.arange(len(exps), dtype=np.int32)
-    units = exps[0].time_units
-    tu, ts, ru, rs = _time_units(units)
-    data = {
-        "experiment_id": _v("experiment", np.array([e.id for e in exps], object), "1", "experiment identifier"),
-        "source": _v("experiment", np.array([e.source for e in exps], object), "1", "simulation or experiment"),
-        "phi": _v("experiment", np.array([e.phi for e in exps]), "1", "area fraction near the exit"),
-        "flux": _v("experiment", np.array([e.flux for e in exps]), ru, "mean exit rate", rs),
-        "n_exits": _count("experiment", np.array([e.exit_times.size for e in exps]), "n_exits", "exits analysed"),
-        "alpha": _v("experiment", col("alpha"), "1", "power-law exponent of P(Delta t) (x_min by KS)"),
-        "alpha_err": _v("experiment", col("alpha_err"), "1", "standard error of alpha at the chosen x_min"),
-        "alpha_boot_std": _v("experiment", col("alpha_boot_std"), "1",
-                             "bootstrap spread of alpha, x_min re-chosen each time"),
-        "xmin": _v("experiment", col("xmin"), tu, "start of the power-law tail", ts),
-        "n_tail": _v("experiment", col("n_tail"), "1", "intervals in the tail"),
-        "exp_rate": _v("experiment", col("exponential", "rate"), ru, "exponential fit on the tail", rs),
-        "tpl_alpha": _v("experiment", col("truncated_power_law", "alpha"), "1", "truncated power law: exponent"),
-        "tpl_rate": _v("experiment", col("truncated_power_law", "rate"), ru,
-                       "truncated power law: cutoff rate", rs),
-        "lr_pl_exp": _v("experiment", col("pl_vs_exp", "R"), "1",
-                        "log-likelihood ratio power law / exponential (tail)"),
-        "p_pl_exp": _v("experiment", col("pl_vs_exp", "p"), "1", "Vuong p-value of lr_pl_exp"),
-        "lr_pl_exp_broad": _v("experiment", col("pl_vs_exp_broad", "R"), "1",
-                              "log-likelihood ratio power law / exponential (broad sample)"),
-        "p_pl_exp_broad": _v("experiment", col("pl_vs_exp_broad", "p"), "1", "Vuong p-value of lr_pl_exp_broad"),
-        "lr_pl_tpl": _v("experiment", col("pl_vs_truncated", "R"), "1",
-                        "log-likelihood ratio power law / truncated power law"),
-        "p_pl_tpl": _v("experiment", col("pl_vs_truncated", "p"), "1", "chi^2 (1 dof) p-value of lr_pl_tpl"),
-        "flow_class": _v("experiment", np.array([f["class"] for f in fits], object), "1",
-                         "power law / intermediate / exponential (analysis.classify)"),
-        "window": _v("experiment", np.array(windows), tu, "window holding 10 exits on average", ts),
-        "count_skewness": _v("experiment", np.array(skews), "1", "skewness of exits per window"),
-        "example_index": _count("example", np.array(picks), "example_index",
-                                "experiment shown as smooth / intermediate / avalanche"),
-        "example_time": _v(("example", "exit_rank"), _pad(cum_t), tu, "exit time from the first exit", ts),
-        "example_cumulative": _v(("example", "exit_rank"), _pad(cum_n), "1", "droplets out"),
-        "example_counts": _v(("example", "window_index"), _pad(counts), "1", "exits per window"),
-        "example_pdf_x": _v(("example", "bin"), _pad(pdf_x), "1", "Delta t / <Delta t> (log-bin centre)"),
-        "example_pdf": _v(("example", "bin"), _pad(pdf_y), "1", "probability density of Delta t / <Delta t>"),
-    }
-    coords = {"experiment": ("experiment", ex, {"units": "1", "long_name": "experiment number, in input order"}),
-              "example": ("example", list(EXAMPLE_LABELS), {"long_name": "kind of flow the example shows"})}
-    return cf_dataset(xr.Dataset(data, coords=coords,
-                                 attrs={**summary_attrs("experiments", inputs), "time_units": units,
-                                        "classification_rule": yaml.safe_dump(analysis.CLASS_RULE),
-                                        "bootstrap": bootstrap, "gof": gof}))
-
-
-def _time_units(units: str):
-    """(units, scale) of a time and of a rate in ``units``: seconds, or the model's dimensionless time."""
-    if str(units).lower() in SECONDS:
-        return "s", None, "s-1", None
-    return "1", T, "1", "per unit of b_droplet <R> / F0"

@@ -28,7 +28,6 @@ import json
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
-from .stability import check_dt
 
 # the scenes whose figures read simulation runs (scene_points); which figures read them is in figures/registry.py
 RUN_SCENES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
@@ -349,6 +348,6 @@ def validate_points(cfg: dict) -> None:
                 raise ConfigError("\n".join(f"scenes.{scene}.engine: {line}" for line in lines)) from None
     for p in all_points(cfg):
         try:
-            check_dt(load_params(engine_config(cfg, p)), ())  # the one line pack and simulate would give
+            load_params(engine_config(cfg, p))
         except ConfigError as exc:
             raise ConfigError(f"simulation point {p.name}: {exc}") from None

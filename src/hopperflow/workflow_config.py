@@ -62,4 +62,3 @@ def prepare(config: dict, files, schema_path) -> dict:
     if errors:
         raise ConfigError("\n".join(f"workflow config: {e}" for e in errors))
     return out
-

@@ -7,7 +7,7 @@ import sys
 from snakemake.utils import validate
 
 from hopperflow import __version__ as ENGINE_VERSION
-from hopperflow import sweeps, workflow_config
+from hopperflow import sweeps, workflow_checks, workflow_config
 from hopperflow.figures import registry
 from hopperflow.params import ConfigError
 
@@ -33,6 +33,7 @@ if config.get("scenes_study"):
     from hopperflow.studies import scenes as SCENES_STUDY
 try:
     sweeps.validate_points(config)
+    workflow_checks.check_time_steps(config)
     if config.get("accuracy"):
         ACCURACY.validate(config)
     if config.get("scenes_study"):

@@ -16,7 +16,7 @@ import numpy as np
 if TYPE_CHECKING:
     import xarray as xr
 
-# the statistical observables of a study run (studies.accuracy.run_observables), in table order
+# the statistical observables of a study's runs (analysis.observables.point_estimate), in table order
 OBSERVABLES = ("mean_g", "flux", "alpha", "p_clog")
 
 
@@ -34,11 +34,13 @@ def pareto_front(cost, err) -> np.ndarray:
 
 
 def within_noise(ds: xr.Dataset, scene: str, name: str) -> bool:
-    """Every statistical observable of the candidate within twice the combined standard error."""
+    """Every statistical observable of the candidate within twice the combined standard error; one with a
+    difference but no standard error (a pooled alpha needs ensemble.MIN_RUNS_BOOTSTRAP runs) is not shown
+    within noise."""
     sub = ds.sel({"scene": scene, "stat_candidate": name})
     for o in OBSERVABLES:
         e, n = float(sub[f"{o}_error"]), float(sub[f"{o}_noise"])
-        if math.isfinite(e) and math.isfinite(n) and e > 2.0 * n:
+        if math.isfinite(e) and e > 0 and (not math.isfinite(n) or e > 2.0 * n):
             return False
     return True
 

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from .tails import CLASS_RULE, _broad_comparison, fit_intervals, fit_power_law
+from .tails import CLASS_RULE, broad_comparison, fit_intervals, fit_power_law
 
 CONFIDENCE = 0.95  # of every interval the study states
 MIN_RUNS_BOOTSTRAP = 4  # fewest runs a bootstrap over runs is made from (resolves one 95% interval)
@@ -329,7 +329,7 @@ def broad_lr(x) -> float:
     x = x[x > 0]
     if x.size < 2:
         return math.nan
-    c = _broad_comparison(x, CLASS_RULE["body_quantile"])
+    c = broad_comparison(x, CLASS_RULE["body_quantile"])
     n = int((x >= c["xmin"]).sum())
     return float(c["R"]) / n if n and math.isfinite(c["R"]) else math.nan
 

@@ -200,7 +200,10 @@ def quiet_time(ds) -> float:
 
 
 def clog_cycles(ds) -> float:
-    """A compliance run's clog cycles: steady exit intervals longer than clog.quiet_time (0 if none)."""
+    """A compliance run's clog cycles: steady exit intervals longer than clog.quiet_time (0 if none; NaN if the
+    run never left its transient)."""
+    if not math.isfinite(transient_end(ds)):
+        return math.nan
     return float((exit_intervals(ds) > quiet_time(ds)).sum())
 
 
@@ -233,10 +236,17 @@ def avalanche_sizes(ds) -> tuple[np.ndarray, np.ndarray]:
     return np.r_[sizes, tail], np.r_[np.ones(k, bool), False]
 
 
+def _per_droplet(k, t):
+    """clogs / droplets, elementwise: 1 where clogs came before any droplet passed, NaN with neither."""
+    k, t = np.asarray(k, float), np.asarray(t, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(t > 0, k / t, np.where(k > 0, 1.0, math.nan))
+
+
 def p_clog_run(ds) -> float:
-    """One run's P_clog: clogs / droplets passed (0 with no clog; NaN with no droplet)."""
-    k, total = clog_counts(ds)
-    return k / total if total else (math.nan if k == 0 else 1.0)
+    """One run's P_clog: clogs / droplets passed (0 with no clog; 1 if it clogged before any droplet passed;
+    NaN with neither)."""
+    return float(_per_droplet(*clog_counts(ds)))
 
 
 def p_clog_uncensored(ds) -> float:
@@ -264,10 +274,9 @@ def p_clog(counts, replicates: int = ensemble.RUN_REPLICATES, rng=None) -> ensem
     k, t = c[:, 0], c[:, 1]
     n = k.size
     est = float(k.sum() / t.sum()) if n and t.sum() > 0 else math.nan
-    with np.errstate(divide="ignore", invalid="ignore"):
-        per_run = np.where(t > 0, k / t, math.nan)
-    se = math.nan
-    if n >= ensemble.MIN_RUNS_SE and math.isfinite(est):
+    per_run = _per_droplet(k, t)
+    se = math.nan  # no clog in any run: no spread to measure (the exact bound, p_clog_exact, says how small)
+    if n >= ensemble.MIN_RUNS_SE and math.isfinite(est) and k.sum() > 0:
         se = float(math.sqrt(((k - est * t) ** 2).sum() / (n * (n - 1))) / t.mean())
     if n >= ensemble.MIN_RUNS_BOOTSTRAP:
         idx = ensemble.resample_indices(n, replicates, ensemble.default_rng(rng))
@@ -312,19 +321,19 @@ def mean_avalanche(counts, replicates: int = ensemble.RUN_REPLICATES, rng=None) 
     return ensemble.Ensemble(float(est), per, reps, pc.n, float(se), pc.t_dof)
 
 
-def avalanche_survival(runs_sizes):
+def avalanche_survival(runs_sizes, sizes=None):
     """Kaplan-Meier survival P(S >= s) of avalanche sizes pooled over runs, ``runs_sizes`` a (sizes, observed)
-    pair per run (``avalanche_sizes``): scipy.stats.ecdf of right-censored data.  Returns (s, P(S >= s)) at
-    every distinct observed size (None if no avalanche completed)."""
-    sizes = np.concatenate([np.asarray(s, float) for s, _ in runs_sizes]) if runs_sizes else np.zeros(0)
+    pair per run (``avalanche_sizes``): scipy.stats.ecdf of right-censored data.  Sizes are whole droplets from
+    0 (a clog right after an unclog, before any droplet passed).  Returns (s, P(S >= s)) at ``sizes`` (default:
+    every distinct size, observed or censored), or None if no avalanche completed."""
+    every = np.concatenate([np.asarray(s, float) for s, _ in runs_sizes]) if runs_sizes else np.zeros(0)
     seen = np.concatenate([np.asarray(o, bool) for _, o in runs_sizes]) if runs_sizes else np.zeros(0, bool)
     if not seen.any():
         return None
-    data = stats.CensoredData(uncensored=sizes[seen], right=sizes[~seen])
-    sf = stats.ecdf(data).sf
-    s = sf.quantiles
-    # P(S >= s) is the survival just below s: ecdf's sf is P(S > s)
-    return s, np.r_[1.0, sf.probabilities[:-1]]
+    sf = stats.ecdf(stats.CensoredData(uncensored=every[seen], right=every[~seen])).sf
+    s = np.unique(every) if sizes is None else np.asarray(sizes, float)
+    # ecdf's sf is P(S > x); for whole sizes P(S >= s) = P(S > s - 1)
+    return s, sf.evaluate(s - 1.0)
 
 
 def percentiles_pooled(samples, q=(10, 90)) -> np.ndarray:
@@ -344,18 +353,27 @@ def pooled_percentile(samples, q: float, replicates: int = STUDY_REPLICATES, rng
 
 
 # ---- one estimate per point, for the studies: the same estimators the figures publish ---------------
+PER_RUN = {  # kind of run -> the per-run number a study reads, by name
+    "fixed": {"flux": fixed_flux, "p_clog": p_clog_run},
+    "compliance": {"mean_g": lambda ds: g_stats(ds)["mean"], "flux": compliance_flux, "alpha": run_alpha,
+                   "g_p10": lambda ds: g_stats(ds)["p10"], "g_p90": lambda ds: g_stats(ds)["p90"],
+                   "g_max": lambda ds: g_stats(ds)["max"], "n_cycles": clog_cycles},
+}
+
+
+def run_value(ds, name: str) -> float:
+    """One per-run number of one run (``PER_RUN``)."""
+    return PER_RUN["fixed" if is_fixed(ds) else "compliance"][name](ds)
+
+
 def run_values(ds) -> dict:
     """Every per-run number a study reads from one run (the per-run parts of ``point_estimate``)."""
-    if is_fixed(ds):
-        return {"flux": fixed_flux(ds), "p_clog": p_clog_run(ds)}
-    g = g_stats(ds)
-    return {"mean_g": g["mean"], "flux": compliance_flux(ds), "alpha": run_alpha(ds), "g_p10": g["p10"],
-            "g_p90": g["p90"], "g_max": g["max"], "n_cycles": clog_cycles(ds)}
+    return {name: run_value(ds, name) for name in kind_observables(ds)}
 
 
 def kind_observables(ds) -> tuple[str, ...]:
     """The names ``run_values`` gives for a run of this kind."""
-    return ("flux", "p_clog") if is_fixed(ds) else ("mean_g", "flux", "alpha", "g_p10", "g_p90", "g_max", "n_cycles")
+    return tuple(PER_RUN["fixed" if is_fixed(ds) else "compliance"])
 
 
 def run_samples(ds) -> dict:
@@ -377,7 +395,7 @@ def point_estimate(name: str, runs, rng=None, replicates: int = STUDY_REPLICATES
         return pooled_percentile([steady_g(ds) for ds in runs], float(name[3:]), replicates, rng)
     if name == "p_clog":
         return p_clog([clog_counts(ds) for ds in runs], replicates, rng)
-    return ensemble.mean_over_runs([run_values(ds)[name] for ds in runs], replicates, rng)
+    return ensemble.mean_over_runs([run_value(ds, name) for ds in runs], replicates, rng)
 
 
 # ---- the catalogue -------------------------------------------------------------------------------

@@ -218,7 +218,7 @@ def classify(result: dict, rule: dict | None = None) -> str:
     return "intermediate"
 
 
-def _broad_comparison(x, quantile: float) -> dict:
+def broad_comparison(x, quantile: float) -> dict:
     """Power law vs exponential, each fitted by ML on x >= the given quantile of x."""
     xb = float(np.quantile(x, quantile))
     xb = xb if xb > 0 else float(x[x > 0].min())
@@ -291,7 +291,7 @@ def fit_intervals(x, rng=None, bootstrap: int = 0, gof: int = 0, max_candidates:
                                                   nested=True)
     else:
         out["pl_vs_truncated"] = _NO_LR
-    out["pl_vs_exp_broad"] = _broad_comparison(x, {**CLASS_RULE, **(rule or {})}["body_quantile"])
+    out["pl_vs_exp_broad"] = broad_comparison(x, {**CLASS_RULE, **(rule or {})}["body_quantile"])
     if bootstrap:
         out.update(full_scan_bootstrap(x, rng, bootstrap, max_candidates) if method == "full" else
                    bootstrap_alpha(x, rng, bootstrap, max_candidates, progress, hint=xmin))

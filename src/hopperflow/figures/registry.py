@@ -46,6 +46,7 @@ class Summary:
     one_input: bool = False  # summarize_<name> takes a single file, not a list
     options: tuple[Option, ...] = ()
     input_kind: str | None = "run"  # what its inputs are (preflight.TITLES); None: any experiment data
+    module: str = "hopperflow.summaries"  # where summarize_<name> is
 
     @property
     def path(self) -> str:
@@ -58,7 +59,7 @@ class Summary:
     def summarize(self, inputs: list[str], **options):
         if self.one_input and len(inputs) != 1:
             raise ValueError(f"{self.name} takes exactly one input file")
-        fn = getattr(importlib.import_module("hopperflow.summaries"), f"summarize_{self.name}")
+        fn = getattr(importlib.import_module(self.module), f"summarize_{self.name}")
         return fn(inputs[0] if self.one_input else inputs, **options)
 
 
@@ -140,7 +141,8 @@ SUMMARIES = {s.name: s for s in (
     Summary("gravity", _scene_runs("gravity")),
     Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS),
     # the experimental-analysis figures: user data if configured, else every compliance run of the sweeps
-    Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,), input_kind=None),
+    Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,), input_kind=None,
+            module="hopperflow.experiment_summary"),
 )}
 
 STUDIES = {s.name: s for s in (

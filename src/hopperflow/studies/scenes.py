@@ -173,14 +173,18 @@ def validate(cfg: dict) -> None:
     names = models(cfg)
     if len(set(names)) != len(names):
         errs.append(f"scenes_study.models: names repeat ({', '.join(names)})")
-    needed = {o for scene in study_scenes(cfg) if scene in OBSERVABLES for obs in OBSERVABLES[scene].values()
-              for o in obs}
+    needed = {o for scene in study_scenes(cfg) if scene in OBSERVABLES for names in OBSERVABLES[scene].values()
+              for o in names}
     errs += [f"scenes_study.margins: no margin for {o} (stated before running)" for o in sorted(needed - set(
         st["margins"]))]
-    if len(st["seeds"]) < 2:
-        errs.append("scenes_study.seeds: at least 2 (the standard errors need them)")
-    errs += [f"scenes_study.models[{k}].seeds: at least 2 (the standard errors need them)"
-             for k, m in enumerate(st["models"]) if "seeds" in m and len(m["seeds"]) < 2]
+    # a pooled observable's standard error is a bootstrap over runs, which needs MIN_RUNS_BOOTSTRAP of them
+    least = ensemble.MIN_RUNS_BOOTSTRAP if needed & obs.POOLED else ensemble.MIN_RUNS_SE
+    why = (f"{', '.join(sorted(needed & obs.POOLED))} are pooled over runs, and their standard error is a bootstrap "
+           "over runs" if least > 2 else "the standard errors need them")
+    if len(st["seeds"]) < least:
+        errs.append(f"scenes_study.seeds: at least {least} ({why})")
+    errs += [f"scenes_study.models[{k}].seeds: at least {least} ({why})"
+             for k, m in enumerate(st["models"]) if "seeds" in m and len(m["seeds"]) < least]
     if errs:
         raise ConfigError("\n".join(errs))
     for stem in run_stems(cfg):
