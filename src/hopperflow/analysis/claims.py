@@ -12,7 +12,8 @@ and threshold lives in this module:
   0.3: the x_min rule moves alpha by about that much between reasonable tails), a trend the sign of a
   Spearman rank correlation over the sweep's points;
 - its uncertainty comes from whole runs (``ensemble``), its interval at the claim's Holm level: a mean over
-  runs (<g>, the flux, P_clog, the exit ratio) by Student's t at n - 1 degrees of freedom, a smooth
+  runs (<g>, the flux, the exit ratio; P_clog, the censored ratio over runs of observables.p_clog, with its
+  standard error from the runs) by Student's t at n - 1 degrees of freedom, a smooth
   function of independent means (a sum, the fixed-g interpolation; a ratio on its log) by the delta method
   with Welch-Satterthwaite degrees of freedom; the ratio of two spreads over seeds (claim 7b) by the F
   distribution of the variance ratio; what only a bootstrap gives (a pooled tail fit, a rank correlation,
@@ -332,6 +333,8 @@ def _alpha_band(value: float) -> Band:
 ALPHA_TOL_TEXT = f"|alpha - paper| <= {ALPHA_TOLERANCE:g}"
 POOLED = "pooled fit of all seeds' intervals (x_min by KS); interval: bootstrap over runs"
 MEAN = "mean over runs; interval: Student t over runs (delta method for a function of means)"
+P_CLOG = ("P_clog per point: clogs over droplets passed, summed over runs (censored); interval: Student t from the "
+          "runs, the sum and ratio by the delta method")
 
 
 def _trend(kind: str) -> str:
@@ -490,7 +493,7 @@ def gravity_claims(sums: Mapping) -> list[Claim]:
     if widths.size >= 2 and gr.g.size:
         narrow, wide = widths.min(), widths.max()
         out.append(Claim("6b", "gravity (b)", f"w/d = {narrow:g} / {wide:g}", "sum over g of P_clog, narrow over wide",
-                         f"higher for w/d {narrow:g} (> 1)", "ratio > 1", MEAN, Band(1.0, math.inf, open_low=True),
+                         f"higher for w/d {narrow:g} (> 1)", "ratio > 1", P_CLOG, Band(1.0, math.inf, open_low=True),
                          p_clog_width_ratio(gr)))
     return out
 

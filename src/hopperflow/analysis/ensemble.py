@@ -2,9 +2,11 @@
 
 Samples within one run are correlated (g drifts slowly, avalanches cluster
 exits), runs with different seeds are not; so every uncertainty here comes
-from the spread between whole runs, never from the samples of one run:
+from the spread between whole runs, never from the samples of one run
+(which observable is estimated how is analysis.observables'; P_clog is a
+ratio of sums over runs there, its standard error from the runs too):
 
-- <g>, the flux, P_clog (one number per run): the mean over runs, its
+- <g>, the flux (one number per run): the mean over runs, its
   standard error s/sqrt(n) and its Student-t interval (t at n - 1 degrees
   of freedom, ``StudentT``); a smooth function of independent means (a
   ratio, a sum) by the delta method with Welch-Satterthwaite degrees of
