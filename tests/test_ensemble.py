@@ -178,3 +178,9 @@ def test_a_ratio_of_means_on_the_log_never_reaches_below_zero_and_matches_the_de
     lin, log = ensemble.delta_t(lambda x, y: x / y, [a, b]), ensemble.log_ratio_t(a, b)
     assert ensemble.dist_interval(log, 0.95) == pytest.approx(ensemble.dist_interval(lin, 0.95), rel=1e-3)
     assert ensemble.log_ratio_t(ensemble.StudentT(-1.0, 0.1, 5.0), b) is None  # a negative mean: no log
+
+
+def test_a_grid_names_the_method_of_the_points_that_have_an_interval():
+    grid = np.array([ensemble.mean_over_runs([1.0]), ensemble.mean_over_runs([1.0, 2.0, 3.0])], object)
+    assert grid[0].method == "bootstrap over runs" and np.isnan(grid[0].interval()[0])  # one run: no interval
+    assert ensemble.grid_method(grid) == "Student t over runs"

@@ -365,5 +365,9 @@ def grid_arrays(grid: np.ndarray, width: int, confidence: float = CONFIDENCE) ->
 
 
 def grid_method(grid: np.ndarray) -> str:
-    """How the intervals of a grid of Ensembles are made (those of one grid are all of one kind)."""
-    return next((e.method for e in grid.flat if e is not None), "bootstrap over runs")
+    """How the intervals of a grid of Ensembles are made: the one method of the points that have an interval
+    (a mean over one run has none, and does not decide it), or the methods when they differ."""
+    methods = {e.method for e in grid.flat if e is not None and math.isfinite(e.interval()[0])}
+    if len(methods) <= 1:
+        return next(iter(methods), next((e.method for e in grid.flat if e is not None), "bootstrap over runs"))
+    return " or ".join(sorted(methods))
