@@ -256,3 +256,17 @@ def test_the_observables_page_is_the_catalogue():
     assert page.read_text() == obs.catalogue_markdown(), "regenerate it: hopperflow observables -o " + str(page)
     functions = {name for o in obs.CATALOGUE for name in o.function.replace("(", " ").replace(",", " ").split()}
     assert {"p_clog", "exit_intervals", "compliance_flux", "fixed_flux", "avalanche_survival"} <= functions
+
+
+def test_the_p_clog_page_compares_both_estimates_on_the_same_runs(smoke_dir, tmp_path, capsys):
+    from hopperflow import cli
+
+    gravity = smoke_dir / "results" / "summaries" / "gravity.nc"
+    out = tmp_path / "p_clog.md"
+    assert cli.main(["observables", "--p-clog", str(gravity), "-o", str(out)]) == 0
+    text = out.read_text()
+    gr = xr.load_dataset(gravity)
+    n_points = int((gr.p_clog_n_runs.values > 0).sum())
+    assert text.count("\n| 1.4 |") + text.count("\n| 2 |") == n_points and "Claim 6b" in text
+    assert cli.main(["observables", "--p-clog", str(smoke_dir / "results/summaries/alpha.nc")]) == 2
+    assert "is not a gravity summary" in capsys.readouterr().err
