@@ -25,3 +25,9 @@ rule all:
     default_target: True
     input:
         figure_files(registry.figures_of("all")),
+
+
+onsuccess:
+    # a packing that did not settle says so here, at the end, not only in logs/pack/*.log
+    for line in workflow_config.unsettled_warnings(f"{RESULTS}/packings"):
+        print(line, file=sys.stderr)

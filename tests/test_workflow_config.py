@@ -45,3 +45,18 @@ def test_each_schema_problem_is_one_line_naming_its_key():
     assert any(e.startswith("scenes.gravity.rates[0]: 'abc' is not of type 'number'") for e in errors)
     assert any(e.startswith("scenes.gravity.rates[1]:") for e in errors)
     assert all("\n" not in e and len(e) < 260 for e in errors)
+
+
+def test_packings_that_did_not_settle_are_named_at_the_end_of_the_workflow(small_packing, tmp_path):
+    import shutil
+
+    import xarray as xr
+
+    from hopperflow.workflow_config import unsettled_warnings
+
+    shutil.copy(small_packing, tmp_path / "a.nc")
+    ds = xr.load_dataset(small_packing)
+    ds.attrs["settled"] = 1 - int(ds.attrs["settled"])
+    ds.to_netcdf(tmp_path / "b.nc")
+    lines = unsettled_warnings(tmp_path)
+    assert len(lines) == 1 and "did not settle" in lines[0] and "packing.v_settle" in lines[0]

@@ -62,3 +62,24 @@ def prepare(config: dict, files, schema_path) -> dict:
     if errors:
         raise ConfigError("\n".join(f"workflow config: {e}" for e in errors))
     return out
+
+
+def unsettled_warnings(folder) -> list[str]:
+    """One warning line per packing file under ``folder`` that did not settle (its ``settled`` attribute 0),
+    with its largest speed: what the workflow prints when it ends, so that it is not only in a job's log."""
+    from pathlib import Path
+
+    import xarray as xr
+
+    from .params import load_params
+    from .runfile import run_config
+
+    out = []
+    for f in sorted(Path(folder).rglob("*.nc")):
+        with xr.open_dataset(f, engine="netcdf4") as ds:
+            if int(ds.attrs.get("settled", 1)) == 0:
+                p = load_params(run_config(ds))
+                out.append(f"hopperflow: warning: the packing {f} did not settle: largest speed "
+                           f"{float(ds.attrs.get('settle_max_speed', float('nan'))):.3g} above packing.v_settle = "
+                           f"{p.packing.v_settle:g} at packing.max_time = {p.packing.max_time:g}")
+    return out
