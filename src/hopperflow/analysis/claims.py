@@ -295,7 +295,12 @@ def p_clog_of(ds, **sel) -> Measured:
     """P_clog at one fixed-g point from the stored clogs and droplets of each run (observables.p_clog: the
     censored ratio over runs, its standard error from the runs, t at n - 1)."""
     counts = np.stack([ds[f"{v}_per_seed"].sel(sel).values for v in ("n_clogs", "n_droplets")], axis=-1)
-    return _t_measured(obs.p_clog(counts, rng=_rng(ds, "p_clog", sel)))
+    e = obs.p_clog(counts, rng=_rng(ds, "p_clog", sel))
+    if e.estimate == 0 and e.n >= ensemble.MIN_RUNS_SE:
+        # no clog in any run: 0, with no spread to measure; in a sum over g (claim 6b) it adds 0 +- 0, its
+        # exact bound (-ln(0.05)/droplets) being small against the points that clog
+        return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)))
+    return _t_measured(e)
 
 
 def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
