@@ -45,7 +45,37 @@ rule docs_claims:
         "hopperflow claims {input} --markdown {output} --command {params.command:q} > {log} 2>&1"
 
 
+rule docs_p_clog:
+    input:
+        f"{RESULTS}/summaries/gravity.nc",
+    output:
+        "docs/generated/p_clog.md",
+    params:
+        command=_invocation("docs"),
+    log:
+        f"{LOGS}/docs/p_clog.log",
+    localrule: True
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow observables --p-clog {input} -o {output} --command {params.command:q} > {log} 2>&1"
+
+
+rule docs_observables:
+    output:
+        "docs/generated/observables.md",
+    log:
+        f"{LOGS}/docs/observables.log",
+    localrule: True
+    conda:
+        "../envs/hopperflow.yaml"
+    shell:
+        "hopperflow observables -o {output} > {log} 2>&1"
+
+
 rule docs:
     input:
         [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
         "docs/generated/claims.md",
+        "docs/generated/p_clog.md",
+        "docs/generated/observables.md",
