@@ -34,6 +34,7 @@ OPTIONS = {
     "validate": ["--set"],
     "summarize": ["--output", "--rate", "--stiffness", "--bootstrap"],
     "figure": ["--output"],
+    "show": ["--output", "--snapshot"],
     "estimate-cost": ["--benchmarks", "--runs", "--viscous-factor"],
     "fit": ["--bootstrap", "--gof", "--max-candidates", "--seed"],
     "export": ["--output", "--tracks", "--id"],
@@ -41,6 +42,7 @@ OPTIONS = {
               "--results", "--benchmarks"],
     "table": ["--output", "--config", "--command"],
     "claims": ["--output", "--markdown", "--figure", "--command"],
+    "observables": ["--p-clog", "--output", "--command"],
 }
 
 

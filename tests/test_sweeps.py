@@ -27,7 +27,8 @@ def _names(cfg, scene=None):
 def test_no_override_keeps_todays_names():
     names = _names(BASE)
     assert "compliance/w1.4_r0.01_s0.001_seed1" in names and not any("_v" in n for n in names)
-    assert set(sweeps.packings(BASE)) == {"w1.4_seed1", "w2_seed1", "w1.4_seed2"}  # seed 2: the accuracy study
+    # seeds 2 to 4: the accuracy and the scenes studies
+    assert set(sweeps.packings(BASE)) == {"w1.4_seed1", "w2_seed1", "w1.4_seed2", "w1.4_seed3", "w1.4_seed4"}
     # an override that repeats the top level's values is no override
     same = _cfg(gravity={"engine": {"droplets": {"n": BASE["engine"]["droplets"]["n"]}},
                          "compliance": {"exits": BASE["compliance"]["exits"]}})
