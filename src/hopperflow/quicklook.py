@@ -17,14 +17,11 @@ from . import analysis
 from .analysis import observables as obs
 from .errors import DataError
 from .output import cf_dataset
-from .summaries import RATE, G, L, T, geometry_attrs, load_run, summary_attrs
+from .summaries import RATE, G, L, T, geometry_attrs, load_run, summary_attrs, var
 
 EXITS_PER_WINDOW = 10  # fixed g: the exit rate over time in windows holding this many exits on average
 MIN_WINDOWS, MAX_WINDOWS = 5, 100
 
-
-def _v(dims, data, units, long_name, scale=None):
-    return (dims, data, {"units": units, "long_name": f"{long_name} ({scale})" if scale else long_name})
 
 
 def _exit_rate(t: np.ndarray, t_end: float) -> tuple[np.ndarray, np.ndarray]:
@@ -52,22 +49,22 @@ def summarize_run(path, snapshot: int = -1) -> xr.Dataset:
     centres, dens, _ = analysis.log_binned_pdf(iv)
     c0, c1 = obs.clog_stretches(ds)
     data = {
-        "g": _v("sample_time", g, "1", "driving force per R^2, g", G),
-        "exit_time": _v("exit", exits, "1", "exit time, transient included", T),
-        "pdf_x": _v("bin", centres, "1", "exit interval Delta t (log-bin centre)", T),
-        "pdf": _v("bin", dens, "1", "probability density of Delta t"),
-        "clog_start": _v("clog", np.asarray(c0, float), "1", "last exit before each clog", T),
-        "clog_end": _v("clog", np.asarray(c1, float), "1", "detection and arch reset of each clog", T),
+        "g": var("sample_time", g, "1", "driving force per R^2, g", G),
+        "exit_time": var("exit", exits, "1", "exit time, transient included", T),
+        "pdf_x": var("bin", centres, "1", "exit interval Delta t (log-bin centre)", T),
+        "pdf": var("bin", dens, "1", "probability density of Delta t"),
+        "clog_start": var("clog", np.asarray(c0, float), "1", "last exit before each clog", T),
+        "clog_end": var("clog", np.asarray(c1, float), "1", "detection and arch reset of each clog", T),
     }
     if fixed:
         wc, rate = _exit_rate(exits, t_end)
-        data["window_time"] = _v("window", wc, "1", "centre of the window", T)
-        data["exit_rate"] = _v("window", rate, "1", "exits per unit time in the window", RATE)
+        data["window_time"] = var("window", wc, "1", "centre of the window", T)
+        data["exit_rate"] = var("window", rate, "1", "exits per unit time in the window", RATE)
     snap = {}
     if n_snap:
         ids = ds.snapshot_droplet_id.values[snapshot]
         keep = ids >= 0
-        data.update({k: _v("droplet", ds[f"snapshot_{k}"].values[snapshot][keep], "1", f"snapshot: droplet {k}", L)
+        data.update({k: var("droplet", ds[f"snapshot_{k}"].values[snapshot][keep], "1", f"snapshot: droplet {k}", L)
                      for k in ("x", "y", "radius")})
         snap = {"snapshot_time": float(ds.snapshot_time.values[snapshot])}
     g_mean = obs.g_stats(ds)["mean"]

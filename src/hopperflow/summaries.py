@@ -372,20 +372,22 @@ def _gravity_fixed(fg, widths, gs, width):
     names = ("fixed_flux", "p_clog", "p_clog_uncensored", "mean_avalanche", "lr_broad_fixed")
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
     counts_per = np.full(shape + (width, 2), np.nan)
-    sizes = np.arange(1 + max((int(obs.avalanche_sizes(ds)[0].max(initial=0)) for v in fg.values() for ds, _, _ in v),
-                              default=0))
-    survival = np.full(shape, None, object)
+    avalanches = {key: [obs.avalanche_sizes(ds) for ds, _, _ in runs] for key, runs in fg.items()}
+    sizes = np.arange(1 + max((int(s.max(initial=0)) for v in avalanches.values() for s, _ in v), default=0))
+    km = np.full(shape + (sizes.size,), np.nan)
     for (w, g), runs in fg.items():
         ij = (widths.index(w), gs.index(g))
         counts = [obs.clog_counts(ds) for ds, _, _ in runs]
         counts_per[ij][: len(runs)] = counts
         grids["fixed_flux"][ij] = ensemble.mean_over_runs([obs.fixed_flux(ds) for ds, _, _ in runs],
                                                           rng=_rng("gravity", "fixed_flux", w=w, g=g))
-        grids["p_clog"][ij] = obs.p_clog(counts, rng=_rng("gravity", "p_clog", w=w, g=g))  # <s>: the same resamples
+        grids["p_clog"][ij] = obs.p_clog(counts, rng=_rng("gravity", "p_clog", w=w, g=g))
         grids["p_clog_uncensored"][ij] = ensemble.mean_over_runs(
             [obs.p_clog_uncensored(ds) for ds, _, _ in runs], rng=_rng("gravity", "p_clog_uncensored", w=w, g=g))
-        grids["mean_avalanche"][ij] = obs.mean_avalanche(counts, rng=_rng("gravity", "p_clog", w=w, g=g))
-        survival[ij] = obs.avalanche_survival([obs.avalanche_sizes(ds) for ds, _, _ in runs], sizes)
+        grids["mean_avalanche"][ij] = obs.mean_avalanche_of(grids["p_clog"][ij])
+        survival = obs.avalanche_survival(avalanches[(w, g)], sizes)
+        if survival is not None:
+            km[ij] = survival[1]
         grids["lr_broad_fixed"][ij] = ensemble.pooled_broad_lr([exit_intervals(ds) for ds, _, _ in runs],
                                                                 rng=_rng("gravity", "lr_broad_fixed", w=w, g=g))
         grids["runs"][ij] = runs
@@ -393,10 +395,6 @@ def _gravity_fixed(fg, widths, gs, width):
         elo[ij], ehi[ij] = obs.p_clog_exact(counts)
     dims = ("exit_width", "g")
     per_seed = dims + (RUN_DIM,)
-    km = np.full(shape + (sizes.size,), np.nan)
-    for ij in np.ndindex(shape):
-        if survival[ij] is not None:
-            km[ij] = survival[ij][1]
     out = {
         "p_clog_exact_low": var(dims, elo, "1", "P_clog: lower end of the exact 95% Poisson interval, every run's "
                                "droplets pooled (assumes one P for all)"),

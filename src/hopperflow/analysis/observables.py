@@ -312,7 +312,11 @@ def mean_avalanche(counts, replicates: int = ensemble.RUN_REPLICATES, rng=None) 
     """<s>, droplets between clogs, over runs: droplets / clogs summed (the censored maximum-likelihood mean of
     a geometric size, 1/P_clog); infinite where no clog was seen (its lower bound is then the droplets).  Its
     standard error by the delta method from P_clog's, t at n - 1."""
-    pc = p_clog(counts, replicates, rng)
+    return mean_avalanche_of(p_clog(counts, replicates, rng))
+
+
+def mean_avalanche_of(pc: ensemble.Ensemble) -> ensemble.Ensemble:
+    """``mean_avalanche`` from the P_clog Ensemble of the same runs (its replicates the same resamples)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         est = 1.0 / pc.estimate if pc.estimate > 0 else (math.inf if pc.estimate == 0 else math.nan)
         reps = np.where(pc.replicates > 0, 1.0 / pc.replicates, np.where(pc.replicates == 0, math.inf, math.nan))
@@ -440,7 +444,8 @@ CATALOGUE = (
                "largest steady g; relative spread of steady g", "NaN without steady samples; cv NaN at ⟨g⟩ = 0",
                _MEAN, "gravtime; claim 2; scenes study"),
     Observable("clog cycles", "clog_cycles", "compliance", "1 (per run)",
-               "steady exit intervals longer than clog.quiet_time", "0 if none", _MEAN, "scenes study (gravtime)"),
+               "steady exit intervals longer than clog.quiet_time", "0 if none; NaN if the transient never ends",
+               _MEAN, "scenes study (gravtime)"),
     Observable("compliance flux", "compliance_flux", "compliance", "droplets per b_droplet ⟨R⟩ / F0",
                "(n − 1)/(t_last − t_first) of the n steady exits", "NaN below 2 steady exits", _MEAN,
                "gravity; scenes, accuracy, compare studies"),
@@ -449,7 +454,8 @@ CATALOGUE = (
                "NaN with no flowing time", _MEAN, "gravity; claims 4, 9a; scenes, accuracy, compare studies"),
     Observable("P_clog", "p_clog / p_clog_run", "fixed", "1 (per droplet)",
                "clogs / droplets passed, those after the last clog included (censored maximum likelihood)",
-               "0 when no clog is seen, with its exact upper bound −ln(0.05)/T; NaN with no droplet",
+               "0 when no clog is seen, with its exact upper bound −ln(0.05)/T; a run's own: 1 if it clogged "
+               "before any droplet passed, NaN with neither",
                "ratio of sums over runs (one P, runs weighted by droplets); standard error from the runs "
                "(linearised ratio), t at n − 1; exact Poisson interval of the pooled droplets beside it (a "
                "stronger assumption)", "gravity; claims 6a, 6b; scenes, accuracy, compare studies"),
