@@ -1,8 +1,8 @@
 # hopperflow: every simulation figure of the study from one command.
-#   snakemake --cores all                 # all figures, default (quick) config
+#   snakemake --cores all                 # all figures, default (quick) config: results/config/, figures/config/
 #   snakemake --cores all fig_alpha       # one figure
-#   snakemake --cores all --configfile config/paper.yaml
-#   snakemake --cores all claims          # the paper's claims judged: results/claims.csv, figures/claims.md
+#   snakemake --cores all --configfile config/paper.yaml   # results/paper/, figures/paper/
+#   snakemake --cores all claims          # the paper's claims judged: results/config/claims.csv, figures/config/claims.md
 #   snakemake --cores all docs            # the studies' tables and the claims in docs/generated/
 from snakemake.utils import min_version
 

@@ -2,8 +2,6 @@
 # Smaller than the paper (150 droplets in a 10 d channel, 150 steady exits per
 # compliance run, 2 seeds); config/paper.yaml has the paper's fidelity.
 # Numbers in exponent form need a sign in YAML (1.0e+4, not 1.0e4).
-results_dir: results
-figures_dir: figures
 engine:
   droplets: {n: 150, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 10.0, angle_deg: 56.0, wall_force: linear}

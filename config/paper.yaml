@@ -10,8 +10,6 @@
 # below): the outlet and adaptive steps for most, the full model for gravtime.
 # Before the ensembles became its default it ran one seed, 1000 exits per run (git log config/paper.yaml): the
 # studies in docs/ that name an earlier commit ran that config.
-results_dir: results
-figures_dir: figures
 engine:
   droplets: {n: 500, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 20.0, angle_deg: 56.0, wall_force: linear}

@@ -1,7 +1,5 @@
 # Smoke configuration: tiny hoppers and few exits, for the tests (about a minute on 2 cores).
 # Trends are not expected to be right at this size; files and figures are.
-results_dir: results
-figures_dir: figures
 engine:
   droplets: {n: 40}
   hopper: {channel_width: 5.0}

@@ -3,6 +3,7 @@ engine's neighbour list, the bounded runs of the parameter-extreme and dt-limit 
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 import subprocess
@@ -178,10 +179,24 @@ def snakemake(cwd, *args, check=True):
     return out
 
 
+def hold_outputs(d: Path, *args) -> dict[str, list[int]]:
+    """Stand-ins for every output a config's ``snakemake ARGS`` would make, in the workflow copy ``d``: each
+    file created empty, then ``snakemake --touch`` (up to date, as if run); their (size, mtime) by path."""
+    out = snakemake(d, "--summary", "--cores", "1", *args)
+    files = [ln.split("\t")[0] for ln in out.stdout.splitlines()[1:] if ln.strip()]
+    for f in files:
+        (d / f).parent.mkdir(parents=True, exist_ok=True)
+        (d / f).touch()
+    snakemake(d, "--touch", "--cores", "1", *args)
+    return {f: [(d / f).stat().st_size, (d / f).stat().st_mtime_ns] for f in files}
+
+
 @pytest.fixture(scope="session")
 def smoke_dir(tmp_path_factory):
-    """A copy of the workflow after a complete smoke run (shared by the workflow and claims tests)."""
+    """A copy of the workflow after a complete smoke run (shared by the workflow and claims tests), made in a
+    copy that already held the default config's outputs (stand-ins, listed in held_default.json)."""
     d = copy_workflow(tmp_path_factory.mktemp("wf"))
+    (d / "held_default.json").write_text(json.dumps(hold_outputs(d)))
     snakemake(d, "--cores", "2", "--configfile", "config/smoke.yaml")
     return d
 

@@ -70,7 +70,7 @@ def study(tmp_path_factory):
 
 
 def test_smoke_study_writes_table_figure_and_provenance(study):
-    rows = list(csv.DictReader(io.StringIO((study / "results/studies/accuracy.csv").read_text())))
+    rows = list(csv.DictReader(io.StringIO((study / "results/smoke/studies/accuracy.csv").read_text())))
     cfg = yaml.safe_load((study / "config/smoke.yaml").read_text())
     names = [accuracy.candidate_name(c) for c in accuracy.candidates(cfg)]
     for scene in accuracy.scenes(cfg):
@@ -80,9 +80,9 @@ def test_smoke_study_writes_table_figure_and_provenance(study):
         runs = {r["candidate"]: r for r in rows if r["kind"] == "runs" and r["scene"] == scene}
         assert set(runs) == {names[0], *cfg["accuracy"]["statistical"]}
         assert all(float(r["cost_core_s"]) > 0 for r in runs.values())
-    ds = xr.load_dataset(study / "results/studies/accuracy.nc")
+    ds = xr.load_dataset(study / "results/smoke/studies/accuracy.nc")
     assert ds.attrs["git_commit"] and ds.attrs["hopperflow_version"]
-    assert (study / "figures/accuracy.pdf").stat().st_size > 0 and (study / "figures/accuracy.png").exists()
+    assert (study / "figures/smoke/accuracy.pdf").stat().st_size > 0 and (study / "figures/smoke/accuracy.png").exists()
 
 
 def test_docs_table_states_its_command_config_and_every_candidate(study):
@@ -91,7 +91,7 @@ def test_docs_table_states_its_command_config_and_every_candidate(study):
     snakemake(study, "docs/generated/accuracy.md", "--cores", "1", *cfg)
     text = (study / "docs/generated/accuracy.md").read_text()
     assert "`snakemake docs --configfile config/smoke.yaml`" in text
-    assert (study / "results/studies/accuracy/config.yaml").read_text().rstrip() in text
+    assert (study / "results/smoke/studies/accuracy/config.yaml").read_text().rstrip() in text
     smoke = yaml.safe_load((study / "config/smoke.yaml").read_text())
     names = [accuracy.candidate_name(c) for c in accuracy.candidates(smoke)]
     for scene in accuracy.scenes(smoke):
@@ -102,7 +102,7 @@ def test_docs_table_states_its_command_config_and_every_candidate(study):
 
 def test_window_error_of_euler_is_first_order_in_dt(study):
     """Forward Euler's error over a fixed window doubles with dt (exact solve: the tolerance is far below it)."""
-    ds = xr.load_dataset(study / "results/studies/accuracy.nc")
+    ds = xr.load_dataset(study / "results/smoke/studies/accuracy.nc")
     for scene in ds.scene.values:
         e = ds.window_position_error.sel(scene=scene)
         ratio = float(e.sel(candidate="euler_dt0.2_exact_tol1e-06") / e.sel(candidate="euler_dt0.1_exact_tol1e-06"))

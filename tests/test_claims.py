@@ -234,15 +234,15 @@ def test_the_fixed_g_curve_is_interpolated_and_extended_below_its_lowest_flux_on
 # ---- the command and the workflow -----------------------------------------------------------
 def test_snakemake_claims_on_the_smoke_run_leaves_every_claim_unresolved(smoke_dir):
     snakemake(smoke_dir, "claims", "--cores", "2", "--configfile", "config/smoke.yaml")
-    rows = list(csv.DictReader(open(smoke_dir / "results/claims.csv")))
+    rows = list(csv.DictReader(open(smoke_dir / "results/smoke/claims.csv")))
     ids = {r["claim_id"].split("-")[0] for r in rows}
     assert {"1a", "1b", "2a", "3a", "4a", "5", "6a", "6b", "7a", "8a", "9a", "9b", "10"} <= ids
     assert {r["verdict"] for r in rows} == {UNRESOLVED} and {r["n_seeds"] for r in rows} <= {"0", "1"}
-    page = (smoke_dir / "figures/claims.md").read_text()
+    page = (smoke_dir / "figures/smoke/claims.md").read_text()
     assert "`snakemake claims --cores 2 --configfile config/smoke.yaml`" in page  # the command as typed
-    assert (smoke_dir / "figures/claims.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (smoke_dir / "figures/smoke/claims.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for name in ("gravtime", "simpdf", "gravity", "alpha"):  # the sweeps' summaries store each point's runs
-        s = xr.load_dataset(smoke_dir / f"results/summaries/{name}.nc")
+        s = xr.load_dataset(smoke_dir / f"results/smoke/summaries/{name}.nc")
         assert any(v.endswith("_per_seed") for v in s.data_vars) and any(v.endswith("_ci_low") for v in s.data_vars)
         for v in s.data_vars:
             assert "units" in s[v].attrs and "long_name" in s[v].attrs, (name, v)
@@ -256,8 +256,8 @@ def _main(argv, capsys):
 
 
 def test_claims_refuses_bad_inputs_in_one_line(smoke_dir, tmp_path, capsys):
-    sums = [str(smoke_dir / f"results/summaries/{n}.nc") for n in claims.SUMMARIES]
-    run = str(next((smoke_dir / "results/runs/compliance").glob("w*.nc")))
+    sums = [str(smoke_dir / f"results/smoke/summaries/{n}.nc") for n in claims.SUMMARIES]
+    run = str(next((smoke_dir / "results/smoke/runs/compliance").glob("w*.nc")))
     out = str(tmp_path / "c.csv")
     for argv, message in (
         (["claims", *sums[:-1], "-o", out], "claims needs the alpha (results/summaries/alpha.nc) summary too"),

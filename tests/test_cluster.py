@@ -14,7 +14,6 @@ import yaml
 from conftest import ROOT, assert_same_data, copy_workflow
 
 
-
 def _slurm_up() -> bool:
     if not shutil.which("sinfo"):
         return False
@@ -22,7 +21,8 @@ def _slurm_up() -> bool:
     return out.returncode == 0 and any(s in out.stdout for s in ("idle", "mix", "alloc"))
 
 
-pytestmark = [pytest.mark.slurm, pytest.mark.skipif(not _slurm_up(), reason="no SLURM cluster (workflow/cluster/start_slurm.sh)")]
+pytestmark = [pytest.mark.slurm,
+              pytest.mark.skipif(not _slurm_up(), reason="no SLURM cluster (workflow/cluster/start_slurm.sh)")]
 
 
 def _snakemake(cwd, *args):
@@ -39,12 +39,12 @@ def test_smoke_workflow_on_slurm_matches_a_local_run(tmp_path):
     out = _snakemake(sl, "--workflow-profile", "workflow/profiles/slurm", "--configfile", "config/smoke.yaml")
     assert "submitted with SLURM jobid" in out.stdout + out.stderr
     _snakemake(lo, "--cores", "2", "--configfile", "config/smoke.yaml")
-    runs = sorted(p.relative_to(lo / "results/runs") for p in (lo / "results/runs").rglob("*.nc"))
+    runs = sorted(p.relative_to(lo / "results/smoke/runs") for p in (lo / "results/smoke/runs").rglob("*.nc"))
     assert len(runs) >= 10
     for r in runs:
-        assert_same_data(sl / "results/runs" / r, lo / "results/runs" / r)
+        assert_same_data(sl / "results/smoke/runs" / r, lo / "results/smoke/runs" / r)
     for f in ("alpha", "gravity", "simpdf"):
-        assert (sl / f"figures/{f}.png").exists()
+        assert (sl / f"figures/smoke/{f}.png").exists()
 
 
 def test_scancel_mid_run_then_resubmit_resumes_to_the_same_file(tmp_path):

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import COMPLIANCE, SLOW, SMALL, params
+
 from hopperflow.output import run_dataset, write_atomic
 from hopperflow.run import make_run
 from hopperflow.studies import cut

@@ -17,7 +17,8 @@ def test_circular_segment_area_matches_quadrature(x):
     # area of the disk beyond X = 0: integrate the chord length over X in (0, x + R)
     hi = x + R
     lo = max(0.0, x - R)
-    ref = integrate.quad(lambda X: 2 * math.sqrt(max(R * R - (X - x) ** 2, 0.0)), lo, hi, epsabs=1e-13)[0] if hi > lo else 0.0
+    chord = lambda X: 2 * math.sqrt(max(R * R - (X - x) ** 2, 0.0))  # noqa: E731
+    ref = integrate.quad(chord, lo, hi, epsabs=1e-13)[0] if hi > lo else 0.0
     assert cap_area(x, R) == pytest.approx(ref, abs=1e-10)
 
 

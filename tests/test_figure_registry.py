@@ -82,7 +82,8 @@ def test_stability_table_from_a_small_study():
 def test_a_figure_given_another_figures_summary_says_which_summary_it_is(smoke_dir, tmp_path, capsys):
     from hopperflow import cli
 
-    code = cli.main(["figure", "alpha", str(smoke_dir / "results/summaries/gravity.nc"), "-o", str(tmp_path / "a.pdf")])
+    gravity = str(smoke_dir / "results/smoke/summaries/gravity.nc")
+    code = cli.main(["figure", "alpha", gravity, "-o", str(tmp_path / "a.pdf")])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "is the gravity summary; alpha reads the alpha summary" in err[0], err
     assert not (tmp_path / "a.pdf").exists()

@@ -51,7 +51,7 @@ SUMMARY_FIGURES = [name for name, f in registry.FIGURES.items() if isinstance(f.
 
 @pytest.mark.parametrize("name", SUMMARY_FIGURES)
 def test_every_figure_of_the_smoke_run_is_readable(smoke_dir, name):
-    ds = xr.load_dataset(smoke_dir / "results" / registry.FIGURES[name].reads.path)
+    ds = xr.load_dataset(smoke_dir / "results/smoke" / registry.FIGURES[name].reads.path)
     assert unreadable(draw(name, ds)) == []
 
 
@@ -66,7 +66,7 @@ def test_the_check_sees_overlapping_and_cut_off_labels():
 
 @pytest.mark.parametrize("kind", ["compliance", "fixed"])
 def test_show_draws_one_run_on_one_readable_page(smoke_dir, tmp_path, kind, capsys):
-    run = next((smoke_dir / "results" / "runs" / kind).glob("w*.nc"))
+    run = next((smoke_dir / "results/smoke" / "runs" / kind).glob("w*.nc"))
     s = summarize_run(run)
     assert s.attrs["n_exits"] == s.sizes["exit"] and s.attrs["driving_mode"] == kind
     assert ("exit_rate" in s) == (kind == "fixed")
@@ -77,7 +77,7 @@ def test_show_draws_one_run_on_one_readable_page(smoke_dir, tmp_path, kind, caps
 
 
 def test_show_draws_a_chosen_snapshot_and_refuses_one_the_run_does_not_have(smoke_dir, tmp_path, capsys):
-    run = next((smoke_dir / "results" / "runs" / "compliance").glob("simpic_*.nc"))
+    run = next((smoke_dir / "results/smoke" / "runs" / "compliance").glob("simpic_*.nc"))
     first = summarize_run(run, snapshot=0)
     times = open_run(run).snapshot_time.values
     assert first.sizes["droplet"] > 0 and first.attrs["snapshot_time"] == times[0]

@@ -152,7 +152,7 @@ def _variant(src: Path, dest: Path, seed: int, rate: float | None = None) -> Pat
 def test_adding_a_rate_leaves_every_other_points_summary_bit_for_bit(smoke_dir, tmp_path):
     """Four runs per point (so that every bootstrap over runs is drawn), then two new rates, below and above:
     every index of the rate axis shifts, and no number of the other points moves."""
-    runs = sorted(f for f in (smoke_dir / "results" / "runs").rglob("*.nc") if {"compliance", "fixed"} & set(f.parts))
+    runs = sorted(f for f in (smoke_dir / "results/smoke/runs").rglob("*.nc") if {"compliance", "fixed"} & set(f.parts))
     seeds = [_variant(f, tmp_path / f"{f.stem}_v{k}.nc", k) for f in runs for k in range(1, 5)]
     comp = next(f for f in runs if "compliance" in f.parts)
     new = [_variant(comp, tmp_path / f"new{k}_{r:g}.nc", k, r) for r in (2.5e-4, 7.7e-2) for k in range(1, 5)]
@@ -261,12 +261,12 @@ def test_the_observables_page_is_the_catalogue():
 def test_the_p_clog_page_compares_both_estimates_on_the_same_runs(smoke_dir, tmp_path, capsys):
     from hopperflow import cli
 
-    gravity = smoke_dir / "results" / "summaries" / "gravity.nc"
+    gravity = smoke_dir / "results/smoke" / "summaries" / "gravity.nc"
     out = tmp_path / "p_clog.md"
     assert cli.main(["observables", "--p-clog", str(gravity), "-o", str(out)]) == 0
     text = out.read_text()
     gr = xr.load_dataset(gravity)
     n_points = int((gr.p_clog_n_runs.values > 0).sum())
     assert text.count("\n| 1.4 |") + text.count("\n| 2 |") == n_points and "Claim 6b" in text
-    assert cli.main(["observables", "--p-clog", str(smoke_dir / "results/summaries/alpha.nc")]) == 2
+    assert cli.main(["observables", "--p-clog", str(smoke_dir / "results/smoke/summaries/alpha.nc")]) == 2
     assert "is not a gravity summary" in capsys.readouterr().err

@@ -110,7 +110,7 @@ def test_study_scenes_runs_on_the_smoke_config(tmp_path):
     out = subprocess.run([sys.executable, "-m", "snakemake", "study_scenes", "--cores", "2", "--configfile",
                           "config/smoke.yaml"], cwd=d, capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stderr[-3000:]
-    ds = xr.load_dataset(d / "results/studies/scenes.nc")
+    ds = xr.load_dataset(d / "results/smoke/studies/scenes.nc")
     study = SMOKE["scenes_study"]
     n_obs = sum(len(scenes.OBSERVABLES[p["scene"]]["fixed" if "g" in p else "compliance"]) for p in study["probes"])
     assert ds.sizes["row"] == n_obs * (len(study["models"]) - 1)
@@ -118,9 +118,11 @@ def test_study_scenes_runs_on_the_smoke_config(tmp_path):
     assert ds.attrs["git_commit"] and ds.attrs["hopperflow_version"]  # the table's provenance
     measured = ds.observable.values != "p_clog"  # no clog in the smoke runs: P_clog has no value
     assert (ds.n_full.values[measured] == len(study["seeds"])).all() and np.isfinite(ds.cost_ratio.values).all()
-    assert (d / "figures/scenes.pdf").exists() and (d / "results/studies/scenes.csv").read_text().count("\n") > 1
+    assert (d / "figures/smoke/scenes.pdf").exists()
+    assert (d / "results/smoke/studies/scenes.csv").read_text().count("\n") > 1
     md = tmp_path / "scenes.md"
-    subprocess.run(["hopperflow", "table", "scenes", str(d / "results/studies/scenes.nc"), "-o", str(md)], check=True)
+    nc = str(d / "results/smoke/studies/scenes.nc")
+    subprocess.run(["hopperflow", "table", "scenes", nc, "-o", str(md)], check=True)
     assert "### Scene gravity: chosen" in md.read_text()
 
 
@@ -167,7 +169,8 @@ def test_models_may_have_seeds_of_their_own():
     assert len(scenes.run_stems(cfg)) == n_runs * sum(per_model.values())
     bad = copy.deepcopy(cfg)
     bad["scenes_study"]["models"][1]["seeds"] = [1]
-    with pytest.raises(ConfigError, match=r"scenes_study.models\[1\].seeds: at least 4 \(alpha, g_p10, g_p90 are pooled"):
+    pooled = r"scenes_study.models\[1\].seeds: at least 4 \(alpha, g_p10, g_p90 are pooled"
+    with pytest.raises(ConfigError, match=pooled):
         scenes.validate(bad)
 
 

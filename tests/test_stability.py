@@ -67,7 +67,8 @@ def test_above_the_limit_a_droplet_parks_wrongly_without_blowing_up():
     assert lone_droplet_ok(R, "linear", "rk4", 0.98 * bound)
     assert not lone_droplet_ok(R, "linear", "rk4", 1.05 * bound)
     p = params({"hopper": {"exit_blocked": True}, "driving": {"mode": "fixed", "g": g}, "droplets": {"n": 1},
-                "integrator": {"dt": 1.05 * bound, "allow_unstable_dt": True}, "run": {"max_time": 1e9, "sample_dt": 1e6}})
+                "integrator": {"dt": 1.05 * bound, "allow_unstable_dt": True},
+                "run": {"max_time": 1e9, "sample_dt": 1e6}})
     e = Engine(p, np.array([[-R, 0.0]]), np.array([R]), np.arange(1), np.random.default_rng(0), blocked=True)
     e.advance(3000)  # no SimulationError: bounded
     rest = -R * (1 - g * R * R)

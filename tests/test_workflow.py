@@ -101,24 +101,24 @@ def test_workflow_config_reads_numbers_refuses_repeats_and_names_the_key_in_one_
 
 def test_smoke_run_makes_every_figure_and_summary(smoke_dir):
     for f in FIGURES:
-        pdf, png = smoke_dir / f"figures/{f}.pdf", smoke_dir / f"figures/{f}.png"
+        pdf, png = smoke_dir / f"figures/smoke/{f}.pdf", smoke_dir / f"figures/smoke/{f}.png"
         assert pdf.read_bytes()[:5] == b"%PDF-"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        s = xr.load_dataset(smoke_dir / f"results/summaries/{SUMMARY[f]}.nc")
+        s = xr.load_dataset(smoke_dir / f"results/smoke/summaries/{SUMMARY[f]}.nc")
         assert s.attrs["figure"] == SUMMARY[f] and "git_commit" in s.attrs
         for v in s.data_vars:
             assert s[v].attrs.get("units") is not None, (f, v)
-    alpha = xr.load_dataset(smoke_dir / "results/summaries/alpha.nc")
+    alpha = xr.load_dataset(smoke_dir / "results/smoke/summaries/alpha.nc")
     assert np.isfinite(alpha.alpha_vs_rate.values).any()
-    gravity = xr.load_dataset(smoke_dir / "results/summaries/gravity.nc")
+    gravity = xr.load_dataset(smoke_dir / "results/smoke/summaries/gravity.nc")
     assert np.isfinite(gravity.mean_g.values).all() and (gravity.mean_g.values > 0).all()
     # every simulation job left a benchmark file and a log
-    runs = sorted((smoke_dir / "results/runs").rglob("*.nc"))
+    runs = sorted((smoke_dir / "results/smoke/runs").rglob("*.nc"))
     assert runs
     for r in runs:
-        rel = r.relative_to(smoke_dir / "results/runs").with_suffix("")
-        assert (smoke_dir / "benchmarks/simulate" / f"{rel}.tsv").exists()
-        assert (smoke_dir / "logs/simulate" / f"{rel}.log").exists()
+        rel = r.relative_to(smoke_dir / "results/smoke/runs").with_suffix("")
+        assert (smoke_dir / "results/smoke/benchmarks/simulate" / f"{rel}.tsv").exists()
+        assert (smoke_dir / "results/smoke/logs/simulate" / f"{rel}.log").exists()
 
 
 def test_experimental_figures_from_user_data_run_no_simulation(tmp_path):
@@ -130,12 +130,12 @@ def test_experimental_figures_from_user_data_run_no_simulation(tmp_path):
     jobs = _planned(snakemake(d, *targets, "-n", *cfg).stdout)
     assert sorted(r for r, _ in jobs) == sorted(["summary", *targets])
     snakemake(d, *targets, "--cores", "2", *cfg)
-    s = xr.load_dataset(d / "results/summaries/experiments.nc")
+    s = xr.load_dataset(d / "results/smoke+userdata/summaries/experiments.nc")
     assert set(s.experiment_id.values) == {"sim_smooth", "sim_intermediate", "sim_avalanche", "sim_tracks"}
     assert set(s.source.values) == {"simulation"}
     assert {"power law", "exponential"} <= set(s.flow_class.values)
     for f in ("ava", "intervalhist", "phase", "intervalfitting"):
-        assert (d / f"figures/{f}.png").stat().st_size > 1000
+        assert (d / f"figures/smoke+userdata/{f}.png").stat().st_size > 1000
 
 
 def test_missing_data_dir_stops_before_any_job(tmp_path):
@@ -166,43 +166,63 @@ def _planned(out: str) -> list[tuple[str, str]]:
     return jobs
 
 
+def _edited(d, cfg, what: str) -> str:
+    """``cfg`` written as an edited copy of config/smoke.yaml (a file named smoke.yaml, so that its results are
+    the smoke config's, results/smoke/, as when a user edits the file in place); its path relative to ``d``."""
+    path = d / "edited" / what / "smoke.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(cfg))
+    return str(path.relative_to(d))
+
+
 def test_nothing_to_do_after_a_complete_run(smoke_dir):
     out = snakemake(smoke_dir, "-n", "--configfile", "config/smoke.yaml")
     assert _planned(out.stdout) == []
 
 
+def test_a_config_never_touches_another_configs_results(smoke_dir):
+    """The smoke run was made in a copy holding the default config's outputs: it wrote only results/smoke/ and
+    figures/smoke/, left every default output as it was, and the default config still plans nothing."""
+    import json
+
+    held = json.loads((smoke_dir / "held_default.json").read_text())
+    assert held and all(f.startswith(("results/config/", "figures/config/")) for f in held)
+    for f, (size, mtime) in held.items():
+        st = (smoke_dir / f).stat()
+        assert (st.st_size, st.st_mtime_ns) == (size, mtime), f
+    assert (smoke_dir / "results/smoke/summaries/gravity.nc").exists() and (smoke_dir / "figures/smoke").is_dir()
+    assert sorted(p.name for p in (smoke_dir / "results").iterdir()) == ["config", "smoke"]
+    assert _planned(snakemake(smoke_dir, "-n").stdout) == []
+
+
 def test_changing_one_sweep_point_reruns_only_it_and_its_dependents(smoke_dir):
     cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
     cfg["scenes"]["gravtime"]["rates"] = [1.0e-2, 5.0e-2]  # was [1e-2, 3e-2]
-    (smoke_dir / "config/touched.yaml").write_text(yaml.safe_dump(cfg))
-    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/touched.yaml").stdout)
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "touched")).stdout)
     rules = sorted(r for r, _ in jobs)
     assert rules == sorted(["point_config", "simulate", "summary", "fig_gravtime", "all"]), jobs
     sim = [o for r, o in jobs if r == "simulate"]
-    assert sim == ["results/runs/compliance/w1.4_r0.05_s0.001_seed1.nc"]
-    assert [o for r, o in jobs if r == "summary"] == ["results/summaries/gravtime.nc"]
+    assert sim == ["results/smoke/runs/compliance/w1.4_r0.05_s0.001_seed1.nc"]
+    assert [o for r, o in jobs if r == "summary"] == ["results/smoke/summaries/gravtime.nc"]
 
 
 def test_a_scene_engine_override_reruns_only_that_scenes_points(smoke_dir):
     cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
     cfg["scenes"]["gravtime"]["engine"] = {"hopper": {"outlet_length": 5.0, "outlet_walls": True}}
-    (smoke_dir / "config/outlet.yaml").write_text(yaml.safe_dump(cfg))
-    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/outlet.yaml").stdout)
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "outlet")).stdout)
     assert sorted({r for r, _ in jobs}) == ["all", "fig_gravtime", "point_config", "simulate", "summary"], jobs
     sim = sorted(o for r, o in jobs if r == "simulate")  # gravtime's points, renamed; no packing (outlet keys)
     assert len(sim) == len(cfg["scenes"]["gravtime"]["rates"]) and all(re.search(r"_seed1_v[0-9a-f]{8}\.nc$", o)
                                                                         for o in sim), sim
-    assert [o for r, o in jobs if r == "summary"] == ["results/summaries/gravtime.nc"]
+    assert [o for r, o in jobs if r == "summary"] == ["results/smoke/summaries/gravtime.nc"]
     # a droplets override settles its own packings first
     cfg["scenes"]["gravtime"]["engine"] = {"droplets": {"n": 30}}
-    (smoke_dir / "config/fewer.yaml").write_text(yaml.safe_dump(cfg))
-    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", "config/fewer.yaml").stdout)
+    jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "fewer")).stdout)
     assert [o for r, o in jobs if r == "pack"] and all(re.search(r"_p[0-9a-f]{8}\.nc$", o)
                                                         for r, o in jobs if r == "pack"), jobs
     # a bad override stops snakemake before any job, naming the scene's key
     cfg["scenes"]["gravtime"]["engine"] = {"hopper": {"outlet_walls": True}}
-    (smoke_dir / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
-    out = snakemake(smoke_dir, "-n", "--configfile", "config/bad.yaml", check=False)
+    out = snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "bad"), check=False)
     assert out.returncode == 2 and "scenes.gravtime.engine: hopper.outlet_walls" in out.stderr, out.stderr[-2000:]
 
 
@@ -249,7 +269,8 @@ def test_the_paper_config_plans_eight_seeds_of_every_sweep_point_with_the_ensemb
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
     # 42 sweep points (gravity 14 compliance + 18 fixed g, alpha's s-sweep 10 more), gravtime 4 rates x 6 seeds,
     # simpic 8 seeds (claim 1), intervala 1
-    assert len(sim) == 8 * 42 + 6 * 4 + 8 + 1 and all(o.startswith("results/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 8 * 42 + 6 * 4 + 8 + 1, out.stdout[-2000:]
+    assert all(o.startswith("results/paper/runs/") for o in sim), sim[:3]
     assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 43  # _v: a scene's engine
     # (42 sweep points and simpic)
     from hopperflow.sweeps import all_points, engine_config

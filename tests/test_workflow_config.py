@@ -60,3 +60,23 @@ def test_packings_that_did_not_settle_are_named_at_the_end_of_the_workflow(small
     ds.to_netcdf(tmp_path / "b.nc")
     lines = unsettled_warnings(tmp_path)
     assert len(lines) == 1 and "did not settle" in lines[0] and "packing.v_settle" in lines[0]
+
+
+def test_each_stack_of_config_files_names_its_own_folders():
+    """results/<name>, figures/<name> from the files' names in order; a config that names its folders keeps them."""
+    of = workflow_config.output_folders
+    assert of({}, ["config/config.yaml"]) == ("results/config", "figures/config")
+    assert of({}, ["config/paper.yaml", "config/studies/outlet5.yaml"]) == ("results/paper+outlet5",
+                                                                            "figures/paper+outlet5")
+    assert of({}, ["/elsewhere/paper.yml"]) == ("results/paper", "figures/paper")  # an edited copy: same folders
+    assert of({"results_dir": "results_outlet", "figures_dir": "figures_outlet"}, []) == ("results_outlet",
+                                                                                        "figures_outlet")
+    assert of({"results_dir": "mine"}, ["config/smoke.yaml"]) == ("mine", "figures/smoke")
+    with pytest.raises(ConfigError, match="no config file"):
+        of({}, [])
+
+
+def test_a_packing_file_that_cannot_be_read_is_named_not_a_traceback(tmp_path):
+    (tmp_path / "w1.4_seed1.nc").write_bytes(b"")
+    lines = workflow_config.unsettled_warnings(tmp_path)
+    assert len(lines) == 1 and "cannot be read" in lines[0] and "w1.4_seed1.nc" in lines[0]

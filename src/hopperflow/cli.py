@@ -6,7 +6,7 @@
     hopperflow summarize SUMMARY INPUT.nc ... -o summary.nc [--rate R --stiffness S] [--bootstrap N]
     hopperflow figure FIGURE summary.nc -o figure.pdf         # writes figure.png beside it
     hopperflow show RUN.nc [-o run.pdf] [--snapshot K]       # one run on one page (and the PNG)
-    hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--benchmarks benchmarks/simulate --runs results/runs]
+    hopperflow estimate-cost WORKFLOW_CONFIG.yaml [--results results/config]
     hopperflow fit FILE [--bootstrap N] [--gof N]   # run .nc, exit-time CSV or trajectory CSV -> JSON
     hopperflow export RUN.nc -o OUT.csv [--tracks]  # a run as experiment data (exit times or trajectories)
     hopperflow study stability -o stability.nc [--csv stability.csv]   # measured dt limits
@@ -245,8 +245,11 @@ def _run_show(args) -> int:
 def _add_estimate_cost(sub):
     s = _command(sub, "estimate-cost", "core-hours of a workflow config, from measured benchmark files")
     s.add_argument("workflow_config", help="a workflow config (config/*.yaml)")
-    s.add_argument("--benchmarks", default="benchmarks/simulate", help="Snakemake benchmark files of runs")
-    s.add_argument("--runs", default="results/runs", help="the runs those benchmarks measured")
+    s.add_argument("--results", default="results/config",
+                   help="a workflow results folder whose finished runs calibrate the estimate (default: the "
+                        "default config's, results/config); its benchmarks/simulate and runs unless given")
+    s.add_argument("--benchmarks", help="Snakemake benchmark files of runs (default: RESULTS/benchmarks/simulate)")
+    s.add_argument("--runs", help="the runs those benchmarks measured (default: RESULTS/runs)")
     s.add_argument("--viscous-factor", type=float, default=None,
                    help="cost ratio of the config's viscous scheme to the measured one (default: 1, or the "
                         "benchmark's exact/lagged ratio 3.7 when they differ)")
@@ -265,6 +268,8 @@ def _run_estimate_cost(args) -> int:
     cfg = yamlio.load_file(args.workflow_config, "workflow config")
     if not isinstance(cfg, dict) or "engine" not in cfg:
         return _fail(f"workflow config {args.workflow_config} has no engine: section (give config/*.yaml)")
+    args.benchmarks = args.benchmarks or f"{args.results}/benchmarks/simulate"
+    args.runs = args.runs or f"{args.results}/runs"
     runs = measured_runs(args.benchmarks, args.runs)
     if not runs:
         return _fail(f"no finished runs with benchmark files under {args.benchmarks} and {args.runs}: the cost "
@@ -419,7 +424,7 @@ def _add_table(sub):
     s = _command(sub, "table", "write a study's results as Markdown tables (snakemake docs: docs/generated/)",
                  "The file states the command and the config that produced it.")
     s.add_argument("study", choices=list(STUDIES), help="which study")
-    s.add_argument("input", help="the study's output (results/studies/<study>.nc)")
+    s.add_argument("input", help="the study's output (results/<config>/studies/<study>.nc)")
     s.add_argument("-o", "--output", required=True, help="the Markdown file")
     s.add_argument("--config", help="the config the study ran with (YAML), quoted in the file")
     s.add_argument("--command", default="hopperflow table", help="the command that made the file, quoted in it")
@@ -430,7 +435,7 @@ def _run_table(args) -> int:
 
     what = f"{args.study} study output"
     if preflight.netcdf_title(preflight.existing_file(args.input, what)) is None:
-        return _fail(f"{what} {args.input} is not a NetCDF file (expected results/studies/{args.study}.nc)")
+        return _fail(f"{what} {args.input} is not a NetCDF file (expected results/<config>/studies/{args.study}.nc)")
     if args.config:
         preflight.existing_file(args.config, f"{args.study} study config")
     preflight.output_path(args.output)
@@ -438,7 +443,7 @@ def _run_table(args) -> int:
         tables.write(args.study, args.input, args.output, args.config, args.command)
     except (KeyError, AttributeError, IndexError) as exc:
         raise DataError(f"table {args.study} cannot be made from {args.input} ({type(exc).__name__}: {exc}): "
-                        f"it reads results/studies/{args.study}.nc (snakemake study_{args.study})") from None
+                        f"it reads results/<config>/studies/{args.study}.nc (snakemake study_{args.study})") from None
     return 0
 
 
@@ -447,8 +452,8 @@ def _add_claims(sub):
     s = _command(sub, "claims", "judge the paper's claims from the stored figure summaries",
                  "Reads the simpic, gravtime, simpdf, gravity and alpha summaries; the rules and thresholds are in "
                  "hopperflow.analysis.claims.")
-    s.add_argument("summaries", nargs="+", help="the figure summaries (results/summaries/<name>.nc)")
-    s.add_argument("-o", "--output", help="the ledger as CSV (results/claims.csv)")
+    s.add_argument("summaries", nargs="+", help="the figure summaries (results/<config>/summaries/<name>.nc)")
+    s.add_argument("-o", "--output", help="the ledger as CSV (results/<config>/claims.csv)")
     s.add_argument("--markdown", help="the ledger as Markdown (figures/claims.md)")
     s.add_argument("--figure", help="the ledger on one page: this PDF and the PNG beside it")
     s.add_argument("--command", default="hopperflow claims", help="the command that made the files, quoted in them")
@@ -478,7 +483,7 @@ def _run_claims(args) -> int:
         sums[name] = f
     missing = [n for n in claims.SUMMARIES if n not in sums]
     if missing:
-        return _fail("claims needs the " + ", ".join(f"{n} (results/summaries/{n}.nc)" for n in missing)
+        return _fail("claims needs the " + ", ".join(f"{n} (results/<config>/summaries/{n}.nc)" for n in missing)
                      + " summar" + ("y" if len(missing) == 1 else "ies") + " too")
     for out in (args.output, args.markdown, args.figure):
         if out:
@@ -511,7 +516,7 @@ def _add_observables(sub):
                  "Without --p-clog: the table of every observable (hopperflow.analysis.observables.CATALOGUE), as "
                  "docs/generated/observables.md holds it. With --p-clog GRAVITY_SUMMARY: P_clog at every fixed-g "
                  "point, the censored estimate against the one it replaced, and claim 6b under each.")
-    s.add_argument("--p-clog", metavar="SUMMARY", help="a gravity summary (results/summaries/gravity.nc)")
+    s.add_argument("--p-clog", metavar="SUMMARY", help="a gravity summary (results/<config>/summaries/gravity.nc)")
     s.add_argument("-o", "--output", help="write the page here (default: print it)")
     s.add_argument("--command", default=None, help="the command quoted in the page")
 

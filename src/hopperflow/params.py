@@ -276,7 +276,7 @@ def load_params(source: dict | str | Path | None = None, overrides: dict | None 
     if "engine" in raw and "engine" not in SPEC:
         raise ConfigError(f"{source if isinstance(source, (str, Path)) else 'config'} is a workflow config (it has an "
                           "engine: section); this command takes an engine config: one point's, as the workflow "
-                          "writes them to results/configs/, or the engine: section alone")
+                          "writes them to results/<config>/configs/, or the engine: section alone")
     raw = copy.deepcopy(raw)
     for dotted, value in (overrides or {}).items():
         if "." not in dotted:

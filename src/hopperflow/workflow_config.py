@@ -64,6 +64,25 @@ def prepare(config: dict, files, schema_path) -> dict:
     return out
 
 
+def config_name(files) -> str:
+    """The name of a stack of config files: each file's name without ``.yaml``, joined by ``+`` in the order
+    given (``config/paper.yaml config/studies/outlet5.yaml`` is ``paper+outlet5``)."""
+    from pathlib import Path
+
+    names = [Path(f).name.removesuffix(".yaml").removesuffix(".yml") for f in files]
+    if not names:
+        raise ConfigError("workflow config: no config file given (--configfile FILE)")
+    return "+".join(names)
+
+
+def output_folders(config: dict, files) -> tuple[str, str]:
+    """Where a config's results and figures go: ``results_dir`` and ``figures_dir`` where the config names
+    them, else ``results/<name>`` and ``figures/<name>`` with the name of its stack of files (``config_name``),
+    so that two configs, or a config and an overlay of it, never write the same file."""
+    name = None if config.get("results_dir") and config.get("figures_dir") else config_name(files)
+    return (config.get("results_dir") or f"results/{name}", config.get("figures_dir") or f"figures/{name}")
+
+
 def unsettled_warnings(folder) -> list[str]:
     """One warning line per packing file under ``folder`` that did not settle (its ``settled`` attribute 0),
     with its largest speed: what the workflow prints when it ends, so that it is not only in a job's log."""
@@ -76,7 +95,12 @@ def unsettled_warnings(folder) -> list[str]:
 
     out = []
     for f in sorted(Path(folder).rglob("*.nc")):
-        with xr.open_dataset(f, engine="netcdf4") as ds:
+        try:
+            ds = xr.open_dataset(f, engine="netcdf4")
+        except (OSError, ValueError) as exc:  # the end of a run names the file rather than ending in a traceback
+            out.append(f"hopperflow: warning: the packing {f} cannot be read ({type(exc).__name__}: {exc})")
+            continue
+        with ds:
             if int(ds.attrs.get("settled", 1)) == 0:
                 p = load_params(run_config(ds))
                 out.append(f"hopperflow: warning: the packing {f} did not settle: largest speed "

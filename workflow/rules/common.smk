@@ -41,16 +41,14 @@ try:
 except ConfigError as exc:
     config_error(exc)
 
-RESULTS = config["results_dir"]
+# each config (or stack of them) writes its own folders: results/<name>/, figures/<name>/ (workflow_config)
+RESULTS, FIGDIR = workflow_config.output_folders(config, workflow.overwrite_configfiles or workflow.configfiles)
 try:  # a configured data directory must exist and hold data before anything runs
     sweeps.experiment_inputs(config, RESULTS)
 except (OSError, ValueError) as exc:
     config_error(exc)
-FIGDIR = config["figures_dir"]
-# per-job logs and Snakemake benchmark files: logs/ and benchmarks/ beside the default results/, inside any
-# other results_dir (an overlay with its own results must not overwrite the base config's CPU records)
-LOGS, BENCH = ("logs", "benchmarks") if os.path.normpath(RESULTS) == "results" else (
-    os.path.join(RESULTS, "logs"), os.path.join(RESULTS, "benchmarks"))
+# per-job logs and Snakemake benchmark files inside the config's results, beside the runs they record
+LOGS, BENCH = os.path.join(RESULTS, "logs"), os.path.join(RESULTS, "benchmarks")
 POINTS = {p.name: p for p in sweeps.all_points(config)}
 PACKINGS = sweeps.packings(config)  # name -> (exit width, seed, packing variant)
 

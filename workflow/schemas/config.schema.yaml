@@ -34,8 +34,10 @@ definitions:
     minItems: 1
     uniqueItems: true
 properties:
-  results_dir: {type: string, default: results}
-  figures_dir: {type: string, default: figures}
+  # where they are absent: results/<name> and figures/<name>, the name that of the config files
+  # (hopperflow.workflow_config.output_folders)
+  results_dir: {type: string, minLength: 1}
+  figures_dir: {type: string, minLength: 1}
   engine:
     description: hopperflow engine parameters shared by every run (validated by hopperflow itself)
     type: object

@@ -2,7 +2,7 @@
 
 ``markdown(gravity)`` reads a gravity summary (summaries.summarize_gravity stores both estimates, each with its
 per-seed values) and writes one row per fixed-g point, then claim 6b's ratio under each estimate.  Written by
-``hopperflow observables --p-clog results/summaries/gravity.nc``.
+``hopperflow observables --p-clog results/<config>/summaries/gravity.nc``.
 """
 
 from __future__ import annotations

@@ -39,7 +39,7 @@ class Option:
 
 @dataclass(frozen=True)
 class Summary:
-    """A summary NetCDF (results/summaries/<name>.nc) and how it is made."""
+    """A summary NetCDF (results/<config>/summaries/<name>.nc) and how it is made."""
 
     name: str
     inputs: Callable[[dict, str], list[str]]  # (workflow config, results dir) -> the files it reduces
@@ -65,7 +65,7 @@ class Summary:
 
 @dataclass(frozen=True)
 class Study:
-    """A numerical study's output (results/studies/<name>.nc), made by the study's own workflow rules."""
+    """A numerical study's output (results/<config>/studies/<name>.nc), made by the study's own workflow rules."""
 
     name: str
     section: str | None = None  # the config section that defines the study; None: always defined

@@ -26,7 +26,7 @@ than two runs on either side never pass.  Per scene the cheapest candidate
 with none, the full model.
 
 Run with ``snakemake --cores all study_scenes``; the table is
-``results/studies/scenes.{nc,csv}`` and ``fig_scenes`` plots cost against
+``results/<config>/studies/scenes.{nc,csv}`` and ``fig_scenes`` plots cost against
 the worst normalised error per scene.
 """
 
@@ -382,7 +382,7 @@ def main(argv=None) -> int:
     import sys
 
     ap = argparse.ArgumentParser(prog="python -m hopperflow.studies.scenes", description=table.__doc__)
-    ap.add_argument("--config", required=True, help="the study's config (results/studies/scenes/config.yaml)")
+    ap.add_argument("--config", required=True, help="the study's config (results/<config>/studies/scenes/config.yaml)")
     ap.add_argument("--results", required=True, help="the results directory")
     ap.add_argument("--benchmarks", required=True, help="the benchmark directory")
     ap.add_argument("-o", "--output", required=True, help="the table (NetCDF)")
