@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from scipy import stats
 
 from hopperflow import summaries
 from hopperflow.analysis import claims, ensemble
@@ -270,3 +271,20 @@ def test_the_p_clog_page_compares_both_estimates_on_the_same_runs(smoke_dir, tmp
     assert text.count("\n| 1.4 |") + text.count("\n| 2 |") == n_points and "Claim 6b" in text
     assert cli.main(["observables", "--p-clog", str(smoke_dir / "results/smoke/summaries/alpha.nc")]) == 2
     assert "is not a gravity summary" in capsys.readouterr().err
+
+
+def test_positive_quantities_keep_their_intervals_above_zero(smoke_dir):
+    """A t interval over 2 runs can reach below 0; for a positive quantity the summary clips it there (the same
+    positive values, so the same coverage) and says so in the variable's long name."""
+    gr = xr.load_dataset(smoke_dir / "results/smoke/summaries/gravity.nc")
+    for name in ("mean_g", "g_spread", "compliance_flux", "fixed_flux"):
+        lo, hi = gr[f"{name}_ci_low"].values, gr[f"{name}_ci_high"].values
+        seen = np.isfinite(lo)
+        assert seen.any() and (lo[seen] >= 0).all() and (hi[seen] >= lo[seen]).all(), name
+        assert "clipped at 0" in gr[f"{name}_ci_low"].attrs["long_name"], name
+    per = gr.mean_g_per_seed.values
+    n = np.isfinite(per).sum(-1)
+    m, sd = np.nanmean(per, -1), np.nanstd(per, -1, ddof=1)
+    t = stats.t.ppf(0.975, np.maximum(n - 1, 1))
+    two = (n >= 2) & (m - t * sd / np.sqrt(np.maximum(n, 1)) < 0)  # where the unclipped interval went below 0
+    assert np.array_equal(gr.mean_g_ci_low.values[two], np.zeros(two.sum()))

@@ -203,15 +203,20 @@ def _run_seeds(runs) -> np.ndarray:
 
 
 def _ensemble_vars(name, dims, grid, width: int, long_name: str, units: str = "1", scale=None,
-                   replicates: bool = False, estimate: str | None = None) -> dict:
+                   replicates: bool = False, estimate: str | None = None, positive: bool = False) -> dict:
     """The stored ensemble of one quantity over a grid of points (``grid``: Ensemble or None per point):
     ``<name>_per_seed`` (one value per run, NaN-padded), ``_se``, the 95% interval ``_ci_low``/``_ci_high``
     (Student t over runs for a mean, NaN below 2 runs; bootstrap over runs for a pooled fit, NaN below
     ensemble.MIN_RUNS_BOOTSTRAP runs), ``_n_runs``; with ``replicates``
     the bootstrap replicates, from which the claims compute functions of several points; with
-    ``estimate`` (its long name) the estimate itself as ``<name>``."""
+    ``estimate`` (its long name) the estimate itself as ``<name>``. A ``positive`` quantity's lower end is
+    clipped at 0 (a t interval over 2 runs can reach below it): the interval then holds the same positive
+    values, so its coverage is unchanged."""
     arr = ensemble.grid_arrays(grid, width)
     level = f"{ensemble.CONFIDENCE:.0%} {ensemble.grid_method(grid)}"
+    if positive:
+        np.clip(arr["ci_low"], 0.0, None, out=arr["ci_low"])
+        level += ", clipped at 0"
     out = {f"{name}_per_seed": var(dims + (RUN_DIM,), arr["per_run"], units, f"{long_name}, each run", scale),
            f"{name}_se": var(dims, arr["se"], units, f"standard error over runs of {long_name}", scale),
            f"{name}_ci_low": var(dims, arr["ci_low"], units, f"{long_name}: lower end of the {level}", scale),
@@ -261,7 +266,8 @@ def summarize_gravtime(run_paths) -> xr.Dataset:
          "g": var(("rate", "sample"), pad_rows(g), "1", "driving force per R^2", G),
          **_seed_var("seed", ("rate",), runs, width),
          **_ensemble_vars("g_cv", ("rate",), grids["cv"], width, "relative spread of g in steady state, sd/mean"),
-         **_ensemble_vars("g_max", ("rate",), grids["max"], width, "largest g in steady state", scale=G)},
+         **_ensemble_vars("g_max", ("rate",), grids["max"], width, "largest g in steady state", scale=G,
+                         positive=True)},
         coords={"rate": ("rate", np.array(rates), RATE_COORD)},
         attrs={**summary_attrs("gravtime", run_paths), "stiffness": s,
                "exit_width_d": groups[rates[0]][0][1].hopper.exit_width},
@@ -353,10 +359,12 @@ def _gravity_compliance(cg, widths, rates, width):
         "g_p90": var(dims, p90, "1", "90th percentile of g, runs pooled", G),
         **_seed_var("seed_compliance", dims, grids["runs"], width),
         **_ensemble_vars("mean_g", dims, grids["mean_g"], width, "time-averaged g in steady state", scale=G,
+                         positive=True,
                          estimate="time-averaged g in steady state, mean over runs"),
-        **_ensemble_vars("g_spread", dims, grids["g_spread"], width, "90th minus 10th percentile of g", scale=G),
+        **_ensemble_vars("g_spread", dims, grids["g_spread"], width, "90th minus 10th percentile of g", scale=G,
+                         positive=True),
         **_ensemble_vars("compliance_flux", dims, grids["compliance_flux"], width, "steady outflow rate",
-                         scale=RATE, estimate="measured steady outflow rate, mean over runs"),
+                         scale=RATE, positive=True, estimate="measured steady outflow rate, mean over runs"),
         **_ensemble_vars("count_skewness", dims, grids["count_skewness"], width, "skewness of exits per window",
                          estimate="skewness of exits per window (10 on average), mean over runs"),
         **_ensemble_vars("lr_broad_compliance", dims, grids["lr_broad_compliance"], width, LR_BROAD,
@@ -406,6 +414,7 @@ def _gravity_fixed(fg, widths, gs, width):
         "n_droplets_per_seed": var(per_seed, counts_per[..., 1], "1", "droplets passed, each run"),
         **_seed_var("seed_fixed", dims, grids["runs"], width),
         **_ensemble_vars("fixed_flux", dims, grids["fixed_flux"], width, "flux over flowing time", scale=RATE,
+                         positive=True,
                          estimate="fixed-g mean flux <r> over flowing time, mean over runs"),
         **_ensemble_vars("p_clog", dims, grids["p_clog"], width, "clogging probability per droplet",
                          estimate="clogging probability per droplet: clogs over droplets passed, summed over runs "

@@ -218,9 +218,12 @@ intervalhist."""),
     Figure("phase", SUMMARIES["experiments"], """\
 The flow class of every experiment (rule in hopperflow.analysis.classify;
 thresholds stored in the summary) against its flux and the area fraction φ
-near the exit (for simulations: droplet area within 2 d behind the exit,
-averaged over the steady state). Data: {experiment_data}. Counterpart of the
-paper's Fig. phase."""),
+near the exit. For simulations φ is the droplets' disk area within 2 d
+behind the exit over that region's area, averaged over the steady state; the
+soft disks overlap, so φ can exceed 1 (docs/limitations.md). The legend
+counts the experiments of each class; experiments at the same point are
+drawn over each other. Data: {experiment_data}. Counterpart of the paper's
+Fig. phase."""),
     Figure("intervalfitting", SUMMARIES["experiments"], """\
 The power-law exponent α of every experiment against its flux; error bars
 are the bootstrap spread of α with x_min re-chosen on each resample
