@@ -28,8 +28,10 @@ def _cfg(ff: bool) -> dict:
 def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step():
     c = 1e-7
     fixed_step = estimate(_cfg(True), c)["core_hours"]
-    assert estimate(_cfg(False), c, per_exit={1e-2: 1e-9})["core_hours"] == fixed_step  # no fast-forward: per step
-    assert estimate(_cfg(True), c, per_exit={1e-2: 1e3})["core_hours"] == pytest.approx(fixed_step, rel=1e-12)
+    # no fast-forward: per step
+    assert estimate(_cfg(False), c, per_exit={"fixed": {1e-2: 1e-9}})["core_hours"] == fixed_step
+    capped = estimate(_cfg(True), c, per_exit={"fixed": {1e-2: 1e3}})["core_hours"]
+    assert capped == pytest.approx(fixed_step, rel=1e-12)
     e = 1e-9
     cfg = _cfg(True)
     expect = 0.0
@@ -39,7 +41,7 @@ def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step()
         if p.driving.mode == "compliance":
             s = min(s, e * p.droplets.n * (p.run.exits + p.run.transient_exits))
         expect += s
-    got = estimate(cfg, c, per_exit={1e-2: e})["core_hours"]
+    got = estimate(cfg, c, per_exit={"fixed": {1e-2: e}})["core_hours"]
     assert got == pytest.approx(expect / 3600, rel=1e-12) and got < fixed_step
     assert math.isfinite(got)
 
@@ -127,3 +129,28 @@ def test_a_results_folder_of_adaptive_runs_only_gets_a_clear_refusal(monkeypatch
     assert cli.main(["estimate-cost", str(wf), "--benchmarks", "b", "--runs", "r"]) == 2
     err = capsys.readouterr().err
     assert "cost per droplet-step" in err and "integrator.step: fixed" in err and len(err.strip().splitlines()) == 1
+
+
+def test_each_scene_is_costed_with_its_own_engine():
+    """A scene whose override changes the viscous scheme or the kind of step is costed with its own: the
+    factor applies to its points only, and its fast-forward compliance runs take the per-exit cost measured
+    with its kind of step."""
+    c, e_fixed, e_adaptive = 1e-7, 1e-9, 1e-10
+    cfg = _cfg(True)
+    cfg["engine"]["integrator"]["viscous"] = "lagged"
+    cfg["scenes"]["gravtime"]["engine"] = {"integrator": {"viscous": "exact", "step": "adaptive"}}
+    per_exit = {"fixed": {1e-2: e_fixed}, "adaptive": {1e-2: e_adaptive}}
+    expect = 0.0
+    for pt in all_points(cfg):
+        p = load_params(engine_config(cfg, pt))
+        f = 3.0 if p.integrator.viscous == "exact" else 1.0
+        s = c * f * p.droplets.n * planned_steps(p)
+        if p.driving.mode == "compliance":
+            e = e_adaptive if p.integrator.step == "adaptive" else e_fixed
+            s = min(s, e * f * p.droplets.n * (p.run.exits + p.run.transient_exits))
+        expect += s
+    assert {load_params(engine_config(cfg, pt)).integrator.viscous for pt in all_points(cfg)} == {"lagged", "exact"}
+    got = estimate(cfg, c, 3.0, per_exit, scheme="lagged")["core_hours"]
+    assert got == pytest.approx(expect / 3600, rel=1e-12)
+    # without the scheme it was measured with, every point takes the factor (the old rule, from the top level)
+    assert estimate(cfg, c, 3.0, per_exit)["core_hours"] > got

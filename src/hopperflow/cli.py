@@ -280,19 +280,23 @@ def _run_estimate_cost(args) -> int:
         return _fail(f"no run under {args.runs} gives the cost per droplet-step, which every estimate starts from: "
                      "it needs a finished run with fixed steps (integrator.step: fixed), more than 1000 steps and "
                      "no fast-forward jump (a run of config/smoke.yaml is enough)")
-    want = cfg.get("engine", {}).get("integrator", {}).get("viscous", "exact")
+    # each point is costed with its own engine (a scene's override merged): its viscous scheme against the one
+    # c was measured with, its kind of step for the per-exit cost
+    measured_one = "," not in scheme
     factor = args.viscous_factor
     if factor is None:
-        factor = 1.0 if want == scheme else (EXACT_OVER_LAGGED if want == "exact" else 1 / EXACT_OVER_LAGGED)
+        factor = EXACT_OVER_LAGGED if scheme == "lagged" else 1 / EXACT_OVER_LAGGED
     step = cfg.get("engine", {}).get("integrator", {}).get("step", "fixed")
-    per_exit = measured_cost_per_droplet_exit(runs, step)
-    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs), runs)
+    per_exit = {k: measured_cost_per_droplet_exit(runs, k) for k in ("fixed", "adaptive")}
+    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs), runs,
+                   scheme=scheme if measured_one else None)
     print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
-    if per_exit:
-        print(f"measured, fast-forward compliance runs with {step} steps: core-microseconds per droplet-exit "
-              + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in per_exit.items()))
+    for kind, pe in per_exit.items():
+        if pe:
+            print(f"measured, fast-forward compliance runs with {kind} steps: core-microseconds per droplet-exit "
+                  + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in pe.items()))
     print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours "
-          f"(viscous {want}, factor {factor:g}); largest runs:")
+          f"(points with the other viscous scheme than {scheme}: factor {factor:g}); largest runs:")
     for name, s in est["largest"]:
         print(f"  {name}: {s / 3600:.3g} core-hours")
     if est["measured_points"]:
@@ -304,7 +308,7 @@ def _run_estimate_cost(args) -> int:
         print(f"  {est['timed_points']} fixed-g runs costed by their expected length at the CPU per time, flux and "
               f"clog rate measured at the same point with other stop rules{how}")
     if est["measured_points"] < est["runs"] and cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
-        print("  fastforward.enabled: compliance runs costed per exit" if per_exit else
+        print("  fastforward.enabled: compliance runs costed per exit" if any(per_exit.values()) else
               "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
               "fixed step, an upper bound")
         if not est["timed_points"]:

@@ -171,9 +171,12 @@ def planned_steps(p) -> float:
 
 
 def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None,
-             by_point: dict | None = None, runs: list | None = None) -> dict:
-    """Core-hours of every simulation of ``cfg``; ``per_exit`` (rate -> core-s per droplet-exit)
-    costs its fast-forward compliance runs by their exits; ``by_point`` (point_key -> CPU s, from
+             by_point: dict | None = None, runs: list | None = None, scheme: str | None = None) -> dict:
+    """Core-hours of every simulation of ``cfg``, each point with its own merged engine (a scene's override
+    included). ``c`` was measured with the viscous scheme ``scheme``: a point with the other scheme is
+    costed at ``viscous_factor`` times it (with ``scheme`` None, every point is). ``per_exit``
+    (integrator.step -> rate -> core-s per droplet-exit) costs the fast-forward compliance runs by their
+    exits, each with the measurements of its own kind of step; ``by_point`` (point_key -> CPU s, from
     measured_cost_by_point) costs the points already measured with another seed; ``runs``
     (measured_runs) costs fixed-g runs measured at the same point with other stop rules by their
     expected length (planned_time), and with fixed steps only, for a config with adaptive steps,
@@ -202,10 +205,12 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
             s = timed
             n_timed += 1
         else:
-            s = c * viscous_factor * p.droplets.n * planned_steps(p)
-            if per_exit and p.driving.mode == "compliance" and p.fastforward.enabled:
+            f = 1.0 if scheme == p.integrator.viscous else viscous_factor
+            s = c * f * p.droplets.n * planned_steps(p)
+            own = (per_exit or {}).get(p.integrator.step)
+            if own and p.driving.mode == "compliance" and p.fastforward.enabled:
                 exits = p.run.exits + p.run.transient_exits
-                s = min(s, per_exit_at(per_exit, p.driving.rate) * viscous_factor * p.droplets.n * exits)
+                s = min(s, per_exit_at(own, p.driving.rate) * f * p.droplets.n * exits)
         rows.append((pt.name, s))
         total += s
     return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured,
