@@ -8,7 +8,9 @@ engine:
   integrator: {method: rk4, dt: 0.1, viscous: lagged}
   fastforward: {enabled: true}   # implicit steps through slow stretches (docs/numerics.md, "Speed versus accuracy")
   clog: {quiet_time: 100.0, v_max: 1.0e-5}
-  packing: {max_time: 1.0e+4}
+  # every packing settles (largest speed below packing.v_settle, 1e-4): at 1e4 three of the four did not; they
+  # settle at t = 7.9e3 to 1.4e4, a few CPU seconds each (docs/performance.md, "Packings")
+  packing: {max_time: 5.0e+4}
   run: {sample_dt: 10.0, transient_window: 30, transient_tol: 0.25, checkpoint_every_s: 60}
 seeds: [1, 2]
 compliance: {exits: 150, transient_exits: 50, max_time: 1.0e+6}
@@ -93,7 +95,7 @@ scenes_study:
     # this config's own engine: 150 droplets in a 10 d channel
     - {name: quick, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0, outlet_length: 0.0,
                                                           outlet_walls: false},
-                             integrator: {viscous: lagged}, packing: {max_time: 1.0e+4}}}
+                             integrator: {viscous: lagged}, packing: {max_time: 5.0e+4}}}
   probes:
     - {scene: gravity, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
     - {scene: gravity, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}

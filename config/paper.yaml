@@ -122,7 +122,8 @@ scenes_study:
     # the lagged solve at the full model's fixed step, with the outlet and without (this config's own engine)
     - {name: lagged_outlet, seeds: [1, 2, 3, 4, 5, 6, 7, 8], engine: {integrator: {viscous: lagged}}}
     - {name: lagged, engine: {integrator: {viscous: lagged}, hopper: {outlet_length: 0.0, outlet_walls: false}}}
-    # the quick config's engine (config/config.yaml): 150 droplets in a 10 d channel
+    # the quick config's engine (config/config.yaml): 150 droplets in a 10 d channel; its packings as the quick
+    # config settled them when the committed study ran (max_time 1e4: most stopped unsettled, now 5e4)
     - {name: quick, engine: {droplets: {n: 150}, hopper: {channel_width: 10.0, outlet_length: 0.0,
                                                           outlet_walls: false},
                              integrator: {viscous: lagged}, packing: {max_time: 1.0e+4}}}

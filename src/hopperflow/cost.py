@@ -61,6 +61,8 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
     return out
 
 
+EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 us (docs/performance.md)
+
 # parameters that leave the expected cost of a run unchanged
 SAME_POINT_EXCLUDE = ("run.seed", "run.checkpoint_every_s")
 
@@ -214,4 +216,41 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
         rows.append((pt.name, s))
         total += s
     return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured,
-            "timed_points": n_timed, "step_mode_factor": factor, "largest": sorted(rows, key=lambda r: -r[1])[:5]}
+            "timed_points": n_timed, "step_mode_factor": factor, "largest": sorted(rows, key=lambda r: -r[1])[:5],
+            "by_point": dict(rows)}
+
+
+def job_groups(cfg: dict) -> dict[str, str]:
+    """Each simulation point's job group: the first scene (in the workflow's order) that reads it, its fixed-g
+    points a group of their own ("gravity, fixed g")."""
+    from .sweeps import RUN_SCENES, scene_points
+
+    out: dict[str, str] = {}
+    for scene in RUN_SCENES:
+        for pt in scene_points(cfg, scene):
+            out.setdefault(pt.name, scene + (", fixed g" if pt.kind == "fixed" else ""))
+    return out
+
+
+def by_group(cfg: dict, cpu_by_point: dict[str, float]) -> dict[str, tuple[int, float]]:
+    """(runs, CPU seconds) per job group of ``cfg`` from CPU seconds by point name; points not of ``cfg``
+    are left out."""
+    groups = job_groups(cfg)
+    out: dict[str, list] = {}
+    for name, cpu in cpu_by_point.items():
+        if name in groups:
+            n, tot = out.setdefault(groups[name], [0, 0.0]), cpu
+            n[0] += 1
+            n[1] += tot
+    return {k: (v[0], v[1]) for k, v in sorted(out.items())}
+
+
+def measured_cpu_by_point(bench_dir) -> dict[str, float]:
+    """CPU seconds of every simulation benchmark file under ``bench_dir`` (a results folder's
+    benchmarks/simulate), by point name."""
+    out = {}
+    for tsv in sorted(Path(bench_dir).rglob("*.tsv")):
+        with open(tsv) as f:
+            row = next(csv.DictReader(f, delimiter="\t"))
+        out[str(tsv.relative_to(bench_dir).with_suffix(""))] = float(row.get("cpu_time") or 0.0) or float(row["s"])
+    return out
