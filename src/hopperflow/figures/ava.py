@@ -1,5 +1,7 @@
 """Cumulative exits and windowed exit counts with skewness: smooth, intermediate, avalanche flow."""
 
+from matplotlib.ticker import MaxNLocator
+
 from .common import np, plt
 
 
@@ -19,6 +21,7 @@ def draw(s):
         ax = axes[1, col]
         if counts.size:
             ax.hist(counts, bins=np.arange(-0.5, counts.max() + 1.5), color="0.6", edgecolor="k", lw=0.4)
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # windows are counted: no 0.5 of one
         ax.set_title(f"({'ghi'[col]}) skewness {float(s.count_skewness.values[k]):.2f}, "
                      f"class: {s.flow_class.values[k]}", fontsize=8, loc="left")
         ax.set_xlabel("exits per window (mean 10)")

@@ -21,4 +21,5 @@ def draw(s):
     axes[0].set_ylabel("y")
     fig.suptitle(f"Δt = {a['delta_t']:.1f} between successive exits  (r = {a['rate']:g}, s = {a['stiffness']:g})",
                  fontsize=9)
+    fig.tight_layout()  # the x labels and the suptitle inside the canvas, clear of the stamp
     return fig
