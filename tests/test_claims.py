@@ -260,7 +260,7 @@ def test_claims_refuses_bad_inputs_in_one_line(smoke_dir, tmp_path, capsys):
     run = str(next((smoke_dir / "results/smoke/runs/compliance").glob("w*.nc")))
     out = str(tmp_path / "c.csv")
     for argv, message in (
-        (["claims", *sums[:-1], "-o", out], "claims needs the alpha (results/summaries/alpha.nc) summary too"),
+        (["claims", *sums[:-1], "-o", out], "claims needs the alpha (results/<config>/summaries/alpha.nc) summary too"),
         (["claims", *sums, run, "-o", out], "is a run file, not a summary file"),
         (["claims", *sums, sums[0], "-o", out], "two simpic summaries"),
         (["claims", *sums, str(tmp_path / "none.nc"), "-o", out], "does not exist"),
