@@ -389,7 +389,7 @@ TABLES = [
     C("table-yaml", "table: a YAML file as study output", "table stability c.yaml -o t.md",
       "stability study output c.yaml is not a NetCDF file"),
     C("table-run", "table: a run as study output", "table stability run.nc -o t.md",
-      "table stability cannot be made from run.nc"),
+      "run.nc is a simulation run file, not the stability study output"),
     C("table-config-missing", "table --config a missing file", "table stability run.nc -o t.md --config none.yaml",
       "stability study config file none.yaml does not exist"),
     C("table-o-directory", "table -o an existing directory", "table stability run.nc -o outdir",

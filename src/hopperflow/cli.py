@@ -384,11 +384,15 @@ def _run_table(args) -> int:
     from . import tables
 
     what = f"{args.study} study output"
-    if preflight.netcdf_title(preflight.existing_file(args.input, what)) is None:
+    title = preflight.netcdf_title(preflight.existing_file(args.input, what))
+    if title is None:
         return _fail(f"{what} {args.input} is not a NetCDF file (expected results/<config>/studies/{args.study}.nc)")
     if args.config:
         preflight.existing_file(args.config, f"{args.study} study config")
     preflight.output_path(args.output)
+    if title.startswith("hopperflow") and "study" not in title:  # a run, a packing, a figure's summary
+        return _fail(f"{args.input} is a {title.removeprefix('hopperflow ')} file, not the {what} "
+                     f"(results/<config>/studies/{args.study}.nc, snakemake study_{args.study})")
     try:
         tables.write(args.study, args.input, args.output, args.config, args.command)
     except (KeyError, AttributeError, IndexError) as exc:
