@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from scipy import stats
 
 from hopperflow import summaries
 from hopperflow.analysis import claims, ensemble
@@ -273,18 +272,14 @@ def test_the_p_clog_page_compares_both_estimates_on_the_same_runs(smoke_dir, tmp
     assert "is not a gravity summary" in capsys.readouterr().err
 
 
-def test_positive_quantities_keep_their_intervals_above_zero(smoke_dir):
+def test_positive_quantities_keep_their_intervals_above_zero():
     """A t interval over 2 runs can reach below 0; for a positive quantity the summary clips it there (the same
-    positive values, so the same coverage) and says so in the variable's long name."""
-    gr = xr.load_dataset(smoke_dir / "results/smoke/summaries/gravity.nc")
-    for name in ("mean_g", "g_spread", "compliance_flux", "fixed_flux"):
-        lo, hi = gr[f"{name}_ci_low"].values, gr[f"{name}_ci_high"].values
-        seen = np.isfinite(lo)
-        assert seen.any() and (lo[seen] >= 0).all() and (hi[seen] >= lo[seen]).all(), name
-        assert "clipped at 0" in gr[f"{name}_ci_low"].attrs["long_name"], name
-    per = gr.mean_g_per_seed.values
-    n = np.isfinite(per).sum(-1)
-    m, sd = np.nanmean(per, -1), np.nanstd(per, -1, ddof=1)
-    t = stats.t.ppf(0.975, np.maximum(n - 1, 1))
-    two = (n >= 2) & (m - t * sd / np.sqrt(np.maximum(n, 1)) < 0)  # where the unclipped interval went below 0
-    assert np.array_equal(gr.mean_g_ci_low.values[two], np.zeros(two.sum()))
+    positive values, so the same coverage) and says so in the variable's long name; others keep theirs."""
+    grid = np.empty(3, object)
+    for i, values in enumerate(([1e-3, 5e-3], [2.0e-3, 2.1e-3], [4e-3, 6e-3, 5e-3])):
+        grid[i] = ensemble.mean_over_runs(values, rng=np.random.default_rng(i))
+    low = {p: summaries._ensemble_vars("q", ("rate",), grid, 3, "q", positive=p)["q_ci_low"] for p in (True, False)}
+    raw = low[False][1]
+    assert raw[0] < 0 < raw[1]  # 2 runs far apart: t at 1 degree of freedom reaches below 0
+    np.testing.assert_array_equal(low[True][1], np.clip(raw, 0.0, None))
+    assert "clipped at 0" in low[True][2]["long_name"] and "clipped" not in low[False][2]["long_name"]
