@@ -28,6 +28,6 @@ rule all:
 
 
 onsuccess:
-    # a packing that did not settle says so here, at the end, not only in logs/pack/*.log
+    # a packing that did not settle says so here, at the end, not only in RESULTS/logs/pack/*.log
     for line in workflow_config.unsettled_warnings(f"{RESULTS}/packings"):
         print(line, file=sys.stderr)

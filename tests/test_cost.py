@@ -29,8 +29,8 @@ def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step()
     c = 1e-7
     fixed_step = estimate(_cfg(True), c)["core_hours"]
     # no fast-forward: per step
-    assert estimate(_cfg(False), c, per_exit={"fixed": {1e-2: 1e-9}})["core_hours"] == fixed_step
-    capped = estimate(_cfg(True), c, per_exit={"fixed": {1e-2: 1e3}})["core_hours"]
+    assert estimate(_cfg(False), c, per_exit={("fixed", "lagged"): {1e-2: 1e-9}})["core_hours"] == fixed_step
+    capped = estimate(_cfg(True), c, per_exit={("fixed", "lagged"): {1e-2: 1e3}})["core_hours"]
     assert capped == pytest.approx(fixed_step, rel=1e-12)
     e = 1e-9
     cfg = _cfg(True)
@@ -41,7 +41,7 @@ def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step()
         if p.driving.mode == "compliance":
             s = min(s, e * p.droplets.n * (p.run.exits + p.run.transient_exits))
         expect += s
-    got = estimate(cfg, c, per_exit={"fixed": {1e-2: e}})["core_hours"]
+    got = estimate(cfg, c, per_exit={("fixed", "lagged"): {1e-2: e}})["core_hours"]
     assert got == pytest.approx(expect / 3600, rel=1e-12) and got < fixed_step
     assert math.isfinite(got)
 
@@ -139,7 +139,7 @@ def test_each_scene_is_costed_with_its_own_engine():
     cfg = _cfg(True)
     cfg["engine"]["integrator"]["viscous"] = "lagged"
     cfg["scenes"]["gravtime"]["engine"] = {"integrator": {"viscous": "exact", "step": "adaptive"}}
-    per_exit = {"fixed": {1e-2: e_fixed}, "adaptive": {1e-2: e_adaptive}}
+    per_exit = {("fixed", "lagged"): {1e-2: e_fixed}, ("adaptive", "lagged"): {1e-2: e_adaptive}}
     expect = 0.0
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
@@ -150,7 +150,10 @@ def test_each_scene_is_costed_with_its_own_engine():
             s = min(s, e * f * p.droplets.n * (p.run.exits + p.run.transient_exits))
         expect += s
     assert {load_params(engine_config(cfg, pt)).integrator.viscous for pt in all_points(cfg)} == {"lagged", "exact"}
-    got = estimate(cfg, c, 3.0, per_exit, scheme="lagged")["core_hours"]
+    got = estimate(cfg, {"lagged": c}, 3.0, per_exit)["core_hours"]
     assert got == pytest.approx(expect / 3600, rel=1e-12)
-    # without the scheme it was measured with, every point takes the factor (the old rule, from the top level)
-    assert estimate(cfg, c, 3.0, per_exit)["core_hours"] > got
+    assert estimate(cfg, c, 3.0, per_exit, scheme="lagged")["core_hours"] == got  # one number, its scheme named
+    # measured with the exact solve instead: the lagged points take 1/3 of it
+    exact_only = {("fixed", "exact"): {1e-2: e_fixed}, ("adaptive", "exact"): {1e-2: e_adaptive}}
+    cheaper = estimate(cfg, {"exact": c}, 3.0, exact_only)["core_hours"]
+    assert cheaper < got

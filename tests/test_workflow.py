@@ -192,6 +192,8 @@ def test_a_config_never_touches_another_configs_results(smoke_dir):
         assert (st.st_size, st.st_mtime_ns) == (size, mtime), f
     assert (smoke_dir / "results/smoke/summaries/gravity.nc").exists() and (smoke_dir / "figures/smoke").is_dir()
     assert sorted(p.name for p in (smoke_dir / "results").iterdir()) == ["config", "smoke"]
+    assert sorted(p.name for p in (smoke_dir / "figures").iterdir()) == ["config", "smoke"]
+    assert not (smoke_dir / "logs").exists() and not (smoke_dir / "benchmarks").exists()  # both inside results/
     assert _planned(snakemake(smoke_dir, "-n").stdout) == []
 
 
@@ -244,7 +246,7 @@ def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs)
 
 
 def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
-    """config/studies/paper_exact.yaml: the paper config's 369 simulations, planned under results_exact/
+    """config/studies/paper_exact.yaml: the paper config's 369 simulations, planned under results/paper+paper_exact/
     with the exact solve and fast-forward in their point configs."""
     import yaml
 
@@ -253,7 +255,7 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 369 and all(o.startswith("results_exact/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 369 and all(o.startswith("results/paper+paper_exact/runs/") for o in sim), out.stdout[-2000:]
     base = yaml.safe_load(open(d / "config/paper.yaml"))
     over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
     base["engine"]["integrator"].update(over["engine"]["integrator"])

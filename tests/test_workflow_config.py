@@ -71,7 +71,11 @@ def test_each_stack_of_config_files_names_its_own_folders():
     assert of({}, ["/elsewhere/paper.yml"]) == ("results/paper", "figures/paper")  # an edited copy: same folders
     assert of({"results_dir": "results_outlet", "figures_dir": "figures_outlet"}, []) == ("results_outlet",
                                                                                         "figures_outlet")
-    assert of({"results_dir": "mine"}, ["config/smoke.yaml"]) == ("mine", "figures/smoke")
+    assert of({"results_dir": "elsewhere/mine/"}, ["config/smoke.yaml"]) == ("elsewhere/mine", "figures/mine")
+    assert of({"figures_dir": "figs"}, ["config/smoke.yaml"]) == ("results/figs", "figs")
+    for bad in ("my config.yaml", "a{b}.yaml", ".yaml"):
+        with pytest.raises(ConfigError, match="names the results folder"):
+            of({}, [bad])
     with pytest.raises(ConfigError, match="no config file"):
         of({}, [])
 

@@ -1,10 +1,8 @@
 # The per-scene fidelity study at the paper's size, on the probe the gravtime and simpic scenes share (w/d 1.4,
 # r = 1e-3, s = 3e-5; their runs are one set), with the candidate the first study lacked: the full model's exact
 # solve at the adaptive step (exact_adaptive_outlet), beside the full model and the two adaptive models the
-# scenes run today. Written to its own results folder; over config/paper.yaml:
+# scenes run today. Over config/paper.yaml, written to results/paper+scenes_gravtime/:
 #   snakemake --cores 2 --configfile config/paper.yaml config/studies/scenes_gravtime.yaml -- study_scenes
-results_dir: results_scenes_gravtime
-figures_dir: figures_scenes_gravtime
 scenes_study:
   models:
     - name: full

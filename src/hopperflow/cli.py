@@ -255,8 +255,8 @@ def _add_estimate_cost(sub):
                    help="with --by-group: beside each group the CPU measured in this results folder's benchmark "
                         "files (the config's own finished run), and their ratio")
     s.add_argument("--viscous-factor", type=float, default=None,
-                   help="cost ratio of the config's viscous scheme to the measured one (default: 1, or the "
-                        "benchmark's exact/lagged ratio 3.7 when they differ)")
+                   help="exact/lagged cost ratio, for points whose viscous scheme the measured runs lack (default: "
+                        "3.7, the step benchmark's)")
 
 
 def _run_estimate_cost(args) -> int:
@@ -408,7 +408,7 @@ def _add_claims(sub):
                  "hopperflow.analysis.claims.")
     s.add_argument("summaries", nargs="+", help="the figure summaries (results/<config>/summaries/<name>.nc)")
     s.add_argument("-o", "--output", help="the ledger as CSV (results/<config>/claims.csv)")
-    s.add_argument("--markdown", help="the ledger as Markdown (figures/claims.md)")
+    s.add_argument("--markdown", help="the ledger as Markdown (figures/<config>/claims.md)")
     s.add_argument("--figure", help="the ledger on one page: this PDF and the PNG beside it")
     s.add_argument("--command", default="hopperflow claims", help="the command that made the files, quoted in them")
 

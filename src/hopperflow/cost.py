@@ -139,14 +139,14 @@ def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[floa
     return _median(vals), len(vals), ",".join(sorted(schemes))
 
 
-def measured_cost_per_droplet_exit(runs, step: str = "fixed") -> dict[float, float]:
-    """Fast-forward compliance runs with ``step`` steps (integrator.step): median core-seconds per
-    droplet-exit, by rate."""
+def measured_cost_per_droplet_exit(runs, step: str = "fixed", viscous: str | None = None) -> dict[float, float]:
+    """Fast-forward compliance runs with ``step`` steps (integrator.step), and the ``viscous`` scheme if given:
+    median core-seconds per droplet-exit, by rate."""
     by = {}
     for r in runs:
         p = r["p"]
         if (p.driving.mode == "compliance" and p.fastforward.enabled and r["exits"] > 0
-                and p.integrator.step == step):
+                and p.integrator.step == step and viscous in (None, p.integrator.viscous)):
             by.setdefault(float(p.driving.rate), []).append(r["cpu"] / (r["exits"] * p.droplets.n))
     return {rate: _median(v) for rate, v in sorted(by.items())}
 
@@ -172,13 +172,29 @@ def planned_steps(p) -> float:
     return run.max_time / dt if math.isfinite(run.max_time) else math.inf
 
 
-def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | None = None,
+def _other(scheme: str) -> str:
+    return "lagged" if scheme == "exact" else "exact"
+
+
+def _scaled(table: dict, key, viscous: str, exact_over_lagged: float):
+    """``table[key + (viscous,)]``, else the other scheme's entry scaled by the exact/lagged ratio; None if
+    neither was measured."""
+    if key + (viscous,) in table:
+        return table[key + (viscous,)], 1.0
+    if key + (_other(viscous),) in table:
+        return table[key + (_other(viscous),)], exact_over_lagged if viscous == "exact" else 1.0 / exact_over_lagged
+    return None, 1.0
+
+
+def estimate(cfg: dict, c, viscous_factor: float = EXACT_OVER_LAGGED, per_exit: dict | None = None,
              by_point: dict | None = None, runs: list | None = None, scheme: str | None = None) -> dict:
     """Core-hours of every simulation of ``cfg``, each point with its own merged engine (a scene's override
-    included). ``c`` was measured with the viscous scheme ``scheme``: a point with the other scheme is
-    costed at ``viscous_factor`` times it (with ``scheme`` None, every point is). ``per_exit``
-    (integrator.step -> rate -> core-s per droplet-exit) costs the fast-forward compliance runs by their
-    exits, each with the measurements of its own kind of step; ``by_point`` (point_key -> CPU s, from
+    included). ``c`` is the cost per droplet-step by viscous scheme ({"lagged": c}), or one number measured
+    with ``scheme`` (None: taken for every point's own); a point whose scheme was not measured takes the other
+    one's times ``viscous_factor``, the exact/lagged cost ratio (or its inverse). ``per_exit``
+    ((integrator.step, viscous) -> rate -> core-s per droplet-exit) costs the fast-forward compliance runs by
+    their exits, each with the measurements of its own kind of step, its scheme's or the other's scaled
+    likewise; ``by_point`` (point_key -> CPU s, from
     measured_cost_by_point) costs the points already measured with another seed; ``runs``
     (measured_runs) costs fixed-g runs measured at the same point with other stop rules by their
     expected length (planned_time), and with fixed steps only, for a config with adaptive steps,
@@ -207,9 +223,11 @@ def estimate(cfg: dict, c: float, viscous_factor: float = 1.0, per_exit: dict | 
             s = timed
             n_timed += 1
         else:
-            f = 1.0 if scheme == p.integrator.viscous else viscous_factor
-            s = c * f * p.droplets.n * planned_steps(p)
-            own = (per_exit or {}).get(p.integrator.step)
+            v = p.integrator.viscous
+            cs = c if isinstance(c, dict) else {scheme or v: c}
+            c_p, f = _scaled({(k,): x for k, x in cs.items()}, (), v, viscous_factor)
+            s = c_p * f * p.droplets.n * planned_steps(p)
+            own, f = _scaled(per_exit or {}, (p.integrator.step,), v, viscous_factor)
             if own and p.driving.mode == "compliance" and p.fastforward.enabled:
                 exits = p.run.exits + p.run.transient_exits
                 s = min(s, per_exit_at(own, p.driving.rate) * f * p.droplets.n * exits)

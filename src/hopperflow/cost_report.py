@@ -3,6 +3,9 @@ on a results folder's finished runs, in total, by job group and beside a measure
 
 from __future__ import annotations
 
+import contextlib
+from pathlib import Path
+
 from .cost import EXACT_OVER_LAGGED
 from .errors import ConfigError
 
@@ -17,6 +20,11 @@ def report(args) -> int:
         measured_runs,
     )
 
+    if args.measured and not args.by_group:
+        raise ConfigError("estimate-cost --measured compares job groups: give --by-group too")
+    if args.measured and not Path(args.measured, "benchmarks", "simulate").is_dir():
+        raise ConfigError(f"estimate-cost --measured {args.measured}: no benchmarks/simulate folder there (give a "
+                          "workflow results folder, results/<config>, of a finished run)")
     cfg = yamlio.load_file(args.workflow_config, "workflow config")
     if not isinstance(cfg, dict) or "engine" not in cfg:
         raise ConfigError(f"workflow config {args.workflow_config} has no engine: section (give config/*.yaml)")
@@ -32,23 +40,25 @@ def report(args) -> int:
         raise ConfigError(f"no run under {args.runs} gives the cost per droplet-step, which every estimate starts "
                           "from: it needs a finished run with fixed steps (integrator.step: fixed), more than 1000 "
                           "steps and no fast-forward jump (a run of config/smoke.yaml is enough)") from None
-    # each point is costed with its own engine (a scene's override merged): its viscous scheme against the one
-    # c was measured with, its kind of step for the per-exit cost
-    measured_one = "," not in scheme
-    factor = args.viscous_factor
-    if factor is None:
-        factor = EXACT_OVER_LAGGED if scheme == "lagged" else 1 / EXACT_OVER_LAGGED
+    # each point is costed with its own engine (a scene's override merged): the cost per droplet-step and per
+    # exit measured with its viscous scheme and kind of step, the other scheme's times the exact/lagged ratio
+    c_by = {}
+    for v in ("exact", "lagged"):
+        with contextlib.suppress(ValueError):
+            c_by[v] = measured_cost_per_droplet_step(args.benchmarks, args.runs,
+                                                     [r for r in runs if r["p"].integrator.viscous == v])[0]
+    factor = EXACT_OVER_LAGGED if args.viscous_factor is None else args.viscous_factor
     step = cfg.get("engine", {}).get("integrator", {}).get("step", "fixed")
-    per_exit = {k: measured_cost_per_droplet_exit(runs, k) for k in ("fixed", "adaptive")}
-    est = estimate(cfg, c, factor, per_exit, measured_cost_by_point(runs), runs,
-                   scheme=scheme if measured_one else None)
-    print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme})")
-    for kind, pe in per_exit.items():
-        if pe:
-            print(f"measured, fast-forward compliance runs with {kind} steps: core-microseconds per droplet-exit "
-                  + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in pe.items()))
-    print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours "
-          f"(points with the other viscous scheme than {scheme}: factor {factor:g}); largest runs:")
+    per_exit = {(k, v): pe for k in ("fixed", "adaptive") for v in ("exact", "lagged")
+                if (pe := measured_cost_per_droplet_exit(runs, k, v))}
+    est = estimate(cfg, c_by, factor, per_exit, measured_cost_by_point(runs), runs)
+    print(f"measured: {c * 1e6:.3f} core-microseconds per droplet-step (median of {n} runs, viscous {scheme}"
+          + ("; " + ", ".join(f"{v} {x * 1e6:.3f}" for v, x in c_by.items()) if len(c_by) > 1 else "") + ")")
+    for (kind, v), pe in per_exit.items():
+        print(f"measured, fast-forward compliance runs with {kind} steps, {v}: core-microseconds per "
+              "droplet-exit " + ", ".join(f"{e * 1e6:.0f} at r = {r:g}" for r, e in pe.items()))
+    print(f"{args.workflow_config}: {est['runs']} runs, about {est['core_hours']:.3g} core-hours (a scheme not "
+          f"measured: the other's times the exact/lagged ratio {factor:g}); largest runs:")
     for name, s in est["largest"]:
         print(f"  {name}: {s / 3600:.3g} core-hours")
     if est["measured_points"]:
@@ -60,7 +70,7 @@ def report(args) -> int:
         print(f"  {est['timed_points']} fixed-g runs costed by their expected length at the CPU per time, flux and "
               f"clog rate measured at the same point with other stop rules{how}")
     if est["measured_points"] < est["runs"] and cfg.get("engine", {}).get("fastforward", {}).get("enabled"):
-        print("  fastforward.enabled: compliance runs costed per exit" if any(per_exit.values()) else
+        print("  fastforward.enabled: compliance runs costed per exit" if per_exit else
               "  fastforward.enabled: no measured fast-forward compliance runs, so compliance runs are costed at "
               "fixed step, an upper bound")
         if not est["timed_points"]:

@@ -67,20 +67,37 @@ def prepare(config: dict, files, schema_path) -> dict:
 def config_name(files) -> str:
     """The name of a stack of config files: each file's name without ``.yaml``, joined by ``+`` in the order
     given (``config/paper.yaml config/studies/outlet5.yaml`` is ``paper+outlet5``)."""
+    import re
     from pathlib import Path
 
     names = [Path(f).name.removesuffix(".yaml").removesuffix(".yml") for f in files]
     if not names:
         raise ConfigError("workflow config: no config file given (--configfile FILE)")
+    for f, n in zip(files, names):  # the name is a folder in every job's paths and shell commands
+        if not re.fullmatch(r"[A-Za-z0-9_.-]+", n):
+            raise ConfigError(f"workflow config {f}: its name {n!r} names the results folder, so it may hold only "
+                              "letters, digits, '_', '.' and '-' (rename the file, or set results_dir and "
+                              "figures_dir)")
     return "+".join(names)
 
 
 def output_folders(config: dict, files) -> tuple[str, str]:
     """Where a config's results and figures go: ``results_dir`` and ``figures_dir`` where the config names
     them, else ``results/<name>`` and ``figures/<name>`` with the name of its stack of files (``config_name``),
-    so that two configs, or a config and an overlay of it, never write the same file."""
-    name = None if config.get("results_dir") and config.get("figures_dir") else config_name(files)
-    return (config.get("results_dir") or f"results/{name}", config.get("figures_dir") or f"figures/{name}")
+    so that two configs, or a config and an overlay of it, never write the same file. A ``results_dir``
+    given alone takes its figures to ``figures/<its last part>`` (and a ``figures_dir`` alone its results to
+    ``results/<its last part>``), never the stack's own folders."""
+    import os
+
+    res, fig = config.get("results_dir"), config.get("figures_dir")
+    if res and not fig:
+        fig = f"figures/{os.path.basename(os.path.normpath(res))}"
+    elif fig and not res:
+        res = f"results/{os.path.basename(os.path.normpath(fig))}"
+    elif not res:
+        name = config_name(files)
+        res, fig = f"results/{name}", f"figures/{name}"
+    return os.path.normpath(res), os.path.normpath(fig)
 
 
 def unsettled_warnings(folder) -> list[str]:

@@ -23,7 +23,7 @@ a level of 0.998 needs cost seconds), and counts the misses:
 The populations are the caller's: ``draw`` is a function of (rng, M, n)
 returning M ensembles of n per-run values whose population mean is
 ``truth``; ``skew_normal`` makes one with a given mean, spread and skewness,
-the shape the real per-run values have (``studies.calibration`` fits it).
+for shapes like those of the real per-run values.
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ running; relative margins but α's, which is absolute); the distributions of
 the steady exit intervals and, under compliance, of g where clogs break are
 compared by the run-permutation test (analysis.comparison.two_sample_p).
 CPU per point comes from the Snakemake benchmark files of each folder
-(``<folder>/benchmarks`` if there is one, else ``<folder>/../benchmarks``; or ``--reference-benchmarks`` and
+(``<folder>/benchmarks``, where the workflow writes them; else, for a folder of the earlier layout,
+``<folder>/../benchmarks``; or ``--reference-benchmarks`` and
 ``--candidate-benchmarks``), summed over the seeds both sides have one for.
 """
 
@@ -53,7 +54,8 @@ def matched_runs(ref: Path, cand: Path) -> dict[str, list[str]]:
 
 
 def _cpu(folder: Path, bench: Path | None, rel: str) -> float:
-    # the workflow keeps benchmark files beside results/, inside any other results_dir
+    # the workflow keeps benchmark files inside the results folder; a folder of the earlier layout (results/
+    # itself, its benchmarks beside it at the repository root) is read too
     base = bench if bench is not None else (
         folder / "benchmarks" if (folder / "benchmarks").is_dir() else folder.parent / "benchmarks")
     tsv = base / "simulate" / Path(rel).relative_to("runs").with_suffix(".tsv")
