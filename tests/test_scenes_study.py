@@ -142,6 +142,19 @@ def test_an_undefined_run_counts_against_the_model_and_p_is_the_tost_p():
     assert not scenes.equivalence(np.full(4, np.nan), cand[:3], math.nan)["passes"]  # clogs in one only
 
 
+def test_no_clog_on_either_side_is_no_difference():
+    """P_clog with no clog in any run of either model: 0 on both, no standard error; no difference detected."""
+    from hopperflow.analysis import ensemble
+
+    def no_clog(n):
+        return ensemble.Ensemble(0.0, np.zeros(n), np.full(10, np.nan), n, math.nan, n - 1.0)
+
+    row = scenes.equivalence(no_clog(8), no_clog(8), 0.0)
+    assert row["passes"] and row["diff"] == 0.0 and not row["resolvable"] and not row["undefined"]
+    clogs = ensemble.Ensemble(0.01, np.full(8, 0.01), np.full(10, np.nan), 8, 0.002, 7.0)
+    assert not scenes.equivalence(no_clog(8), clogs, 0.0)["passes"]  # clogs on one side only: not this case
+
+
 def test_a_row_the_full_models_noise_cannot_resolve_passes_only_without_a_detected_difference():
     rng = np.random.default_rng(3)
     z = rng.standard_normal(4)

@@ -237,9 +237,10 @@ def equivalence(full, cand, margin: float) -> dict:
     (its interval for a zero difference, t sqrt(2) SE_full, narrower than the margin); this depends on
     the full model's runs only, so a noisier candidate cannot make a row unresolvable.  ``passes``:
     equivalent where resolvable; where not, no difference detected (a weaker statement, which the
-    table names).  A run whose observable is undefined (a fit that failed, no clog seen) counts
-    against the model: any such run on either side fails, unless it is undefined in every run of both
-    (``undefined``: nothing to compare, the figure draws neither).
+    table names).  A run whose observable is undefined (a fit that failed) counts against the model: any
+    such run on either side fails, unless it is undefined in every run of both (``undefined``: nothing to
+    compare, the figure draws neither). P_clog with no clog in any run of either side is 0 on both, with
+    no standard error: no difference detected, so it passes (not resolvable).
     """
     f, c = Side.of(full), Side.of(cand)
     out = {"diff": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_equivalence": math.nan,
@@ -249,6 +250,11 @@ def equivalence(full, cand, margin: float) -> dict:
         return {**out, "undefined": True, "passes": True}
     defined = f.complete and c.complete
     d = float(c.estimate - f.estimate)
+    if (defined and min(f.n, c.n) >= 2 and f.estimate == 0.0 == c.estimate
+            and not (math.isfinite(f.var) or math.isfinite(c.var))):
+        # P_clog with no clog seen in any run of either (a high g): both estimates 0, each with an exact upper
+        # bound only; two Poisson counts of 0 differ by nothing a test can detect
+        return {**out, "diff": 0.0, "passes": True}
     if f.n < 2 or c.n < 2 or not math.isfinite(margin) or not (math.isfinite(f.var) and math.isfinite(c.var)):
         return {**out, "diff": d}  # no standard error (a pooled fit needs ensemble.MIN_RUNS_BOOTSTRAP runs)
     se = math.sqrt(f.var + c.var)
