@@ -7,7 +7,8 @@
 # were sized on the ledger (docs/performance.md, "The paper config's ensemble").
 # The engine below is the top level's (RK4 dt = 0.1, the lagged viscous solve, fast-forward; intervala and the
 # packings run it); each scene the fidelity study measured runs its chosen model over it (scenes: ... engine,
-# below): the outlet and adaptive steps for most, the full model for gravtime.
+# below): the full model for gravity and gravtime, the exact solve at adaptive steps with the outlet for alpha
+# and simpdf, adaptive steps for simpic.
 # Before the ensembles became its default it ran one seed, 1000 exits per run (git log config/paper.yaml): the
 # studies in docs/ that name an earlier commit ran that config.
 engine:
@@ -26,9 +27,11 @@ resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # l
 scenes:
   chamber: {exit_width: 1.4}
   # Each studied scene runs the model the per-scene fidelity study chose for it (docs/generated/scenes.md,
-  # snakemake study_scenes): the ensemble's adaptive step with the original code's outlet for gravity, alpha
-  # and simpdf; the same without the outlet for simpic; the full model (exact solve, outlet) for gravtime,
-  # which no cheaper model matched. The engines are those models' overrides of the engine above.
+  # snakemake study_scenes, rerun with the observables module's estimators): the exact solve at the adaptive
+  # step with the original code's outlet for alpha and simpdf; the adaptive step without the outlet for simpic;
+  # the full model (exact solve, outlet, fixed steps) for gravity and gravtime, which no cheaper model matched
+  # (gravity: the pooled 90th percentile of g at w/d 2, r = 1e-3; gravtime: the 10th at s = 3e-5). The engines
+  # are those models' overrides of the engine above.
   simpic:
     exit_width: 1.4
     rate: 1.0e-3
@@ -41,28 +44,28 @@ scenes:
     stiffness: 3.0e-5   # simpic's s: the paper's r = 1e-3 curve is that run
     rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     seeds: [1, 2, 3, 4, 5, 6]
-    engine: {hopper: {outlet_length: 5.0, outlet_walls: true}, integrator: {viscous: exact}}
+    engine: &full {hopper: {outlet_length: 5.0, outlet_walls: true}, integrator: {viscous: exact}}
   simpdf:
     exit_width: 1.4
     stiffness: 1.0e-4
     rates: [1.0e-3, 1.0e-2, 3.0e-2]
-    engine: &adaptive_outlet
+    engine: &exact_adaptive_outlet
       fastforward: {preconditioner: ilu, reuse_list: true}
       hopper: {outlet_length: 5.0, outlet_walls: true}
-      integrator: {step: adaptive}
+      integrator: {step: adaptive, viscous: exact}
   gravity:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
     g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
-    engine: *adaptive_outlet
+    engine: *full
   alpha:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]
-    engine: *adaptive_outlet
+    engine: *exact_adaptive_outlet
 # Speed versus accuracy at the paper's size (snakemake study_accuracy --configfile config/paper.yaml):
 # the issue's reference scene, 500 droplets, tighter reference and longer statistical runs than config.yaml.
 accuracy:
