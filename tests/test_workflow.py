@@ -246,7 +246,7 @@ def test_study_overlays_narrow_the_accuracy_study(tmp_path, base, overlay, runs)
 
 
 def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
-    """config/studies/paper_exact.yaml: the paper config's 369 simulations, planned under results/paper+paper_exact/
+    """config/studies/paper_exact.yaml: the paper config's 465 simulations, planned under results/paper+paper_exact/
     with the exact solve and fast-forward in their point configs."""
     import yaml
 
@@ -255,7 +255,7 @@ def test_exact_overlay_moves_the_paper_config_to_its_own_results(tmp_path):
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml", "config/studies/paper_exact.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    assert len(sim) == 369 and all(o.startswith("results/paper+paper_exact/runs/") for o in sim), out.stdout[-2000:]
+    assert len(sim) == 465 and all(o.startswith("results/paper+paper_exact/runs/") for o in sim), out.stdout[-2000:]
     base = yaml.safe_load(open(d / "config/paper.yaml"))
     over = yaml.safe_load(open(d / "config/studies/paper_exact.yaml"))
     base["engine"]["integrator"].update(over["engine"]["integrator"])
@@ -269,12 +269,13 @@ def test_the_paper_config_plans_eight_seeds_of_every_sweep_point_with_the_ensemb
     d = copy_workflow(tmp_path)
     out = snakemake(d, "-n", "--configfile", "config/paper.yaml")
     sim = [o for r, o in _planned(out.stdout) if r == "simulate"]
-    # 42 sweep points (gravity 14 compliance + 18 fixed g, alpha's s-sweep 10 more), gravtime 4 rates x 6 seeds,
-    # simpic 8 seeds (claim 1), intervala 1
-    assert len(sim) == 8 * 42 + 6 * 4 + 8 + 1, out.stdout[-2000:]
+    # 54 sweep points (gravity 14 compliance + 18 fixed g; alpha, on a model of its own, its 12 rates and 10 more
+    # stiffnesses), gravtime 4 rates x 6 seeds, simpic 8 seeds (claim 1), intervala 1
+    assert len(sim) == 8 * 54 + 6 * 4 + 8 + 1, out.stdout[-2000:]
     assert all(o.startswith("results/paper/runs/") for o in sim), sim[:3]
-    assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 43  # _v: a scene's engine
-    # (42 sweep points and simpic)
+    assert sum(re.search(r"_seed8(_v[0-9a-f]{8})?\.nc$", o) is not None for o in sim) == 55  # _v: a scene's engine
+    # (54 sweep points and simpic)
+    from hopperflow import sweeps
     from hopperflow.sweeps import all_points, engine_config
 
     def deep(a, b):  # as Snakemake merges config files given one after another
@@ -287,8 +288,13 @@ def test_the_paper_config_plans_eight_seeds_of_every_sweep_point_with_the_ensemb
         cfg = deep(cfg, yaml.safe_load(open(d / f)))
     fixed = next(pt for pt in all_points(cfg) if pt.kind == "fixed")
     eng = engine_config(cfg, fixed)
-    assert eng["integrator"]["step"] == "adaptive" and eng["run"]["clogs"] == 20 and eng["run"]["max_time"] == 5e5
-    assert eng["run"]["exits"] == 300 and eng["fastforward"] == {"enabled": True, "preconditioner": "ilu",
-                                                                  "reuse_list": True}
+    # gravity's fixed-g points run the full model: fixed steps, the exact solve, the outlet
+    assert eng["integrator"].get("step", "fixed") == "fixed" and eng["integrator"]["viscous"] == "exact"
+    assert eng["hopper"]["outlet_length"] == 5.0 and eng["run"]["clogs"] == 20 and eng["run"]["max_time"] == 5e5
+    assert eng["run"]["exits"] == 300 and eng["fastforward"] == {"enabled": True}
+    alpha = next(pt for pt in sweeps.scene_points(cfg, "alpha"))  # the exact solve at adaptive steps
+    a_eng = engine_config(cfg, alpha)
+    assert a_eng["integrator"]["step"] == "adaptive" and a_eng["integrator"]["viscous"] == "exact"
+    assert a_eng["fastforward"] == {"enabled": True, "preconditioner": "ilu", "reuse_list": True}
     simpic = next(pt for pt in all_points(cfg) if pt.tag == "simpic")
     assert engine_config(cfg, simpic)["run"]["exits"] == 600  # its figure's 553-exit window whole
