@@ -32,14 +32,13 @@ geometries).
 
 from __future__ import annotations
 
-import csv
 import itertools
 import math
 from pathlib import Path
 
 from .analysis import observables as obs
 from .params import fixed_steps, load_params
-from .runfile import open_run, run_config
+from .runfile import bench_cpu, open_run, run_config
 from .sweeps import all_points, engine_config
 
 
@@ -50,10 +49,8 @@ def measured_runs(bench_dir, runs_dir) -> list[dict]:
         nc = Path(runs_dir) / tsv.relative_to(bench_dir).with_suffix(".nc")
         if not nc.exists():
             continue
-        with open(tsv) as f:
-            row = next(csv.DictReader(f, delimiter="\t"))
         with open_run(nc, lazy=True) as ds:
-            out.append({"cpu": float(row.get("cpu_time") or 0.0) or float(row["s"]),
+            out.append({"cpu": bench_cpu(tsv),
                         "p": load_params(run_config(ds)), "steps": int(ds.n_steps),
                         "exits": obs.clog_counts(ds)[1], "time": float(ds.final_time),
                         "clogs": obs.clog_counts(ds)[0],
@@ -254,21 +251,16 @@ def by_group(cfg: dict, cpu_by_point: dict[str, float]) -> dict[str, tuple[int, 
     """(runs, CPU seconds) per job group of ``cfg`` from CPU seconds by point name; points not of ``cfg``
     are left out."""
     groups = job_groups(cfg)
-    out: dict[str, list] = {}
+    out: dict[str, tuple[int, float]] = {}
     for name, cpu in cpu_by_point.items():
         if name in groups:
-            n, tot = out.setdefault(groups[name], [0, 0.0]), cpu
-            n[0] += 1
-            n[1] += tot
-    return {k: (v[0], v[1]) for k, v in sorted(out.items())}
+            n, total = out.get(groups[name], (0, 0.0))
+            out[groups[name]] = (n + 1, total + cpu)
+    return dict(sorted(out.items()))
 
 
 def measured_cpu_by_point(bench_dir) -> dict[str, float]:
     """CPU seconds of every simulation benchmark file under ``bench_dir`` (a results folder's
     benchmarks/simulate), by point name."""
-    out = {}
-    for tsv in sorted(Path(bench_dir).rglob("*.tsv")):
-        with open(tsv) as f:
-            row = next(csv.DictReader(f, delimiter="\t"))
-        out[str(tsv.relative_to(bench_dir).with_suffix(""))] = float(row.get("cpu_time") or 0.0) or float(row["s"])
-    return out
+    return {str(tsv.relative_to(bench_dir).with_suffix("")): bench_cpu(tsv)
+            for tsv in sorted(Path(bench_dir).rglob("*.tsv"))}

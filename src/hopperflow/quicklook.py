@@ -23,7 +23,6 @@ EXITS_PER_WINDOW = 10  # fixed g: the exit rate over time in windows holding thi
 MIN_WINDOWS, MAX_WINDOWS = 5, 100
 
 
-
 def _exit_rate(t: np.ndarray, t_end: float) -> tuple[np.ndarray, np.ndarray]:
     """Exits per unit time in equal windows of (0, t_end] holding EXITS_PER_WINDOW on average (between
     MIN_WINDOWS and MAX_WINDOWS of them): (window centres, rates)."""

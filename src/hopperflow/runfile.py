@@ -42,3 +42,13 @@ def open_run(path, lazy: bool = False) -> xr.Dataset:
 def run_config(ds) -> dict:
     """The config a run (or packing) file was made with, as the mapping it was given (its ``config`` attribute)."""
     return yaml.safe_load(ds.attrs["config"])
+
+
+def bench_cpu(tsv) -> float:
+    """CPU seconds of one job from its Snakemake benchmark file (wall seconds if it has no CPU column): what a run
+    cost, read by the cost model and the studies."""
+    import csv
+
+    with open(tsv) as f:
+        row = next(csv.DictReader(f, delimiter="\t"))
+    return float(row.get("cpu_time") or 0.0) or float(row["s"])

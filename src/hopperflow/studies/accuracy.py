@@ -49,7 +49,7 @@ from ..output import cf_dataset
 from ..params import ConfigError, load_params
 from ..provenance import file_attrs, provenance
 from ..radii import CUT_SIGMAS
-from ..runfile import open_run
+from ..runfile import bench_cpu, open_run
 from ..stability import dt_limit
 from ..sweeps import Point, engine_config, merge_config
 
@@ -267,13 +267,6 @@ def _candidate_vars(cands):
 
 # ---- statistical errors -------------------------------------------------------
 # (each run's observables and samples, and their estimates over runs, are analysis.observables')
-
-
-def bench_cpu(tsv) -> float:
-    """CPU seconds of one job from its Snakemake benchmark file (wall seconds if it has no CPU column)."""
-    with open(tsv) as f:
-        row = next(csv.DictReader(f, delimiter="\t"))
-    return float(row.get("cpu_time") or 0.0) or float(row["s"])
 
 
 def statistical_table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:

@@ -34,8 +34,7 @@ from ..analysis.ensemble import keyed_rng
 from ..analysis.observables import point_estimate, run_samples
 from ..output import write_text_atomic
 from ..provenance import module_command
-from ..runfile import open_run
-from .accuracy import bench_cpu
+from ..runfile import bench_cpu, open_run
 from .scenes import ABSOLUTE, Side, equivalence
 
 MARGINS = {"mean_g": 0.05, "flux": 0.05, "alpha": 0.15, "p_clog": 0.25}

@@ -46,7 +46,7 @@ from ..analysis import observables as obs
 from ..output import atomic_file, cf_dataset, csv_text, write_atomic
 from ..params import ConfigError, load_params
 from ..provenance import file_attrs, provenance
-from ..runfile import open_run
+from ..runfile import bench_cpu, open_run
 from ..sweeps import (
     check_override,
     config_digest,
@@ -58,7 +58,6 @@ from ..sweeps import (
     study_model_engines,
     study_model_seeds,
 )
-from .accuracy import bench_cpu
 
 TITLE = "hopperflow per-scene fidelity study"
 CONFIDENCE = 0.90  # two one-sided 5% tests
