@@ -1,4 +1,4 @@
-"""The cost model behind ``hopperflow estimate-cost`` (cost.py)."""
+"""The cost model behind ``hopperflow estimate-cost`` (cost.py): a run costs t0 + N e X + N a_k S + b_k J."""
 
 import math
 
@@ -6,154 +6,170 @@ import pytest
 import yaml
 from conftest import ROOT
 
-from hopperflow.cost import estimate, per_exit_at, planned_steps
+from hopperflow import cost
 from hopperflow.params import load_params
 from hopperflow.sweeps import all_points, engine_config
 
-
-def test_per_exit_cost_is_log_linear_between_measured_rates_and_clamped_beyond():
-    e = {1e-3: 4.0, 1e-1: 1.0}
-    assert per_exit_at(e, 1e-3) == 4.0 and per_exit_at(e, 1e-1) == 1.0
-    assert per_exit_at(e, 1e-2) == pytest.approx(2.5, rel=1e-12)  # halfway in log r
-    assert per_exit_at(e, 1e-5) == 4.0 and per_exit_at(e, 1.0) == 1.0
+T0, E, A, B = 3.0, 1e-5, 1e-7, 2e-6  # overhead, per droplet-exit, per droplet-step, per unit of time jumped
 
 
-def _cfg(ff: bool) -> dict:
+def _params(mode="compliance", x=1e-3, n=100, step="fixed", viscous="lagged", width=1.4, **run):
+    drv = {"mode": mode, "rate": x} if mode == "compliance" else {"mode": mode, "g": x}
+    return load_params({"droplets": {"n": n}, "driving": drv, "hopper": {"exit_width": width},
+                        "integrator": {"step": step, "viscous": viscous}, "run": run,
+                        "fastforward": {"enabled": True}})
+
+
+def _run(p, steps, time, jumped, exits, clogs=0, a=A, b=B):
+    """A measured run whose CPU is the model's exactly."""
+    return {"cpu": T0 + p.droplets.n * (E * exits + a * steps) + b * jumped, "p": p, "steps": steps, "exits": exits,
+            "clogs": clogs, "time": time, "jumped": jumped}
+
+
+def test_the_fit_recovers_the_overhead_and_each_kinds_costs_across_sizes():
+    runs = []
+    for n, steps, jumped, exits in ((100, 1e5, 1e4, 100), (500, 3e5, 2e5, 400), (150, 5e4, 9e5, 30),
+                                    (500, 2e4, 1e3, 250)):
+        runs.append(_run(_params(n=n), steps, steps * 0.1 + jumped, jumped, exits))
+        runs.append(_run(_params(n=n, step="adaptive", viscous="exact"), steps, steps + jumped, jumped, exits // 2,
+                         a=5 * A, b=3 * B))
+    fit = cost.fit_costs(runs)
+    lag, ex = cost.kind(runs[0]["p"]), cost.kind(runs[1]["p"])
+    assert fit.t0 == pytest.approx(T0, rel=1e-6) and fit.e == pytest.approx(E, rel=1e-6)
+    assert fit.a[lag] == pytest.approx(A, rel=1e-6) and fit.b[lag] == pytest.approx(B, rel=1e-6)
+    assert fit.a[ex] == pytest.approx(5 * A, rel=1e-6) and fit.b[ex] == pytest.approx(3 * B, rel=1e-6)
+    # a kind never measured: the same step's other scheme times the exact/lagged ratio, and it is named
+    a, b, sub = fit.rates(cost.kind(_params(viscous="exact")), 3.7)
+    assert a == pytest.approx(3.7 * A, rel=1e-6) and "x 3.7" in sub
+    a, b, sub = fit.rates(cost.kind(_params(step="adaptive", viscous="lagged")), 4.0)
+    assert a == pytest.approx(5 * A / 4.0, rel=1e-6)
+    assert fit.rates(lag)[2] is None
+
+
+def test_curves_are_log_log_between_points_and_power_laws_beyond():
+    pts = {1e-3: 100.0, 1e-2: 10.0}  # y = 0.1 / x
+    assert cost._curve(pts, 3e-3, power_law=True) == pytest.approx(0.1 / 3e-3, rel=1e-9)
+    assert cost._curve(pts, 1e-1, power_law=True) == pytest.approx(1.0, rel=1e-9)
+    assert cost._curve(pts, 1e-4, power_law=True) == pytest.approx(1e3, rel=1e-9)
+    # linear in log x between, the nearest value beyond
+    assert cost._curve(pts, math.sqrt(1e-5), power_law=False) == pytest.approx(55.0, rel=1e-9)
+    assert cost._curve(pts, 1e-5, power_law=False) == 100.0 and cost._curve(pts, 1.0, power_law=False) == 10.0
+    assert cost._curve({0.5: 7.0}, 9.0, power_law=True) == 7.0
+
+
+def test_a_planned_compliance_runs_time_follows_its_exits_and_the_measured_flowing_time_per_exit():
+    # measured: 200 exits at r = 1e-3 in 2e5 time units (kappa 1), 50 of flowing time per exit
+    runs = [_run(_params(x=1e-3), 1e5, 2e5, 2e5 - 1e4, 200), _run(_params(x=1e-2), 1e5, 2e4, 2e4 - 8e3, 200)]
+    flow = cost.Flow(runs)
+    assert flow.kappa == pytest.approx(1.0)
+    p = _params(x=1e-3, n=500, exits=300, transient_exits=100, width=2.0)  # nearest width: 1.4's runs
+    flowing, jumped, passed = flow.times(p)
+    assert flowing == pytest.approx(400 * 50.0) and flowing + jumped == pytest.approx(400 / 1e-3) and passed == 400
+    # at a high rate the flowing time is the whole run
+    fast = flow.times(_params(x=1.0, exits=300, transient_exits=100))
+    assert fast[1] == 0.0 and fast[0] == pytest.approx(400.0)
+    # a run capped by max_time passes the exits that fit in it
+    assert flow.times(p.replace({"run.max_time": 1e5}))[2] == pytest.approx(100.0)
+    # without fast-forward nothing is jumped
+    p_noff = p.replace({"fastforward.enabled": False})
+    assert flow.times(p_noff) == (pytest.approx(4e5), 0.0, pytest.approx(400.0))
+    assert flow.times(_params(mode="fixed", x=0.01)) is None  # no fixed-g run measured
+
+
+def test_a_planned_fixed_g_run_stops_at_the_first_of_its_exits_clogs_and_max_time():
+    # measured at g = 0.01: 100 exits, 10 clogs in 1e4, flowing half of it: q = 0.02, c = 0.1, phi = 0.5
+    runs = [_run(_params(mode="fixed", x=0.01), 1e5, 1e4, 5e3, 100, clogs=10)]
+    flow = cost.Flow(runs)
+    by_exits = flow.times(_params(mode="fixed", x=0.01, exits=40, transient_exits=0, clogs=20, max_time=1e9))
+    assert by_exits == (pytest.approx(2e3), pytest.approx(2e3), pytest.approx(40))  # 2e3 flowing, as long clogged
+    by_clogs = flow.times(_params(mode="fixed", x=0.01, exits=1000, transient_exits=0, clogs=5, max_time=1e9))
+    assert sum(by_clogs[:2]) == pytest.approx(50 / 0.02 / 0.5) and by_clogs[2] == pytest.approx(50)  # 5 clogs: 50 exits
+    capped = flow.times(_params(mode="fixed", x=0.01, exits=1000, transient_exits=0, clogs=500, max_time=3e3))
+    assert sum(capped[:2]) == pytest.approx(3e3) and capped[0] == pytest.approx(1.5e3)
+    assert capped[2] == pytest.approx(30)
+
+
+def _smoke(ff: bool = True) -> dict:
     with open(ROOT / "config/smoke.yaml") as f:
         cfg = yaml.safe_load(f)
     cfg["engine"]["fastforward"] = {"enabled": ff}
     return cfg
 
 
-def test_fast_forward_compliance_runs_are_costed_by_exits_capped_at_fixed_step():
-    c = 1e-7
-    fixed_step = estimate(_cfg(True), c)["core_hours"]
-    # no fast-forward: per step
-    assert estimate(_cfg(False), c, per_exit={("fixed", "lagged"): {1e-2: 1e-9}})["core_hours"] == fixed_step
-    capped = estimate(_cfg(True), c, per_exit={("fixed", "lagged"): {1e-2: 1e3}})["core_hours"]
-    assert capped == pytest.approx(fixed_step, rel=1e-12)
-    e = 1e-9
-    cfg = _cfg(True)
-    expect = 0.0
+def _smoke_runs(cfg):
+    """One measured run per driving of the smoke config, by the model."""
+    out, seen = [], set()
+    for pt in all_points(cfg):
+        p = load_params(engine_config(cfg, pt)).replace({"run.seed": 99})
+        if cost.point_key(p) in seen:
+            continue
+        seen.add(cost.point_key(p))
+        exits = p.run.exits + p.run.transient_exits
+        t = exits / p.driving.rate if p.driving.mode == "compliance" else 10.0 * exits
+        out.append(_run(p, t / p.integrator.dt / 2, t, t / 2, exits))
+    return out
+
+
+def test_the_estimate_of_a_config_is_the_model_summed_over_its_points():
+    cfg = _smoke()
+    runs = _smoke_runs(cfg)
+    est = cost.estimate(cfg, [dict(r, p=r["p"].replace({"run.exits": r["p"].run.exits + 1})) for r in runs])
+    assert est["measured_points"] == 0 and not est["substitutes"]
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
-        s = c * p.droplets.n * planned_steps(p)
-        if p.driving.mode == "compliance":
-            s = min(s, e * p.droplets.n * (p.run.exits + p.run.transient_exits))
-        expect += s
-    got = estimate(cfg, c, per_exit={("fixed", "lagged"): {1e-2: e}})["core_hours"]
-    assert got == pytest.approx(expect / 3600, rel=1e-12) and got < fixed_step
-    assert math.isfinite(got)
-
-
-def test_per_exit_costs_come_from_fast_forward_compliance_runs_only():
-    from hopperflow.cost import measured_cost_per_droplet_exit
-
-    def run(mode, ff, rate, cpu, exits):
-        drv = {"mode": mode, "rate": rate} if mode == "compliance" else {"mode": mode, "g": 0.01}
-        p = load_params({"droplets": {"n": 100}, "driving": drv, "fastforward": {"enabled": ff}})
-        return {"cpu": cpu, "p": p, "steps": 10**5, "exits": exits, "jumped": 1.0}
-
-    runs = [run("compliance", True, 1e-3, 10.0, 100), run("compliance", True, 1e-3, 30.0, 100),
-            run("compliance", True, 1e-3, 20.0, 100), run("compliance", False, 1e-3, 1e3, 100),
-            run("fixed", True, 1e-3, 1e3, 100), run("compliance", True, 1e-2, 5.0, 50)]
-    assert measured_cost_per_droplet_exit(runs) == {1e-3: pytest.approx(20.0 / 1e4), 1e-2: pytest.approx(1e-3)}
-    # adaptive steps are their own cost model: neither kind of run costs the other
-    adaptive = dict(run("compliance", True, 1e-3, 4.0, 100), p=load_params(
-        {"droplets": {"n": 100}, "driving": {"mode": "compliance", "rate": 1e-3}, "fastforward": {"enabled": True},
-         "integrator": {"step": "adaptive"}}))
-    assert measured_cost_per_droplet_exit(runs + [adaptive]) == measured_cost_per_droplet_exit(runs)
-    assert measured_cost_per_droplet_exit(runs + [adaptive], "adaptive") == {1e-3: pytest.approx(4.0 / 1e4)}
+        t = (p.run.exits + p.run.transient_exits) / p.driving.rate if p.driving.mode == "compliance" else None
+        if t is not None and math.isfinite(t):
+            flowing, jumped, passed = cost.Flow(runs).times(p)
+            f, k = est["fit"], cost.kind(p)
+            want = f.t0 + p.droplets.n * (f.e * passed + f.a[k] * flowing / p.integrator.dt) + f.b[k] * jumped
+            assert est["by_point"][pt.name] == pytest.approx(want, rel=1e-4)
+    assert est["core_hours"] == pytest.approx(sum(est["by_point"].values()) / 3600)
 
 
 def test_points_measured_with_another_seed_are_costed_at_their_measured_cpu():
-    from hopperflow.cost import measured_cost_by_point, point_key
-
-    cfg = _cfg(True)
+    cfg = _smoke()
     cfg["seeds"] = [1, 2, 3]
-    pts = [load_params(engine_config(cfg, pt)) for pt in all_points(cfg)]
-    seed1 = [p for p in pts if p.run.seed == 1]
-    first = seed1[0]
-    # three other seeds of the first point measured, with another checkpoint interval: the median is used
-    runs = [{"cpu": cpu, "p": first.replace({"run.seed": seed, "run.checkpoint_every_s": 5.0})}
-            for cpu, seed in ((100.0, 7), (300.0, 8), (200.0, 9))]
-    by_point = measured_cost_by_point(runs)
-    assert by_point == {point_key(first): 200.0}
-    c = 1e-7
-    est = estimate(cfg, c, by_point=by_point)
-    same = [p for p in pts if point_key(p) == point_key(first)]
-    assert est["measured_points"] == len(same) == 3  # one per seed
-    rest = sum(c * p.droplets.n * planned_steps(p) for p in pts if point_key(p) != point_key(first))
-    assert est["core_hours"] == pytest.approx((3 * 200.0 + rest) / 3600, rel=1e-12)
-    # another scheme is another point
-    other = {"cpu": 1.0, "p": first.replace({"integrator.viscous": "exact" if first.integrator.viscous == "lagged"
-                                                                   else "lagged"})}
-    assert estimate(cfg, c, by_point=measured_cost_by_point([other]))["measured_points"] == 0
+    runs = _smoke_runs(cfg)
+    first = load_params(engine_config(cfg, all_points(cfg)[0]))
+    runs = runs[1:] + [dict(runs[0], cpu=cpu, p=first.replace({"run.seed": seed, "run.checkpoint_every_s": 5.0}))
+             for cpu, seed in ((100.0, 7), (300.0, 8), (200.0, 9))]
+    est = cost.estimate(cfg, runs)
+    same = [pt.name for pt in all_points(cfg)
+            if cost.point_key(load_params(engine_config(cfg, pt))) == cost.point_key(first)]
+    assert len(same) == 3 and all(est["by_point"][n] == 200.0 for n in same)
+    # the smoke runs themselves (seed 99) are the other points' measurements too
+    assert est["measured_points"] == len(all_points(cfg))
 
 
-def test_fixed_g_runs_are_costed_by_their_expected_length_and_the_step_mode_factor():
-    """A fixed-g point measured with other stop rules: its flux, clog rate and CPU per time give the planned
-    run's length (the first of max_time, its exits, its clogs) and cost; adaptive steps at a point measured
-    only at fixed step take the adaptive/fixed factor measured at another point."""
-    from hopperflow.cost import planned_time, point_rates, step_mode_factor
-
-    def run(g, step, cpu, time, exits, clogs, **stops):
-        p = load_params({"droplets": {"n": 100}, "driving": {"mode": "fixed", "g": g},
-                         "integrator": {"step": step}, "run": {"exits": 50, "clogs": 5, "max_time": 1e5, **stops}})
-        return {"cpu": cpu, "p": p, "steps": 10**5, "exits": exits, "jumped": 0.0, "time": time, "clogs": clogs}
-
-    runs = [run(0.01, "fixed", 100.0, 1e4, 200, 10), run(0.02, "fixed", 50.0, 1e4, 400, 2),
-            run(0.02, "adaptive", 10.0, 1e4, 380, 2)]
-    rates = point_rates(runs)
-    assert step_mode_factor(runs) == pytest.approx(0.2)
-    planned = load_params({"droplets": {"n": 100}, "driving": {"mode": "fixed", "g": 0.01},
-                           "run": {"exits": 1000, "transient_exits": 100, "clogs": 20, "max_time": 1e6}})
-    own = rates[planned.digest(exclude=("run.seed", "run.checkpoint_every_s", "run.exits", "run.transient_exits",
-                                         "run.clogs", "run.max_time"))]
-    assert own["flux"] == pytest.approx(0.02) and own["clog_rate"] == pytest.approx(1e-3)
-    assert planned_time(planned, own) == pytest.approx(2e4)  # 20 clogs come before 1100 exits (5.5e4)
-    est = estimate(_cfg(False), 1e-6, runs=runs)
-    assert est["step_mode_factor"] == pytest.approx(0.2) and est["timed_points"] == 0  # smoke's points differ
+def test_each_scene_is_costed_with_its_own_engine_kind():
+    cfg = _smoke()
+    runs = [dict(r, p=r["p"].replace({"run.exits": r["p"].run.exits + 1})) for r in _smoke_runs(cfg)]
+    base = cost.estimate(cfg, runs)
+    cfg["scenes"]["gravtime"]["engine"] = {"integrator": {"viscous": "exact"}}
+    est = cost.estimate(cfg, runs, 3.0)
+    assert list(est["substitutes"]) == ["fixed steps, exact, jacobi"]
+    flow = cost.Flow(runs)
+    exact = [pt for pt in all_points(cfg) if load_params(engine_config(cfg, pt)).integrator.viscous == "exact"]
+    assert exact and est["core_hours"] > base["core_hours"]
+    for pt in exact:
+        p = load_params(engine_config(cfg, pt))
+        flowing, jumped, passed = flow.times(p)
+        f, lagged = est["fit"], cost.kind(p.replace({"integrator.viscous": "lagged"}))
+        want = (f.t0 + p.droplets.n * (f.e * passed + 3.0 * f.a[lagged] * flowing / p.integrator.dt)
+                + f.b[lagged] * jumped)
+        assert est["by_point"][pt.name] == pytest.approx(want, rel=1e-4)
 
 
-def test_a_results_folder_of_adaptive_runs_only_gets_a_clear_refusal(monkeypatch, tmp_path, capsys):
-    from hopperflow import cli, cost
+def test_a_config_with_no_runs_to_calibrate_on_is_refused(tmp_path, capsys):
+    from hopperflow import cli
 
-    p = load_params({"droplets": {"n": 100}, "integrator": {"step": "adaptive"}})
-    monkeypatch.setattr(cost, "measured_runs", lambda *a: [{"cpu": 1.0, "p": p, "steps": 10**5, "exits": 10,
-                                                           "time": 1e3, "clogs": 0, "jumped": 0.0}])
-    with pytest.raises(ValueError, match="no finished runs"):
-        cost.measured_cost_per_droplet_step("b", "r", cost.measured_runs())
     wf = tmp_path / "wf.yaml"
     wf.write_text((ROOT / "config/smoke.yaml").read_text())
-    assert cli.main(["estimate-cost", str(wf), "--benchmarks", "b", "--runs", "r"]) == 2
+    (tmp_path / "b").mkdir()
+    (tmp_path / "r").mkdir()
+    assert cli.main(["estimate-cost", str(wf), "--benchmarks", str(tmp_path / "b"), "--runs",
+                     str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
-    assert "cost per droplet-step" in err and "integrator.step: fixed" in err and len(err.strip().splitlines()) == 1
-
-
-def test_each_scene_is_costed_with_its_own_engine():
-    """A scene whose override changes the viscous scheme or the kind of step is costed with its own: the
-    factor applies to its points only, and its fast-forward compliance runs take the per-exit cost measured
-    with its kind of step."""
-    c, e_fixed, e_adaptive = 1e-7, 1e-9, 1e-10
-    cfg = _cfg(True)
-    cfg["engine"]["integrator"]["viscous"] = "lagged"
-    cfg["scenes"]["gravtime"]["engine"] = {"integrator": {"viscous": "exact", "step": "adaptive"}}
-    per_exit = {("fixed", "lagged"): {1e-2: e_fixed}, ("adaptive", "lagged"): {1e-2: e_adaptive}}
-    expect = 0.0
-    for pt in all_points(cfg):
-        p = load_params(engine_config(cfg, pt))
-        f = 3.0 if p.integrator.viscous == "exact" else 1.0
-        s = c * f * p.droplets.n * planned_steps(p)
-        if p.driving.mode == "compliance":
-            e = e_adaptive if p.integrator.step == "adaptive" else e_fixed
-            s = min(s, e * f * p.droplets.n * (p.run.exits + p.run.transient_exits))
-        expect += s
-    assert {load_params(engine_config(cfg, pt)).integrator.viscous for pt in all_points(cfg)} == {"lagged", "exact"}
-    got = estimate(cfg, {"lagged": c}, 3.0, per_exit)["core_hours"]
-    assert got == pytest.approx(expect / 3600, rel=1e-12)
-    assert estimate(cfg, c, 3.0, per_exit, scheme="lagged")["core_hours"] == got  # one number, its scheme named
-    # measured with the exact solve instead: the lagged points take 1/3 of it
-    exact_only = {("fixed", "exact"): {1e-2: e_fixed}, ("adaptive", "exact"): {1e-2: e_adaptive}}
-    cheaper = estimate(cfg, {"exact": c}, 3.0, exact_only)["core_hours"]
-    assert cheaper < got
+    assert "no finished runs" in err and len(err.strip().splitlines()) == 1
+    with pytest.raises(ValueError, match="no measured runs"):
+        cost.fit_costs([])

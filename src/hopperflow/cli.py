@@ -244,19 +244,20 @@ def _run_show(args) -> int:
 def _add_estimate_cost(sub):
     s = _command(sub, "estimate-cost", "core-hours of a workflow config, from measured benchmark files")
     s.add_argument("workflow_config", help="a workflow config (config/*.yaml)")
-    s.add_argument("--results", default="results/config",
+    s.add_argument("--results", action="append",
                    help="a workflow results folder whose finished runs calibrate the estimate (default: the "
-                        "default config's, results/config); its benchmarks/simulate and runs unless given")
-    s.add_argument("--benchmarks", help="Snakemake benchmark files of runs (default: RESULTS/benchmarks/simulate)")
-    s.add_argument("--runs", help="the runs those benchmarks measured (default: RESULTS/runs)")
+                        "default config's, results/config); give it again to pool several")
+    s.add_argument("--benchmarks",
+                   help="Snakemake benchmark files of runs, instead of a results folder's benchmarks/simulate")
+    s.add_argument("--runs", help="the runs those benchmarks measured, instead of a results folder's runs")
     s.add_argument("--by-group", action="store_true",
                    help="the estimate per job group (scene; gravity's fixed-g runs apart)")
     s.add_argument("--measured", metavar="RESULTS",
                    help="with --by-group: beside each group the CPU measured in this results folder's benchmark "
                         "files (the config's own finished run), and their ratio")
     s.add_argument("--viscous-factor", type=float, default=None,
-                   help="exact/lagged cost ratio, for points whose viscous scheme the measured runs lack (default: "
-                        "3.7, the step benchmark's)")
+                   help="exact/lagged cost ratio, for an engine kind measured only with the other viscous scheme "
+                        "(default: 3.7, the step benchmark's)")
 
 
 def _run_estimate_cost(args) -> int:

@@ -1,67 +1,223 @@
-"""Estimate a configuration's cost from measured benchmark files.
+"""Estimate a workflow config's CPU from the benchmark files of finished runs.
 
-Model: a run costs c x N x steps core-seconds, with c (core-seconds per
-droplet-step) measured from finished runs (Snakemake ``benchmark:`` files
-and the runs' own step counts) and the step count of a planned run
-estimated from its stop rules:
-- compliance: (exits + transient_exits) / r / dt  (outflow at the imposed rate);
-- fixed g: max_time / dt  (an upper bound: clogs or exits may stop it sooner).
-Measured c comes from runs with one viscous scheme; ``viscous_factor``
-rescales it for the other (the benchmark's exact/lagged ratio).  Runs that
-took implicit (fast-forward) steps are left out of c.
+A run costs
 
-With fast-forward a compliance run's cost follows its exits, not its
-simulated time, so a planned one is costed per exit instead: e(r) x N x
-(exits + transient_exits), e(r) the median core-seconds per droplet-exit of
-the measured fast-forward compliance runs at rate r with the config's kind
-of steps (integrator.step: fixed or adaptive; linear in log r between
-measured rates, the nearest one beyond them), never more than its
-fixed-step cost.  Adaptive steps have no step count to plan, so c comes
-from fixed-step runs only, and an adaptive run without a per-exit or
-per-point measurement is costed at fixed step, an upper bound.  Fixed-g runs stay at fixed step up to max_time, an upper
-bound: their flowing stretches get no fast-forward.
+    cpu = t0 + N e X + N a_k S + b_k J   core-seconds,
 
-A planned run whose parameters equal a measured run's but for the seed (and
-the checkpoint interval) is costed at the median measured CPU of those runs
-instead: the estimate for more seeds of a finished config is then its own
-measurement, which no per-step or per-exit model matches (fixed-g runs stop
-at their clog or exit counts long before max_time; flux at fixed g depends
-on the column above the exit, so it does not carry over between
-geometries).
+t0 the overhead of one job (start-up, loading the packing, writing the run), N its droplets, X the droplets
+that passed (each exit replaces a droplet and rebuilds the neighbour list, work in N), S its explicit steps,
+J the simulated time it fast-forwarded through, and a_k, b_k the cost per droplet-step and per unit of time
+jumped of its engine kind k: the kind of step, the viscous scheme and the fast-forward solver
+(preconditioner, list reuse).  The jump term has no N: its cost per unit time came out alike at 150 and 500
+droplets (docs/performance.md, "Estimating a config's cost").  t0, e, a_k and b_k are fitted by
+non-negative least squares to the measured runs (their benchmark CPU, exits, steps and jumped time), so the
+fit carries across sweeps but not to a kind it has never seen: a kind not measured takes the same step's
+other viscous scheme times the exact/lagged ratio, else the costliest measured kind, and is named in the
+report.
+
+A planned run's X, S and J come from its stop rules and the flow measured in the calibration runs at the
+nearest exit width (any size, any kind: the flow is the physics', not the engine's):
+- compliance: simulated time T = kappa (exits + transient_exits) / r, kappa the measured median of
+  T r / exits; flowing time F = min(T, exits x f(r)), f the flowing time per exit;
+- fixed g: flowing flux q(g), clogs per exit c(g) and flowing fraction phi(g); the run stops at
+  E = min(exits, clogs / c) exits, T = min(max_time, E / (q phi)), F = phi T;
+- J = T - F (without fast-forward F = T, J = 0); S = F / dt with fixed steps, F times the steps per
+  flowing time measured with adaptive steps (same driving, nearest width) with adaptive ones.
+f and q are interpolated linearly in log-log between measured points and by a power law through the two
+nearest beyond them; c, phi and the steps per time linearly in the log of r or g, the nearest value beyond.
+
+A planned run whose parameters equal a measured run's but for the seed (and the checkpoint interval) is
+costed at the median measured CPU of those runs instead: more seeds of a finished config are then costed by
+their own measurement.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from .analysis import observables as obs
-from .params import fixed_steps, load_params
+from .params import load_params
 from .runfile import bench_cpu, open_run, run_config
 from .sweeps import all_points, engine_config
 
+EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 us (docs/performance.md)
+
+# parameters that leave the expected cost of a run unchanged
+SAME_POINT_EXCLUDE = ("run.seed", "run.checkpoint_every_s")
+
 
 def measured_runs(bench_dir, runs_dir) -> list[dict]:
-    """Every finished run with a benchmark file: CPU seconds, parameters, steps, exits, jumped time."""
+    """Every finished run with a benchmark file: CPU seconds, parameters, steps, exits, clogs, simulated and
+    jumped time."""
     out = []
     for tsv in sorted(Path(bench_dir).rglob("*.tsv")):
         nc = Path(runs_dir) / tsv.relative_to(bench_dir).with_suffix(".nc")
         if not nc.exists():
             continue
         with open_run(nc, lazy=True) as ds:
-            out.append({"cpu": bench_cpu(tsv),
-                        "p": load_params(run_config(ds)), "steps": int(ds.n_steps),
-                        "exits": obs.clog_counts(ds)[1], "time": float(ds.final_time),
-                        "clogs": obs.clog_counts(ds)[0],
+            clogs, exits = obs.clog_counts(ds)
+            out.append({"cpu": bench_cpu(tsv), "p": load_params(run_config(ds)), "steps": int(ds.n_steps),
+                        "exits": exits, "clogs": clogs, "time": float(ds.final_time),
                         "jumped": float(ds.attrs.get("fastforward_jumped_time", 0.0))})
     return out
 
 
-EXACT_OVER_LAGGED = 3.7  # python -m hopperflow.bench, N = 500: 185.7 / 50.8 us (docs/performance.md)
+def kind(p) -> tuple:
+    """The engine kind whose per-step and per-jump costs a run shares: (step, viscous, preconditioner, list
+    reuse)."""
+    return (p.integrator.step, p.integrator.viscous, p.fastforward.preconditioner, bool(p.fastforward.reuse_list))
 
-# parameters that leave the expected cost of a run unchanged
-SAME_POINT_EXCLUDE = ("run.seed", "run.checkpoint_every_s")
+
+def kind_name(k: tuple) -> str:
+    return f"{k[0]} steps, {k[1]}, {k[2]}" + (", list reuse" if k[3] else "")
+
+
+@dataclass
+class CostFit:
+    """t0 (core-s per job), e (core-s per droplet-exit), a (kind -> core-s per droplet-step), b (kind -> core-s
+    per unit of time jumped), from ``runs`` runs."""
+    t0: float
+    e: float
+    a: dict
+    b: dict
+    runs: int
+
+    def rates(self, k: tuple, exact_over_lagged: float = EXACT_OVER_LAGGED) -> tuple[float, float, str | None]:
+        """(a, b, substitute) for kind ``k``: its own, else the same step's other scheme scaled, else the
+        costliest measured kind; substitute names the kind used when it is not ``k``."""
+        if k in self.a:
+            return self.a[k], self.b[k], None
+        for other in self.a:
+            if other[0] == k[0] and other[2:] == k[2:] and other[1] != k[1]:
+                f = exact_over_lagged if k[1] == "exact" else 1.0 / exact_over_lagged
+                return self.a[other] * f, self.b[other], f"{kind_name(other)} x {f:.3g}"
+        worst = max(self.a, key=lambda o: self.a[o])
+        return self.a[worst], max(self.b.values()), f"{kind_name(worst)} (the costliest measured)"
+
+
+def fit_costs(runs) -> CostFit:
+    """Non-negative least squares of every run's CPU on (1, N X, N S per kind, J per kind)."""
+    from scipy.optimize import nnls
+
+    if not runs:
+        raise ValueError("no measured runs to fit the cost model to")
+    kinds = sorted({kind(r["p"]) for r in runs})
+    cols = 2 + 2 * len(kinds)
+    x = np.zeros((len(runs), cols))
+    for i, r in enumerate(runs):
+        j = kinds.index(kind(r["p"]))
+        n = r["p"].droplets.n
+        x[i, 0] = 1.0
+        x[i, 1] = n * r["exits"]
+        x[i, 2 + j] = n * r["steps"]
+        x[i, 2 + len(kinds) + j] = r["jumped"]
+    scale = np.where(x.max(axis=0) > 0, x.max(axis=0), 1.0)  # columns of comparable size for the solver
+    coef, _ = nnls(x / scale, np.array([r["cpu"] for r in runs]))
+    coef = coef / scale
+    return CostFit(float(coef[0]), float(coef[1]), {k: float(coef[2 + j]) for j, k in enumerate(kinds)},
+                   {k: float(coef[2 + len(kinds) + j]) for j, k in enumerate(kinds)}, len(runs))
+
+
+def _curve(points: dict[float, float], x: float, power_law: bool) -> float:
+    """``points`` (x -> y) at ``x``: linear in log x (and log y with ``power_law``) between them; beyond them a
+    power law through the two nearest (``power_law``) or the nearest value."""
+    xs = sorted(points)
+    if len(xs) == 1:
+        return points[xs[0]]
+    lx = np.log(xs)
+    ys = np.array([points[v] for v in xs], dtype=float)
+    if not power_law:
+        return float(np.interp(math.log(x), lx, ys))
+    ly = np.log(np.maximum(ys, 1e-300))
+    t = math.log(x)
+    if lx[0] < t < lx[-1]:
+        return float(np.exp(np.interp(t, lx, ly)))
+    i, j = (0, 1) if t <= lx[0] else (-2, -1)
+    slope = (ly[j] - ly[i]) / (lx[j] - lx[i])
+    return float(np.exp(ly[i] + slope * (t - lx[i])))
+
+
+def _median(vals):
+    return float(np.median(vals))
+
+
+def _driver(p) -> float:
+    return float(p.driving.rate if p.driving.mode == "compliance" else p.driving.g)
+
+
+class Flow:
+    """The flow measured in the calibration runs, by driving mode and exit width: what a planned run's
+    simulated, flowing and jumped time are estimated from."""
+
+    def __init__(self, runs):
+        self.by: dict[tuple, dict[float, list]] = {}
+        for r in runs:
+            if r["time"] > 0 and r["exits"] > 0:
+                p = r["p"]
+                key = (p.driving.mode, float(p.hopper.exit_width))
+                self.by.setdefault(key, {}).setdefault(_driver(p), []).append(r)
+        comp = [r for pts in self._mode("compliance") for rs in pts.values() for r in rs]
+        self.kappa = _median([r["time"] * r["p"].driving.rate / r["exits"] for r in comp]) if comp else 1.0
+
+    def _mode(self, mode):
+        return [pts for (m, _), pts in self.by.items() if m == mode]
+
+    def _nearest(self, mode: str, width: float) -> dict[float, list] | None:
+        widths = [w for (m, w) in self.by if m == mode]
+        if not widths:
+            return None
+        return self.by[(mode, min(widths, key=lambda w: abs(w - width)))]
+
+    def times(self, p) -> tuple[float, float, float] | None:
+        """(flowing time, jumped time, droplets passed) of planned run ``p``; None where no run with its
+        driving was measured."""
+        pts = self._nearest(p.driving.mode, float(p.hopper.exit_width))
+        if pts is None:
+            return None
+        run, x = p.run, _driver(p)
+        exits = run.exits + run.transient_exits
+
+        def per_point(f):
+            return {v: _median([f(r) for r in rs]) for v, rs in pts.items()}
+
+        flowing = {v: [r for r in rs if r["time"] > r["jumped"]] for v, rs in pts.items()}
+        if p.driving.mode == "compliance":
+            needed = self.kappa * exits / x
+            t = min(run.max_time, needed)
+            f = _curve({v: _median([(r["time"] - r["jumped"]) / r["exits"] for r in rs])
+                        for v, rs in flowing.items() if rs}, x, power_law=True)
+            flow, passed = min(t, exits * f), exits * t / needed
+        else:
+            q = _curve({v: _median([r["exits"] / (r["time"] - r["jumped"]) for r in rs])
+                        for v, rs in flowing.items() if rs}, x, power_law=True)
+            c = _curve(per_point(lambda r: r["clogs"] / r["exits"]), x, power_law=False)
+            phi = min(1.0, max(1e-3, _curve(per_point(lambda r: 1.0 - r["jumped"] / r["time"]), x,
+                                            power_law=False)))
+            stop = min(exits, run.clogs / c) if c > 0 else exits
+            t = min(run.max_time, stop / (q * phi))
+            flow, passed = phi * t, q * phi * t
+        if not p.fastforward.enabled:
+            return t, 0.0, passed
+        return flow, t - flow, passed
+
+    def steps_per_time(self, p, runs_of_kind) -> float:
+        """Explicit steps per unit of flowing time: 1/dt at fixed steps; with adaptive steps the measured
+        ratio of adaptive runs with the same driving at the nearest width, else 1/dt."""
+        if p.integrator.step == "fixed":
+            return 1.0 / p.integrator.dt
+        same = [r for r in runs_of_kind if r["p"].driving.mode == p.driving.mode and r["time"] > r["jumped"]]
+        if not same:
+            return 1.0 / p.integrator.dt
+        width = min({float(r["p"].hopper.exit_width) for r in same}, key=lambda w: abs(w - p.hopper.exit_width))
+        by: dict[float, list] = {}
+        for r in same:
+            if float(r["p"].hopper.exit_width) == width:
+                by.setdefault(_driver(r["p"]), []).append(r["steps"] / (r["time"] - r["jumped"]))
+        return _curve({v: _median(s) for v, s in by.items()}, _driver(p), power_law=False)
 
 
 def point_key(p) -> str:
@@ -77,162 +233,36 @@ def measured_cost_by_point(runs) -> dict[str, float]:
     return {k: _median(v) for k, v in by.items()}
 
 
-def _median(vals):
-    vals = sorted(vals)
-    return vals[len(vals) // 2]
-
-
-# ...and the stop rules too: a fixed-g run's cost per simulated time, flux and clog rate do not depend on them
-STOPS_EXCLUDE = SAME_POINT_EXCLUDE + ("run.exits", "run.transient_exits", "run.clogs", "run.max_time")
-
-
-def point_rates(runs) -> dict[str, dict]:
-    """Fixed-g runs by point (stop rules and seed aside): median CPU per simulated time, flux and clog rate."""
-    by: dict[str, list] = {}
-    for r in runs:
-        if r["p"].driving.mode == "fixed" and r["time"] > 0:
-            by.setdefault(r["p"].digest(exclude=STOPS_EXCLUDE), []).append(r)
-    return {k: {"cpu_per_time": _median([r["cpu"] / r["time"] for r in v]),
-                "flux": _median([r["exits"] / r["time"] for r in v]),
-                "clog_rate": _median([r["clogs"] / r["time"] for r in v])} for k, v in by.items()}
-
-
-def planned_time(p, rates: dict) -> float:
-    """A fixed-g run's expected length: the first of max_time, its exits at the measured flux and its clogs at
-    the measured clog rate."""
-    run = p.run
-    t = [run.max_time]
-    if rates["flux"] > 0:
-        t.append((run.exits + run.transient_exits) / rates["flux"])
-    if rates["clog_rate"] > 0:
-        t.append(run.clogs / rates["clog_rate"])
-    return min(t)
-
-
-def step_mode_factor(runs) -> float | None:
-    """Median ratio of adaptive to fixed-step CPU per simulated time over the fixed-g points measured both ways."""
-    fixed, adaptive = {}, {}
-    for r in runs:
-        p = r["p"]
-        if p.driving.mode != "fixed" or r["time"] <= 0:
-            continue
-        key = fixed_steps(p).digest(exclude=STOPS_EXCLUDE)
-        (adaptive if p.integrator.step == "adaptive" else fixed).setdefault(key, []).append(r["cpu"] / r["time"])
-    ratios = [_median(adaptive[k]) / _median(fixed[k]) for k in adaptive if k in fixed]
-    return _median(ratios) if ratios else None
-
-
-def measured_cost_per_droplet_step(bench_dir, runs_dir, runs=None) -> tuple[float, int, str]:
-    """Median core-seconds per droplet-step over finished runs, the count, and the scheme used."""
-    vals, schemes = [], set()
-    for r in measured_runs(bench_dir, runs_dir) if runs is None else runs:
-        # short runs are dominated by start-up; fast-forwarded ones spent CPU on implicit steps,
-        # which n_steps (explicit steps) does not count; adaptive ones on their error estimates
-        if r["steps"] > 1000 and r["jumped"] == 0.0 and r["p"].integrator.step == "fixed":
-            vals.append(r["cpu"] / (r["steps"] * r["p"].droplets.n))
-            schemes.add(r["p"].integrator.viscous)
-    if not vals:
-        raise ValueError(f"no finished runs with benchmark files under {bench_dir} and {runs_dir}")
-    return _median(vals), len(vals), ",".join(sorted(schemes))
-
-
-def measured_cost_per_droplet_exit(runs, step: str = "fixed", viscous: str | None = None) -> dict[float, float]:
-    """Fast-forward compliance runs with ``step`` steps (integrator.step), and the ``viscous`` scheme if given:
-    median core-seconds per droplet-exit, by rate."""
-    by = {}
-    for r in runs:
-        p = r["p"]
-        if (p.driving.mode == "compliance" and p.fastforward.enabled and r["exits"] > 0
-                and p.integrator.step == step and viscous in (None, p.integrator.viscous)):
-            by.setdefault(float(p.driving.rate), []).append(r["cpu"] / (r["exits"] * p.droplets.n))
-    return {rate: _median(v) for rate, v in sorted(by.items())}
-
-
-def per_exit_at(per_exit: dict[float, float], rate: float) -> float:
-    """e(r): linear in log r between the measured rates, the nearest measured value beyond them."""
-    rates = sorted(per_exit)
-    if rate <= rates[0]:
-        return per_exit[rates[0]]
-    if rate >= rates[-1]:
-        return per_exit[rates[-1]]
-    for lo, hi in itertools.pairwise(rates):
-        if lo <= rate <= hi:
-            w = (math.log(rate) - math.log(lo)) / (math.log(hi) - math.log(lo))
-            return (1 - w) * per_exit[lo] + w * per_exit[hi]
-    raise AssertionError("unreachable")
-
-
-def planned_steps(p) -> float:
-    run, dt = p.run, p.integrator.dt
-    if p.driving.mode == "compliance":
-        return (run.exits + run.transient_exits) / p.driving.rate / dt
-    return run.max_time / dt if math.isfinite(run.max_time) else math.inf
-
-
-def _other(scheme: str) -> str:
-    return "lagged" if scheme == "exact" else "exact"
-
-
-def _scaled(table: dict, key, viscous: str, exact_over_lagged: float):
-    """``table[key + (viscous,)]``, else the other scheme's entry scaled by the exact/lagged ratio; None if
-    neither was measured."""
-    if key + (viscous,) in table:
-        return table[key + (viscous,)], 1.0
-    if key + (_other(viscous),) in table:
-        return table[key + (_other(viscous),)], exact_over_lagged if viscous == "exact" else 1.0 / exact_over_lagged
-    return None, 1.0
-
-
-def estimate(cfg: dict, c, viscous_factor: float = EXACT_OVER_LAGGED, per_exit: dict | None = None,
-             by_point: dict | None = None, runs: list | None = None, scheme: str | None = None) -> dict:
-    """Core-hours of every simulation of ``cfg``, each point with its own merged engine (a scene's override
-    included). ``c`` is the cost per droplet-step by viscous scheme ({"lagged": c}), or one number measured
-    with ``scheme`` (None: taken for every point's own); a point whose scheme was not measured takes the other
-    one's times ``viscous_factor``, the exact/lagged cost ratio (or its inverse). ``per_exit``
-    ((integrator.step, viscous) -> rate -> core-s per droplet-exit) costs the fast-forward compliance runs by
-    their exits, each with the measurements of its own kind of step, its scheme's or the other's scaled
-    likewise; ``by_point`` (point_key -> CPU s, from
-    measured_cost_by_point) costs the points already measured with another seed; ``runs``
-    (measured_runs) costs fixed-g runs measured at the same point with other stop rules by their
-    expected length (planned_time), and with fixed steps only, for a config with adaptive steps,
-    times the adaptive/fixed factor measured where both were (step_mode_factor)."""
-    total = 0.0
-    rows = []
-    n_measured = n_timed = 0
-    rates = point_rates(runs) if runs else {}
-    factor = step_mode_factor(runs) if runs else None
+def estimate(cfg: dict, runs: list, exact_over_lagged: float = EXACT_OVER_LAGGED) -> dict:
+    """CPU of every simulation of ``cfg`` (each point with its own merged engine, a scene's override included)
+    by the model above, calibrated on ``runs`` (measured_runs)."""
+    fit = fit_costs(runs)
+    flow = Flow(runs)
+    by_point = measured_cost_by_point(runs)
+    adaptive = [r for r in runs if r["p"].integrator.step == "adaptive"]
+    rows, substitutes, unmeasured_driving = {}, {}, set()
+    n_measured = 0
     for pt in all_points(cfg):
         p = load_params(engine_config(cfg, pt))
-        measured = by_point.get(point_key(p)) if by_point else None
-        timed = None
-        if measured is None and p.driving.mode == "fixed" and rates:
-            own = rates.get(p.digest(exclude=STOPS_EXCLUDE))
-            if own is not None:
-                timed = own["cpu_per_time"] * planned_time(p, own)
-            elif p.integrator.step == "adaptive" and factor is not None:
-                base = rates.get(fixed_steps(p).digest(exclude=STOPS_EXCLUDE))
-                if base is not None:
-                    timed = factor * base["cpu_per_time"] * planned_time(p, base)
-        if measured is not None:
-            s = measured
+        if point_key(p) in by_point:
+            rows[pt.name] = by_point[point_key(p)]
             n_measured += 1
-        elif timed is not None:
-            s = timed
-            n_timed += 1
+            continue
+        a, b, sub = fit.rates(kind(p), exact_over_lagged)
+        if sub:
+            substitutes[kind_name(kind(p))] = sub
+        times = flow.times(p)
+        if times is None:  # no run with this driving: fixed steps to max_time, an upper bound
+            unmeasured_driving.add(p.driving.mode)
+            flowing, jumped, passed = (p.run.max_time if math.isfinite(p.run.max_time) else math.inf), 0.0, 0.0
         else:
-            v = p.integrator.viscous
-            cs = c if isinstance(c, dict) else {scheme or v: c}
-            c_p, f = _scaled({(k,): x for k, x in cs.items()}, (), v, viscous_factor)
-            s = c_p * f * p.droplets.n * planned_steps(p)
-            own, f = _scaled(per_exit or {}, (p.integrator.step,), v, viscous_factor)
-            if own and p.driving.mode == "compliance" and p.fastforward.enabled:
-                exits = p.run.exits + p.run.transient_exits
-                s = min(s, per_exit_at(own, p.driving.rate) * f * p.droplets.n * exits)
-        rows.append((pt.name, s))
-        total += s
-    return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured,
-            "timed_points": n_timed, "step_mode_factor": factor, "largest": sorted(rows, key=lambda r: -r[1])[:5],
-            "by_point": dict(rows)}
+            flowing, jumped, passed = times
+        steps = flowing * flow.steps_per_time(p, [r for r in adaptive if kind(r["p"]) == kind(p)] or adaptive)
+        rows[pt.name] = fit.t0 + p.droplets.n * fit.e * passed + p.droplets.n * a * steps + b * jumped
+    total = sum(rows.values())
+    return {"core_hours": total / 3600.0, "runs": len(rows), "measured_points": n_measured, "fit": fit,
+            "substitutes": substitutes, "unmeasured_driving": sorted(unmeasured_driving),
+            "largest": sorted(rows.items(), key=lambda r: -r[1])[:5], "by_point": rows}
 
 
 def job_groups(cfg: dict) -> dict[str, str]:
