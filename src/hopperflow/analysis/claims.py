@@ -466,14 +466,16 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
                          "at matched mean flux (the nearest fixed g with a ratio, within a factor "
                          f"{MATCHED_FLUX_FACTOR:g})",
                          "fixed-g runs closer to exponential (> 0)", "sign",
-                         "pooled likelihood ratios; interval: bootstrap over runs", POSITIVE, diff))
+                         "pooled likelihood ratios, the fixed-g runs' from flowing intervals only (none spanning a "
+                         "clog); interval: bootstrap over runs", POSITIVE, diff))
     out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
                      "compliance runs change class with flux (< 0)", "sign", _trend("rates"), NEGATIVE,
                      spearman(rates, lr_c)))
     g_lr = gs[has_lr]
     g_range = f", g = {g_lr.min():g} to {g_lr.max():g} (those with a ratio)" if g_lr.size else ""
     out.append(Claim(_id("9c", w), "gravity", _scene(w=w) + g_range, "rho(g, likelihood ratio) of fixed-g runs",
-                     "fixed-g runs do not change class with flux", f"|rho| <= {NO_TREND_RHO:g}", _trend("fixed g"),
+                     "fixed-g runs do not change class with flux", f"|rho| <= {NO_TREND_RHO:g}",
+                     _trend("fixed g") + " of likelihood ratios from flowing intervals only (none spanning a clog)",
                      Band(-NO_TREND_RHO, NO_TREND_RHO),
                      spearman(g_lr, [m for m, ok in zip(lr_f, has_lr, strict=True) if ok])))
     out.append(Claim(_id("10", w), "ava (g-i)", scene, "rho(r, skewness of exits per window)",
@@ -494,7 +496,8 @@ def gravity_claims(sums: Mapping) -> list[Claim]:
         gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
         pc = [p_clog_of(gr, exit_width=w, g=g) for g in gs]
         out.append(Claim(_id("6a", w), "gravity (b)", _scene(w=w), "rho(g, P_clog)", "P_clog falls as g rises (< 0)",
-                         "sign", _trend("fixed g"), NEGATIVE, spearman(gs, pc)))
+                         "sign", _trend("fixed g") + "; P_clog censored: clogs over every droplet passed", NEGATIVE,
+                         spearman(gs, pc)))
     if widths.size >= 2 and gr.g.size:
         narrow, wide = widths.min(), widths.max()
         out.append(Claim("6b", "gravity (b)", f"w/d = {narrow:g} / {wide:g}", "sum over g of P_clog, narrow over wide",

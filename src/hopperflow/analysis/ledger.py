@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import ensemble
+from . import claim_digests, ensemble
 from .claims import AGREES, COLUMNS, CONFIDENCE, DISAGREES, MIN_SEEDS, UNRESOLVED, Claim
 
 
@@ -67,6 +67,10 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
         f"{ensemble.min_runs_bootstrap(first)} runs at every point for Holm's first step here "
         f"({tested} claims, level {first:.4g}); t and F intervals need {MIN_SEEDS} runs.", "",
     ]
+    digests = {c.claim_id: claim_digests.digest(claim_digests.definition(c)) for c in claims}
+    lines += [f"Claim set digest `{claim_digests.set_digest(digests)}`: each claim's digest (beside its test, "
+              "below) hashes its figure, quantity, method, the paper's words, its band and its test, the texts "
+              "fixed before the data (hopperflow.analysis.claim_digests).", ""]
     if figure:
         lines += [f"![the claims]({figure})", ""]
     head = ["claim", "figure", "scene", "quantity", "estimate", "interval", "level", "method", "n", "paper",
@@ -84,5 +88,28 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
                  f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     lines += ["", "How each quantity is measured (`test`):", ""]
-    lines += [f"- {c.claim_id}: {c.test}" for c in claims]
+    lines += [f"- {c.claim_id} [{digests[c.claim_id]}]: {c.test}" for c in claims]
+    lines += deviations_section(claims)
     return "\n".join(lines) + "\n"
+
+
+def deviations_section(claims: Sequence[Claim]) -> list[str]:
+    """The claims whose definition moved since the first published ledger, with the reasons declared in
+    claim_digests and the verdicts under both definitions."""
+    rows = claim_digests.deviations(claim_digests.current_from_claims(claims))
+    lines = ["", "## Deviations from the first published ledger", "",
+             f"The first published ledger is `docs/generated/claims.md` at {claim_digests.PUBLISHED_AT}. A claim "
+             "whose digest differs from its digest there is listed as `changed`, with the declared reason and its "
+             "verdict then (on the runs of then) and now; `earlier` marks a rule changed after a verdict had been "
+             "seen but before that ledger, so declared and not detected; `new` and `removed` claims are listed "
+             "too.", ""]
+    general = [f"- {g}" for g in claim_digests.GENERAL]
+    if not rows:
+        return lines + ["None by definition."] + ([""] + general if general else [])
+    lines += ["| claim | what | reason | verdict then | verdict now | digest then | digest now |",
+              "|---|---|---|---|---|---|---|"]
+    for d in rows:
+        cells = [d["claim_id"], d["kind"], d["reason"] or "**undeclared**", d["published_verdict"], d["verdict"],
+                 d["published_digest"], d["digest"]]
+        lines.append("| " + " | ".join(str(x).replace("|", "\\|") for x in cells) + " |")
+    return lines + ([""] + general if general else [])

@@ -1,0 +1,151 @@
+"""Claims fixed before the data: each claim's definition, its digest, and the deviations from the first
+published ledger.
+
+A claim's definition is what the ledger prints of it before any number: its figure, quantity, interval
+method, the paper's words, the band it is judged by (``agrees if``) and how the quantity is measured
+(``test``).  Its digest is a hash of those six texts; the claim set's digest a hash of every claim's.  The
+definitions come from the code (claims.py); the first published ledger's are read back from its page
+(``parse_ledger``) and kept in ``published_claims.json``: the committed ``docs/generated/claims.md`` of
+f544938, the ledger as it stood when the verdicts issue was filed.
+
+A claim whose digest differs from its published one is a deviation: the ledger lists it with the reason
+declared here (``DEVIATIONS``) and its verdict under both definitions (the published verdict on the data of
+then, the new one on the data of now).  A test refuses a changed claim with no declared reason.  Some rules
+were changed after verdicts were seen but before that ledger was published; they are declared too, marked
+as earlier (``EARLIER``), so that the list is whole.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+FIELDS = ("figure", "quantity", "method", "paper", "agrees_if", "test")
+PUBLISHED_FILE = Path(__file__).with_name("published_claims.json")
+PUBLISHED_AT = "f544938"  # the commit whose docs/generated/claims.md is the first published ledger
+
+# Reasons for the claims whose definition moved after the first published ledger, by claim id or by the id's
+# stem (before its -w/-r suffix).  Each names the change and the issue that made it.
+DEVIATIONS: dict[str, str] = {
+    "6a": "P_clog per point is the censored estimate, clogs over every droplet passed (the droplets after a run's "
+          "last clog counted), not clogs over the exits before the last clog (the observables issue)",
+    "6b": "the same censored P_clog in both sums (the observables issue)",
+    "9a": "fixed-g likelihood ratios from flowing intervals only (an interval spanning a clog and its arch reset "
+          "left out) (the observables issue)",
+    "9c": "fixed-g likelihood ratios from flowing intervals only (the observables issue)",
+}
+# Rules changed after verdicts were seen, before the first published ledger: declared, not detected.
+EARLIER: dict[str, str] = {
+    "9a": "the matched fixed-g flux must lie within a factor 2 of the rate (else unresolved), added at 300eece "
+          "after a ledger had compared r = 1e-4 with a fixed-g flux ten times higher (9a-w2 disagreed there)",
+    "9c": "the fixed g whose runs give no likelihood ratio (too few steady intervals) are skipped, added at "
+          "89bebf1 after a ledger had shown 9c-w1.4 undefined",
+    "1": "claims 1a and 1b read the simpic scene's own runs, every seed, to 600 steady exits (300eece), where "
+         "earlier ledgers had read other runs",
+}
+# Changes after the data that touch every claim of a kind, not one definition.
+GENERAL: tuple[str, ...] = (
+    "Every bootstrap claim's replicates: the resampling streams are keyed by the point's parameter values and "
+    "the claim's id, where they followed a point's index in its grid and the claims' order (the observables "
+    "issue); on the same runs the claims that read no P_clog and no fixed-g interval kept their estimates, and "
+    "their intervals moved in the third digit at most.",
+)
+
+
+def digest(definition: Mapping[str, str]) -> str:
+    """12 hex digits of SHA-256 over the definition's texts, in FIELDS order."""
+    text = json.dumps([str(definition[k]) for k in FIELDS], ensure_ascii=False)
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def set_digest(digests: Mapping[str, str]) -> str:
+    """The claim set's digest: over every (claim id, digest), sorted by id."""
+    return hashlib.sha256(json.dumps(sorted(digests.items())).encode()).hexdigest()[:12]
+
+
+def definition(claim) -> dict[str, str]:
+    """A Claim's definition, the texts the ledger page prints for it."""
+    return {"figure": claim.figure, "quantity": claim.quantity, "method": claim.measured.method,
+            "paper": claim.paper_value, "agrees_if": f"{claim.tolerance} {claim.band.text()}", "test": claim.test}
+
+
+def _cells(row: str) -> list[str]:
+    """A Markdown table row's cells, escaped pipes restored."""
+    parts = re.split(r"(?<!\\)\|", row.strip())[1:-1]
+    return [p.strip().replace("\\|", "|") for p in parts]
+
+
+TEST_LINE = re.compile(r"^- (?P<id>[^:\s]+)(?: \[[0-9a-f]{12}\])?: (?P<test>.*)$")
+
+
+def parse_ledger(md: str) -> dict[str, dict]:
+    """Claim id -> {"definition": ..., "verdict": ...} from a ledger page (ledger.markdown)."""
+    lines = md.splitlines()
+    head = next(i for i, ln in enumerate(lines) if ln.startswith("| claim |"))
+    cols = _cells(lines[head])
+    out: dict[str, dict] = {}
+    for ln in lines[head + 2:]:
+        if not ln.startswith("|"):
+            break
+        row = dict(zip(cols, _cells(ln), strict=True))
+        out[row["claim"]] = {"definition": {"figure": row["figure"], "quantity": row["quantity"],
+                                            "method": row["method"], "paper": row["paper"],
+                                            "agrees_if": row["agrees if"]},
+                             "verdict": row["verdict"].strip("*")}
+    for ln in lines:
+        m = TEST_LINE.match(ln)
+        if m and m["id"] in out:
+            out[m["id"]]["definition"]["test"] = m["test"]
+    return out
+
+
+def published() -> dict[str, dict]:
+    """The first published ledger's claims: id -> definition, verdict and digest."""
+    return json.loads(PUBLISHED_FILE.read_text())["claims"]
+
+
+def reason(claim_id: str, table: Mapping[str, str]) -> str | None:
+    """The declared reason for ``claim_id``: its own entry, else its stem's (1a -> 1, 9c-w2 -> 9c)."""
+    stem = claim_id.split("-")[0]
+    for key in (claim_id, stem, re.sub(r"[a-z]+$", "", stem)):
+        if key in table:
+            return table[key]
+    return None
+
+
+def deviations(current: Mapping[str, dict], first: Mapping[str, dict] | None = None) -> list[dict]:
+    """Every claim whose definition moved since the first published ledger, or that a declared earlier change
+    touched: id, what happened (changed, new, removed, earlier), the reason, both verdicts and digests."""
+    first = published() if first is None else first
+    out = []
+    for cid in sorted(set(current) | set(first)):
+        now, then = current.get(cid), first.get(cid)
+        d_now = digest(now["definition"]) if now else None
+        d_then = then["digest"] if then else None
+        kind = ("new" if then is None else "removed" if now is None else "changed" if d_now != d_then
+                else "earlier" if reason(cid, EARLIER) else None)
+        if kind is None:
+            continue
+        why = reason(cid, EARLIER) if kind == "earlier" else reason(cid, DEVIATIONS)
+        if kind == "changed" and reason(cid, EARLIER):
+            why = f"{why}; earlier: {reason(cid, EARLIER)}" if why else None
+        out.append({"claim_id": cid, "kind": kind, "reason": why,
+                    "published_verdict": then["verdict"] if then else "—",
+                    "verdict": now["verdict"] if now else "—", "published_digest": d_then or "—",
+                    "digest": d_now or "—"})
+    return out
+
+
+def write_published(md: str, path: Path = PUBLISHED_FILE) -> None:
+    """Freeze a ledger page as the published claims (done once, from ``git show f544938:docs/generated/claims.md``)."""
+    claims = {cid: dict(c, digest=digest(c["definition"])) for cid, c in parse_ledger(md).items()}
+    path.write_text(json.dumps({"commit": PUBLISHED_AT, "source": "docs/generated/claims.md", "claims": claims},
+                               indent=1, ensure_ascii=False) + "\n")
+
+
+def current_from_claims(claims: Sequence) -> dict[str, dict]:
+    """Claims (claims.Claim) as deviations() reads them."""
+    return {c.claim_id: {"definition": definition(c), "verdict": c.verdict} for c in claims}

@@ -1,0 +1,69 @@
+"""Claims fixed before the data (analysis/claim_digests.py): digests, the published ledger, deviations."""
+
+
+from conftest import ROOT
+
+from hopperflow.analysis import claim_digests as cd
+from hopperflow.analysis import ledger
+from hopperflow.analysis.claims import NEGATIVE, POSITIVE, Band, Claim
+
+
+def _claims():
+    return [Claim("6a-w1.4", "gravity (b)", "w/d = 1.4", "rho(g, P_clog)", "P_clog falls as g rises (< 0)", "sign",
+                  "a test with | a pipe", NEGATIVE),
+            Claim("9x", "gravity", "w/d = 2", "a quantity", "the paper's words", "|rho| <= 0.5", "its test",
+                  Band(-0.5, 0.5)),
+            Claim("new1", "simpic", "w/d = 1.4", "q", "w", "sign", "t", POSITIVE)]
+
+
+def test_a_claims_digest_is_read_back_from_the_ledger_page_it_is_printed_on():
+    claims = _claims()
+    page = ledger.markdown(claims, "cmd", ["a.nc"])
+    parsed = cd.parse_ledger(page)
+    for c in claims:
+        assert parsed[c.claim_id]["definition"] == cd.definition(c)
+        assert f"- {c.claim_id} [{cd.digest(cd.definition(c))}]:" in page
+    assert f"Claim set digest `{cd.set_digest({c.claim_id: cd.digest(cd.definition(c)) for c in claims})}`" in page
+
+
+def test_any_change_to_a_definitions_text_changes_its_digest():
+    c = _claims()[1]
+    base = cd.digest(cd.definition(c))
+    for field, value in (("quantity", "a quantity "), ("paper_value", "other words"), ("test", "its test."),
+                         ("tolerance", "|rho| <= 0.4")):
+        moved = Claim(**{**{k: getattr(c, k) for k in ("claim_id", "figure", "scene", "quantity", "paper_value",
+                                                       "tolerance", "test", "band")}, field: value})
+        assert cd.digest(cd.definition(moved)) != base, field
+    wider = Claim(c.claim_id, c.figure, c.scene, c.quantity, c.paper_value, c.tolerance, c.test, Band(-0.6, 0.6))
+    assert cd.digest(cd.definition(wider)) != base
+    # the scene (which may name data, as 9a's matched g) is not part of the definition
+    other_scene = Claim(c.claim_id, c.figure, "w/d = 2, g = 0.01", c.quantity, c.paper_value, c.tolerance, c.test,
+                        c.band)
+    assert cd.digest(cd.definition(other_scene)) == base
+
+
+def test_a_changed_claim_is_a_deviation_and_an_undeclared_one_is_shown_so():
+    claims = _claims()
+    first = {c.claim_id: {"definition": cd.definition(c), "verdict": "agrees",
+                          "digest": cd.digest(cd.definition(c))} for c in claims[:2]}
+    first["9x"]["definition"] = dict(first["9x"]["definition"], quantity="the old quantity")
+    first["9x"]["digest"] = cd.digest(first["9x"]["definition"])
+    first["gone"] = {"definition": cd.definition(claims[0]), "verdict": "disagrees", "digest": "0" * 12}
+    rows = {d["claim_id"]: d for d in cd.deviations(cd.current_from_claims(claims), first)}
+    assert rows["9x"]["kind"] == "changed" and rows["9x"]["reason"] is None  # nothing declared for 9x
+    assert rows["new1"]["kind"] == "new" and rows["gone"]["kind"] == "removed"
+    assert rows["6a-w1.4"]["kind"] == "earlier" if cd.reason("6a-w1.4", cd.EARLIER) else "6a-w1.4" not in rows
+    assert cd.reason("9c-w2", cd.DEVIATIONS) == cd.DEVIATIONS["9c"] and cd.reason("1b", cd.EARLIER) == cd.EARLIER["1"]
+
+
+def test_the_published_ledger_is_f544938s_page_and_every_deviation_of_the_committed_ledger_is_declared():
+    published = cd.published()
+    assert len(published) == 34 and all(c["digest"] == cd.digest(c["definition"]) for c in published.values())
+    committed = cd.parse_ledger((ROOT / "docs/generated/claims.md").read_text())
+    rows = cd.deviations(committed)
+    assert rows and all(d["reason"] for d in rows), [d["claim_id"] for d in rows if not d["reason"]]
+    ids = {d["claim_id"] for d in rows}
+    # the ones the verdicts issue names: 9a, 9c, claim 1's runs, and the observables issue's 6a and 6b
+    assert {"1a", "1b", "6a-w1.4", "6a-w2", "6b", "9a-w1.4", "9a-w2", "9c-w1.4", "9c-w2"} <= ids
+    page = (ROOT / "docs/generated/claims.md").read_text()
+    assert "## Deviations from the first published ledger" in page and "**undeclared**" not in page
