@@ -1,0 +1,100 @@
+"""The paper's simulation findings, each quoted with its figure, with the ledger's claims nested under it, and one
+verdict per finding by a rule stated before the data.
+
+Rule (``verdict``): a finding agrees when at least one of its claims is decided and every decided one agrees;
+disagrees when every decided one disagrees; is mixed when decided claims differ; and is unresolved when none
+is decided.  A finding with no claim is untested, with the reason.  The headline of the ledger counts
+findings, not claims: claim 4b alone has four rows for one sentence of the paper.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from .claims import AGREES, DISAGREES, UNRESOLVED
+
+MIXED = "mixed"
+UNTESTED = "untested"
+
+
+@dataclass(frozen=True)
+class Finding:
+    finding_id: str
+    figure: str
+    quote: str  # the paper's words
+    claims: tuple[str, ...]  # claim ids or their stems (4b: 4b-w1.4-r0.03, 4b-w2-r0.1, ...)
+    note: str = ""  # why untested, or how a claim reads the finding
+
+    def members(self, claim_ids: Sequence[str]) -> list[str]:
+        return [c for c in claim_ids if any(c == s or c.startswith(s + "-") for s in self.claims)]
+
+
+FINDINGS: tuple[Finding, ...] = (
+    Finding("F1", "simpic", "The exit time distribution appears power law with exponent α = 1.7.", ("1a",)),
+    Finding("F2", "simpic", "given r = 10^-3 we'd expect 553 droplets to flow out; only 500 droplets flow out for "
+            "this particular time interval.", ("1b",)),
+    Finding("F3", "gravtime", "a repeated cycle where g is small enough to cause clogging, then gradually A_excess "
+            "and thus g build up until the clog is disrupted and an avalanche occurs", ("2a",),
+            "read as: the relative spread of g falls as r rises (a sawtooth at r = 1e-3, nearly steady at the "
+            "highest rates)"),
+    Finding("F4", "gravtime", "the two lowest rates r have similar maximal values of g", ("2b",)),
+    Finding("F5", "simpdf", "The largest flow rate corresponds to an exponential distribution, the slowest flow rate "
+            "corresponds to a power law distribution, and the intermediate flow rate is a bit hard to "
+            "characterize.", ("3a", "3b", "3c")),
+    Finding("F6", "gravity (a)", "for the simulations with compliance, the mean value of g is higher than we would "
+            "expect for a given desired flux rate r based on the no-compliance simulations", ("4a",)),
+    Finding("F7", "gravity (a)", "For r > 10^-2 at the right side of the graph, we get the same results whether we "
+            "fix g or fix r.", ("4b",)),
+    Finding("F8", "gravity (a)", "the height of the thin vertical lines is nearly constant for low values of r",
+            ("5",)),
+    Finding("F9", "gravity (b)", "For smaller values of g, clogging is easier.", ("6a",)),
+    Finding("F10", "gravity (b)", "Additionally, for smaller opening size w/d, clogging is easier", ("6b",)),
+    Finding("F11", "alpha (a)", "how the measured power law exponent α varies with the flux rate r at fixed "
+            "stiffness s", ("7a",), "read as: α rises with r (the crossover to exponential as the flow speeds up)"),
+    Finding("F12", "alpha (a)", "The larger uncertainties at r ~ 10^-2 [...] indicate that the power law fits become "
+            "dubious", ("7b",)),
+    Finding("F13", "alpha (b)", "and how α varies with s at fixed r [...] The larger uncertainties at [...] "
+            "s ≥ 10^-3 indicate that the power law fits become dubious, signalling the crossover to exponential "
+            "distributions.", ("8a", "8b")),
+    Finding("F14", "gravity, simpdf, alpha", "it is the experimental compliance that allows for us to observe the "
+            "flow rate dependent crossover from avalanche behavior to continuous flow", ("9a", "9b", "9c")),
+    Finding("F15", "ava (g-i)", "avalanche cases have distributions with positive skewness and there is a trend "
+            "toward more symmetric distributions with skewness ≈ 0 as the mean flux rate r_expt increases", ("10",),
+            "a finding about the experiments; the claim is the model's prediction for it"),
+    Finding("F16", "alpha (b), conclusions", "even for a quite stiff system there is still some hypothetical quite "
+            "slow flux rate that would lead to avalanches", (), "untested: the stiffness sweep runs at r = 1e-3 "
+            "only, so no stiff system is run at a slower rate"),
+    Finding("F17", "alpha, intervalfitting", "The values of α we see in the simulation are comparable with the "
+            "experimental values at the low end", (),
+            "untested: it needs the experiments' α (a user's data folder), which the workflow does not have"),
+)
+
+
+def verdict(verdicts: Sequence[str]) -> str:
+    """One finding's verdict from its claims' verdicts, by the rule above."""
+    if not verdicts:
+        return UNTESTED
+    decided = [v for v in verdicts if v in (AGREES, DISAGREES)]
+    if not decided:
+        return UNRESOLVED
+    if all(v == AGREES for v in decided):
+        return AGREES
+    if all(v == DISAGREES for v in decided):
+        return DISAGREES
+    return MIXED
+
+
+def judge(claims) -> list[tuple[Finding, list, str]]:
+    """(finding, its claims, its verdict) for every finding, from the ledger's judged claims."""
+    by_id = {c.claim_id: c for c in claims}
+    out = []
+    for f in FINDINGS:
+        mine = [by_id[i] for i in f.members(list(by_id))]
+        out.append((f, mine, verdict([c.verdict for c in mine])))
+    return out
+
+
+def unclaimed(claims) -> list[str]:
+    """Claim ids no finding holds (a test keeps this empty)."""
+    return [c.claim_id for c in claims if not any(f.members([c.claim_id]) for f in FINDINGS)]
