@@ -112,3 +112,11 @@ scenes_study:
     - {scene: simpdf, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-4}
   margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 2.0, flux: 0.05, p_clog: 0.25,
             alpha: 0.15}
+# Calibration of the interval methods at a smaller size than config/paper.yaml's (snakemake study_calibration)
+calibration:
+  seed: 1
+  mean: {seeds: [2, 8], skewness: [0.0, 0.95], levels: [0.95, 0.998],
+         methods: [Student t, percentile bootstrap, bootstrap-t], ensembles: 4000, replicates: 500}
+  rank: {points: [4, 7], seeds: [2, 8], levels: [0.95, 0.998], ensembles: 2000, replicates: 300}
+  ledger: {claims: 32, bootstrap: 19, seeds: 8, level: 0.95, ensembles: 300, replicates: 4000}
+  alpha: {seeds: [8], level: 0.99, ensembles: 20, replicates: 50, shapes: [{alpha: 2.0, size: 150}]}

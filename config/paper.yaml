@@ -146,3 +146,19 @@ scenes_study:
     - {scene: simpdf, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-4}
   margins: {mean_g: 0.05, g_p10: 0.10, g_p90: 0.10, g_max: 0.10, n_cycles: 2.0, flux: 0.05, p_clog: 0.25,
             alpha: 0.15}
+# Calibration of the interval methods (snakemake study_calibration; docs/analysis.md, "Measured coverage";
+# docs/generated/calibration.md): synthetic ensembles with a known truth shaped like this config's data (its
+# seed counts, per-run skewness up to the 90th percentile of the gravity scene's, its sweeps' point counts,
+# 300 intervals a run), each interval method's miss rate at the levels the ledger judges at (Holm: 0.95 to 0.9984).
+calibration:
+  seed: 1
+  mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998],
+         methods: [Student t, percentile bootstrap, bootstrap-t, BCa], ensembles: 10000, replicates: 1000}
+  rank: {points: [6, 7, 9], seeds: [8], levels: [0.95, 0.99, 0.998], ensembles: 10000, replicates: 1000}
+  ledger: {claims: 32, bootstrap: 19, seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000}   # the ledger's
+  alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)
+    seeds: [8]
+    level: 0.99
+    ensembles: 1000
+    replicates: 300
+    shapes: [{alpha: 2.0, size: 300}, {alpha: 2.0, size: 300, body: 0.5}, {alpha: 3.5, size: 300, body: 0.5}]

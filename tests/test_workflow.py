@@ -35,6 +35,10 @@ def test_dry_run_builds_every_target(tmp_path, configfile):
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
         assert PLANS.get(t, "simulate") in out.stdout, (t, out.stdout[-2000:])
+    # the calibration study (no figure): a target where the config has its section
+    if yaml.safe_load((d / configfile).read_text()).get("calibration"):
+        out = snakemake(d, "study_calibration", "-n", "--configfile", configfile, "--quiet", "rules")
+        assert "study_calibration" in out.stdout
 
 
 def _choices(command: str) -> set[str]:
@@ -49,7 +53,9 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
     d = copy_workflow(tmp_path)
     rules = set(snakemake(d, "--list-rules").stdout.split())
     assert {r for r in rules if r.startswith("fig_")} == {f"fig_{f}" for f in registry.FIGURES}
-    assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES}
+    # the studies with figures, and the calibration study (tables only, hopperflow.studies.calibration)
+    assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES} | {
+        "study_calibration"}
     assert _choices("figure") == set(registry.FIGURES)
     assert _choices("summarize") == set(registry.SUMMARIES)
     # a config without the accuracy and scenes studies: no such figure, target or table

@@ -313,10 +313,29 @@ def _run_export(args) -> int:
 
 
 # ---- study, table: the numerical studies ------------------------------------------------------
+def _run_calibration(args) -> int:
+    from . import yamlio
+    from .output import write_text_atomic
+    from .studies import calibration
+
+    if args.config is None:
+        return _fail("study calibration needs --config (a workflow config with a calibration: section)")
+    cfg = yamlio.load_file(args.config, "workflow config")
+    if not isinstance(cfg, dict) or not isinstance(cfg.get("calibration"), dict):
+        return _fail(f"{args.config}: no calibration: section (config/paper.yaml has one)")
+    rows = calibration.run_study(cfg["calibration"])
+    write_text_atomic(calibration.to_csv(rows), args.output)
+    if args.markdown:
+        write_text_atomic(calibration.to_markdown(rows, args.command), args.markdown)
+    return 0
+
+
 def _add_study(sub):
     s = _command(sub, "study", "numerical studies: stability (largest stable dt, measured); accuracy "
-                               "(speed versus accuracy: accuracy-window, accuracy-config, accuracy-table)")
-    s.add_argument("name", choices=["stability", "accuracy-window", "accuracy-config", "accuracy-table"])
+                               "(speed versus accuracy: accuracy-window, accuracy-config, accuracy-table); "
+                               "calibration (the interval methods' measured miss rates)")
+    s.add_argument("name", choices=["stability", "accuracy-window", "accuracy-config", "accuracy-table",
+                                    "calibration"])
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--csv", help="also write the table as CSV")
     s.add_argument("--config", help="accuracy: the workflow config (YAML)")
@@ -327,6 +346,8 @@ def _add_study(sub):
     s.add_argument("--windows", nargs="*", default=[], help="accuracy-table: the window files")
     s.add_argument("--results", help="accuracy-table: the results directory")
     s.add_argument("--benchmarks", help="accuracy-table: the benchmark directory")
+    s.add_argument("--markdown", help="calibration: also write the table as Markdown")
+    s.add_argument("--command", default="hopperflow study calibration", help="calibration: the command to state")
 
 
 def _run_study(args) -> int:
@@ -348,6 +369,8 @@ def _run_study(args) -> int:
         if args.csv:
             write_text_atomic(stability.to_table(ds), args.csv)
         return 0
+    if args.name == "calibration":
+        return _run_calibration(args)
     from .studies import accuracy
 
     need = {"accuracy-window": ("config", "scene", "seed", "packing"), "accuracy-config": ("config", "scene", "seed",

@@ -73,9 +73,26 @@ rule docs_observables:
         "hopperflow observables -o {output} > {log} 2>&1"
 
 
+if config.get("calibration"):
+
+    rule docs_calibration:
+        input:
+            f"{RESULTS}/studies/calibration/calibration.md",
+        output:
+            "docs/generated/calibration.md",
+        log:
+            f"{LOGS}/docs/calibration.log",
+        localrule: True
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "cp {input} {output} > {log} 2>&1"
+
+
 rule docs:
     input:
         [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
+        ["docs/generated/calibration.md"] if config.get("calibration") else [],
         "docs/generated/claims.md",
         "docs/generated/p_clog.md",
         "docs/generated/observables.md",

@@ -202,3 +202,42 @@ for STUDY in registry.configured_studies(config):
         input:
             f"{RESULTS}/studies/{STUDY.name}.csv",
             figure_files(registry.figures_of(f"study_{STUDY.name}")),
+
+
+# ---- calibration of the interval methods (hopperflow.studies.calibration) ------------------------
+if config.get("calibration"):
+    CAL_DIR = f"{RESULTS}/studies/calibration"
+
+    localrules:
+        calibration_config,
+
+    rule calibration_config:
+        output:
+            f"{CAL_DIR}/config.yaml",
+        params:
+            cfg={"calibration": config["calibration"]},
+        log:
+            f"{LOGS}/studies/calibration/config.log",
+        conda:
+            "../envs/hopperflow.yaml"
+        script:
+            "../scripts/write_config.py"
+
+    rule study_calibration:
+        input:
+            f"{CAL_DIR}/config.yaml",
+        output:
+            csv=f"{CAL_DIR}/calibration.csv",
+            md=f"{CAL_DIR}/calibration.md",
+        params:
+            command=lambda wc: "snakemake study_calibration --configfile "
+            + " ".join(os.path.relpath(f) for f in (workflow.overwrite_configfiles or workflow.configfiles)),
+        log:
+            f"{LOGS}/studies/calibration/study.log",
+        benchmark:
+            f"{BENCH}/studies/calibration.tsv"
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow study calibration --config {input} -o {output.csv} --markdown {output.md} "
+            "--command {params.command:q} > {log} 2>&1"

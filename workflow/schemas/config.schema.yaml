@@ -116,6 +116,68 @@ properties:
       transient_exits: {type: integer, minimum: 0}
       clogs: {type: integer, minimum: 1}
       max_time: {$ref: "#/definitions/posnum"}
+  calibration:
+    description: the calibration study of the interval methods (snakemake study_calibration; hopperflow.studies.calibration)
+    type: object
+    additionalProperties: false
+    required: [mean, rank]
+    properties:
+      seed: {type: integer, minimum: 0}
+      mean:
+        type: object
+        additionalProperties: false
+        required: [seeds, skewness, levels, methods, ensembles, replicates]
+        properties:
+          seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1}
+          skewness: {type: array, items: {type: number, minimum: -0.99, maximum: 0.99}, minItems: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          methods:
+            type: array
+            minItems: 1
+            items: {enum: [Student t, jackknife, percentile bootstrap, bootstrap-t, BCa]}
+          ensembles: {type: integer, minimum: 10}
+          replicates: {type: integer, minimum: 10}
+      rank:
+        type: object
+        additionalProperties: false
+        required: [points, seeds, levels, ensembles, replicates]
+        properties:
+          points: {type: array, items: {type: integer, minimum: 3, maximum: 9}, minItems: 1}
+          seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
+          replicates: {type: integer, minimum: 10}
+      ledger:
+        type: object
+        additionalProperties: false
+        required: [claims, bootstrap, seeds, level, ensembles, replicates]
+        properties:
+          claims: {type: integer, minimum: 1}
+          bootstrap: {type: integer, minimum: 0}
+          seeds: {type: integer, minimum: 2}
+          level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          ensembles: {type: integer, minimum: 10}
+          replicates: {type: integer, minimum: 10}
+      alpha:
+        type: object
+        additionalProperties: false
+        required: [seeds, level, ensembles, replicates, shapes]
+        properties:
+          seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1}
+          level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          ensembles: {type: integer, minimum: 1}
+          replicates: {type: integer, minimum: 10}
+          shapes:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [alpha, size]
+              properties:
+                alpha: {type: number, exclusiveMinimum: 1}
+                size: {type: integer, minimum: 10}
+                body: {type: number, minimum: 0, maximum: 0.95}
   scenes_study:
     description: the per-scene fidelity study (snakemake study_scenes; hopperflow.studies.scenes)
     type: object

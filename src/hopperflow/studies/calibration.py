@@ -1,0 +1,255 @@
+"""The calibration study: each interval method's measured miss rate at the levels the ledger judges at, on
+synthetic ensembles with a known truth shaped like the real data (snakemake study_calibration; config key
+``calibration``; docs/analysis.md, "Measured coverage").
+
+Three kinds of statistic, as the ledger has them:
+- ``mean``: the mean over n runs of per-run values with a given spread and skewness (skew-normal), n the
+  ledger's seed counts; each method of ``analysis.coverage`` (Student t, the percentile bootstrap the ledger
+  uses for bootstrap claims, bootstrap-t, BCa; the jackknife of a mean is Student t); two-sided misses.
+- ``rank``: Spearman's rho over K sweep points of per-point means of n runs each, with no trend (every point
+  the same population): how often a sign claim would be decided, that is the one-sided interval of rho
+  wholly below 0 (or above), against its nominal (1 - level)/2. Methods: the ledger's percentile bootstrap
+  over the runs at every point, and the exact permutation distribution of rho over K points (the point means
+  exchangeable without a trend).
+- ``alpha``: the pooled power-law exponent of n runs' exit intervals (each run a sample of the real size from a
+  power law above x_min, optionally mixed with an exponential body), refitted with x_min by KS on every
+  bootstrap resample of the runs; the truth is the generating exponent. Refits are dear, so fewer ensembles
+  at a looser level (0.99 by default): a method that misses too often there does so at the ledger's stricter
+  levels too (its tails only get thinner relative to nominal), one that delivers at 0.99 is not thereby shown
+  to deliver at 0.998.
+
+A method "delivers" at a level when the exact (Clopper-Pearson) 95% interval of its true miss rate reaches down
+to the nominal rate (coverage.Coverage.delivers).  Everything is drawn from one seed, so the table is
+bit-identical for a config.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+from ..analysis import coverage
+from ..analysis.resampling import power_law_sample
+from ..analysis.tails import fit_power_law
+
+RANK_METHODS = ("percentile bootstrap", "permutation")
+ALPHA_METHODS = ("percentile bootstrap", "Student t on per-run alpha", "bootstrap-t")
+
+
+@dataclass(frozen=True)
+class Row:
+    statistic: str  # mean, rank or alpha
+    shape: str  # the population, in words
+    method: str
+    n: int
+    level: float
+    ensembles: int
+    misses: int
+    sided: bool = False  # one-sided (rank: a sign decided), nominal (1 - level)/2
+
+    @property
+    def nominal(self) -> float:
+        return (1.0 - self.level) / (2.0 if self.sided else 1.0)
+
+    @property
+    def rate(self) -> float:
+        return self.misses / self.ensembles
+
+    def exact(self) -> tuple[float, float]:
+        ci = stats.binomtest(self.misses, self.ensembles).proportion_ci(0.95, method="exact")
+        return float(ci.low), float(ci.high)
+
+    @property
+    def mc_se(self) -> float:
+        return math.sqrt(self.nominal * (1.0 - self.nominal) / self.ensembles)
+
+    @property
+    def delivers(self) -> bool:
+        return self.exact()[0] <= self.nominal
+
+
+def mean_rows(spec: dict, rng) -> list[Row]:
+    out = []
+    for n in spec["seeds"]:
+        for skew in spec["skewness"]:
+            draw = coverage.skew_normal(0.0, 1.0, skew)
+            for level in spec["levels"]:
+                for method in spec["methods"]:
+                    c = coverage.miss_rate(method, draw, 0.0, n, level, spec["ensembles"], rng,
+                                           replicates=spec["replicates"])
+                    out.append(Row("mean", f"skew-normal, skewness {skew:g}", method, n, level, c.ensembles,
+                                   c.misses))
+    return out
+
+
+def _spearman_rows(y: np.ndarray) -> np.ndarray:
+    """Spearman's rho of each row of ``y`` (..., K) against 0..K-1 (ties: no ties in continuous draws)."""
+    k = y.shape[-1]
+    ranks = y.argsort(-1).argsort(-1).astype(float)
+    x = np.arange(k, dtype=float)
+    d = ranks - x
+    return 1.0 - 6.0 * (d**2).sum(-1) / (k * (k * k - 1))
+
+
+def _permutation_null(k: int) -> np.ndarray:
+    """Every value of Spearman's rho over K points under exchangeability, one per permutation (K <= 8)."""
+    import itertools
+
+    perms = np.array(list(itertools.permutations(range(k))), float)
+    d = perms - np.arange(k)
+    return 1.0 - 6.0 * (d**2).sum(-1) / (k * (k * k - 1))
+
+
+def rank_rows(spec: dict, rng) -> list[Row]:
+    out = []
+    for k in spec["points"]:
+        null = np.sort(_permutation_null(k))
+        for n in spec["seeds"]:
+            for level in spec["levels"]:
+                a = (1.0 - level) / 2.0
+                m_total, replicates = spec["ensembles"], spec["replicates"]
+                miss = dict.fromkeys(RANK_METHODS, 0)
+                done = 0
+                while done < m_total:
+                    m_ = min(200, m_total - done)
+                    x = rng.standard_normal((m_, k, n))  # no trend: every point the same population
+                    rho = _spearman_rows(x.mean(-1))
+                    idx = rng.integers(0, n, (m_, replicates, k, n))
+                    xs = np.take_along_axis(x[:, None, :, :].repeat(replicates, 1), idx, axis=3)
+                    reps = _spearman_rows(xs.mean(-1))
+                    hi = np.quantile(reps, 1.0 - a, axis=1)
+                    miss["percentile bootstrap"] += int(np.count_nonzero(hi < 0.0))  # "rho < 0" decided
+                    # exact one-sided p-value of rho this low under exchangeability
+                    p = np.searchsorted(null, rho, side="right") / null.size
+                    miss["permutation"] += int(np.count_nonzero(p <= a))
+                    done += m_
+                for method in RANK_METHODS:
+                    out.append(Row("rank", f"{k} points, no trend", method, n, level, m_total, miss[method],
+                                   sided=True))
+    return out
+
+
+def _run_sample(rng, alpha: float, size: int, body: float) -> np.ndarray:
+    """One run's intervals: ``size`` of them, a fraction ``body`` from an exponential of scale 0.3 truncated
+    below x_min = 1, the rest a power law of exponent ``alpha`` above it."""
+    n_body = int(round(body * size))
+    tail = power_law_sample(rng, alpha, 1.0, size - n_body)
+    if not n_body:
+        return tail
+    scale = 0.3
+    u = rng.uniform(size=n_body)
+    return np.concatenate([-scale * np.log1p(-u * (1.0 - math.exp(-1.0 / scale))), tail])
+
+
+def _alpha(runs) -> float:
+    return float(fit_power_law(np.concatenate(runs))["alpha"])
+
+
+def alpha_rows(spec: dict, rng) -> list[Row]:
+    out = []
+    for shape in spec["shapes"]:
+        alpha, body, size = float(shape["alpha"]), float(shape.get("body", 0.0)), int(shape["size"])
+        for n in spec["seeds"]:
+            level = float(spec["level"])
+            a = (1.0 - level) / 2.0
+            miss = dict.fromkeys(ALPHA_METHODS, 0)
+            for _ in range(spec["ensembles"]):
+                runs = [_run_sample(rng, alpha, size, body) for _ in range(n)]
+                est = _alpha(runs)
+                per_run = np.array([_alpha([r]) for r in runs])
+                idx = rng.integers(0, n, (spec["replicates"], n))
+                reps = np.array([_alpha([runs[i] for i in row]) for row in idx])
+                lo, hi = np.quantile(reps, [a, 1.0 - a])
+                miss["percentile bootstrap"] += not lo <= alpha <= hi
+                q = stats.t.ppf(1.0 - a, n - 1)
+                m, se = per_run.mean(), per_run.std(ddof=1) / math.sqrt(n)
+                miss["Student t on per-run alpha"] += not m - q * se <= alpha <= m + q * se
+                # bootstrap-t: each resample's standard error from its runs' own alphas
+                pr = per_run[idx]
+                bse = pr.std(1, ddof=1) / math.sqrt(n)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    tstar = np.where(bse > 0, (reps - est) / bse, np.nan)
+                t_lo, t_hi = np.nanquantile(tstar, [a, 1.0 - a])
+                miss["bootstrap-t"] += not est - t_hi * se <= alpha <= est - t_lo * se
+            words = f"power law alpha {alpha:g}" + (f", {body:.0%} exponential body" if body else "") + \
+                f", {size} intervals a run"
+            for method in ALPHA_METHODS:
+                out.append(Row("alpha", words, method, n, level, spec["ensembles"], miss[method]))
+    return out
+
+
+def ledger_rows(spec: dict, rng) -> list[Row]:
+    """The surrogate ledger's family-wise error rate: ``claims`` claims, ``bootstrap`` of them judged by the
+    percentile bootstrap over runs and the rest by Student t, every one at its band's edge (the truth on the
+    boundary, so any verdict but unresolved is an error), each claim's statistic the mean of ``seeds`` normal
+    runs (drawn, not refitted), the p-values made as claims.Claim.p_values makes them (the bootstrap's
+    Monte Carlo p-value with its floor 2 n^(1 - n)) and Holm's procedure at ``level`` over the family. Rows:
+    as the ledger is now, and with every claim judged by Student t (a method the mean rows show delivering)."""
+    m_total, n, k, boot = spec["ensembles"], spec["seeds"], spec["claims"], spec["bootstrap"]
+    level, replicates = spec["level"], spec["replicates"]
+    alpha = 1.0 - level
+    floor = 2.0 * n ** (1 - n)
+    errors = {"as the ledger is": 0, "Student t for every claim": 0}
+    done = 0
+    while done < m_total:
+        m_ = min(20, m_total - done)
+        x = rng.standard_normal((m_, k, n))
+        mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
+        p_t = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
+        xb = x[:, :boot]
+        idx = rng.integers(0, n, (m_, boot, replicates, n))
+        reps = np.take_along_axis(xb[:, :, None, :].repeat(replicates, 2), idx, axis=3).mean(-1)
+        below, above = (reps < 0).sum(-1), (reps > 0).sum(-1)
+        p_b = np.clip(2.0 * (np.minimum(below, above) + 1) / (replicates + 1), floor, 1.0)
+        now = np.concatenate([p_b, p_t[:, boot:]], axis=1)
+        for name, p in (("as the ledger is", now), ("Student t for every claim", p_t)):
+            # Holm decides anything only if its smallest p-value passes the first step
+            errors[name] += int(np.count_nonzero(p.min(1) <= alpha / k))
+        done += m_
+    words = f"{k} claims at their band's edge, {boot} by bootstrap, runs normal"
+    return [Row("ledger", words, name, n, level, m_total, e) for name, e in errors.items()]
+
+
+def run_study(spec: dict) -> list[Row]:
+    """Every row of the calibration table for a config's ``calibration`` section."""
+    rng = np.random.default_rng(spec.get("seed", 0))
+    rows = mean_rows(spec["mean"], rng) + rank_rows(spec["rank"], rng)
+    if spec.get("ledger"):
+        rows += ledger_rows(spec["ledger"], rng)
+    if spec.get("alpha"):
+        rows += alpha_rows(spec["alpha"], rng)
+    return rows
+
+
+def to_csv(rows: list[Row]) -> str:
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["statistic", "shape", "method", "n", "level", "nominal", "ensembles", "misses", "rate", "mc_se",
+                "exact_low", "exact_high", "delivers"])
+    for r in rows:
+        lo, hi = r.exact()
+        w.writerow([r.statistic, r.shape, r.method, r.n, f"{r.level:g}", f"{r.nominal:.6g}", r.ensembles, r.misses,
+                    f"{r.rate:.6g}", f"{r.mc_se:.3g}", f"{lo:.6g}", f"{hi:.6g}", int(r.delivers)])
+    return buf.getvalue()
+
+
+def to_markdown(rows: list[Row], command: str) -> str:
+    lines = ["# Calibration: measured miss rates of the interval methods", "",
+             f"Generated by `{command}` (hopperflow.studies.calibration); regenerate it rather than editing it.", "",
+             "Each row: synthetic ensembles with a known truth, the method's interval at `level`, the fraction that "
+             "missed (rank: a sign decided with no trend, one-sided), its Monte Carlo standard error at the nominal "
+             "rate and the exact 95% interval of the true rate. `delivers`: that interval reaches the nominal rate.",
+             "", "| statistic | population | method | n | level | nominal | ensembles | missed | MC se | exact 95% "
+             "| delivers |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lo, hi = r.exact()
+        lines.append(f"| {r.statistic} | {r.shape} | {r.method} | {r.n} | {r.level:g} | {r.nominal:.3%} | "
+                     f"{r.ensembles} | {r.rate:.3%} | {r.mc_se:.2%} | [{lo:.3%}, {hi:.3%}] | "
+                     f"{'yes' if r.delivers else '**no**'} |")
+    return "\n".join(lines) + "\n"

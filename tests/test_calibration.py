@@ -1,0 +1,76 @@
+"""The calibration study (studies/calibration.py): the interval methods' measured miss rates."""
+
+import numpy as np
+import pytest
+import yaml
+from conftest import ROOT
+
+from hopperflow.studies import calibration
+
+
+def test_the_ledgers_bootstrap_of_a_rank_correlation_decides_a_sign_too_often_and_the_permutation_test_does_not():
+    spec = {"points": [7], "seeds": [8], "levels": [0.998], "ensembles": 1000, "replicates": 300}
+    rows = {r.method: r for r in calibration.rank_rows(spec, np.random.default_rng(1))}
+    assert rows["percentile bootstrap"].nominal == pytest.approx(0.001)
+    assert not rows["percentile bootstrap"].delivers, rows["percentile bootstrap"]
+    assert rows["permutation"].delivers
+
+
+def test_the_exact_null_of_spearman_over_k_points():
+    null = calibration._permutation_null(4)
+    assert null.size == 24 and null.max() == 1.0 and null.min() == -1.0
+    assert np.mean(null) == pytest.approx(0.0, abs=1e-12)
+    # rho of rows against their index
+    assert calibration._spearman_rows(np.array([[1.0, 2.0, 3.0], [3.0, 2.0, 1.0]])).tolist() == [1.0, -1.0]
+
+
+def test_the_surrogate_ledger_errs_far_beyond_five_percent_as_it_is_and_not_with_student_t():
+    spec = {"claims": 32, "bootstrap": 19, "seeds": 8, "level": 0.95, "ensembles": 300, "replicates": 4000}
+    rows = {r.method: r for r in calibration.ledger_rows(spec, np.random.default_rng(3))}
+    assert rows["as the ledger is"].nominal == pytest.approx(0.05)
+    assert rows["as the ledger is"].exact()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
+    assert rows["Student t for every claim"].delivers
+
+
+def test_alpha_rows_refit_every_resample_and_know_their_truth():
+    spec = {"seeds": [4], "level": 0.9, "ensembles": 2, "replicates": 20,
+            "shapes": [{"alpha": 2.0, "size": 200, "body": 0.5}]}
+    rows = calibration.alpha_rows(spec, np.random.default_rng(0))
+    assert [r.method for r in rows] == list(calibration.ALPHA_METHODS)
+    assert all(r.ensembles == 2 and 0 <= r.misses <= 2 for r in rows)
+    x = calibration._run_sample(np.random.default_rng(0), 2.0, 1000, 0.5)
+    assert x.size == 1000 and (x < 1.0).sum() == 500 and x.min() > 0
+
+
+def test_the_cli_writes_the_table_from_a_configs_section(tmp_path):
+    from hopperflow import cli
+
+    cfg = {"calibration": {"seed": 2,
+                           "mean": {"seeds": [8], "skewness": [0.0], "levels": [0.95],
+                                    "methods": ["Student t", "percentile bootstrap"], "ensembles": 200,
+                                    "replicates": 100},
+                           "rank": {"points": [4], "seeds": [3], "levels": [0.9], "ensembles": 50,
+                                    "replicates": 20}}}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
+    out, md = tmp_path / "cal.csv", tmp_path / "cal.md"
+    assert cli.main(["study", "calibration", "--config", str(tmp_path / "c.yaml"), "-o", str(out),
+                     "--markdown", str(md)]) == 0
+    assert out.read_text().count("\n") == 1 + 2 + 2 and "| mean |" in md.read_text()
+    first = out.read_text()
+    assert cli.main(["study", "calibration", "--config", str(tmp_path / "c.yaml"), "-o", str(out)]) == 0
+    assert out.read_text() == first  # one seed: the same table
+    (tmp_path / "none.yaml").write_text("engine: {}\n")
+    assert cli.main(["study", "calibration", "--config", str(tmp_path / "none.yaml"), "-o", str(out)]) == 2
+
+
+def test_the_shipped_calibration_sections_pass_the_schema():
+    from hopperflow.analysis.ensemble import RUN_REPLICATES
+    from hopperflow.workflow_config import schema_errors
+
+    for name in ("config/paper.yaml", "config/config.yaml"):
+        cfg = yaml.safe_load((ROOT / name).read_text())
+        assert cfg["calibration"]["ledger"]["replicates"] == RUN_REPLICATES  # the ledger's bootstrap size
+        assert schema_errors(cfg, ROOT / "workflow/schemas/config.schema.yaml") == []
+    bad = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    bad["calibration"]["mean"]["methods"] = ["a guess"]
+    assert schema_errors(bad, ROOT / "workflow/schemas/config.schema.yaml")
