@@ -111,6 +111,14 @@ def findings_section(claims: Sequence[Claim]) -> list[str]:
         words = f"“{f.quote}”" + (f" ({f.note})" if f.note else "")
         cells = [f.finding_id, f.figure, words, held, f"**{v}**"]
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
+    decided = [c for c in claims if c.verdict in (AGREES, DISAGREES)]
+    by_method: dict[str, int] = {}
+    for c in decided:
+        by_method[c.measured.method] = by_method.get(c.measured.method, 0) + 1
+    lines += ["", f"Of the {len(decided)} decided claims, by interval method and what the calibration study "
+              "(docs/generated/calibration.md) measured of it: "
+              + "; ".join(f"{m}: {k}, {findings.calibration_of(m)}" for m, k in sorted(by_method.items()))
+              + ". A verdict resting on a method that does not deliver is weaker than its stated level."]
     return lines + ["", "## Claims", ""]
 
 
