@@ -74,3 +74,10 @@ def test_the_shipped_calibration_sections_pass_the_schema():
     bad = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     bad["calibration"]["mean"]["methods"] = ["a guess"]
     assert schema_errors(bad, ROOT / "workflow/schemas/config.schema.yaml")
+
+
+def test_a_ratio_of_means_by_student_t_on_its_log_delivers_for_mildly_skewed_runs():
+    spec = {"seeds": [8], "sigmas": [0.1], "levels": [0.95], "ensembles": 2000}
+    (row,) = calibration.ratio_rows(spec, np.random.default_rng(1))
+    assert row.method == "Student t on the log" and "skewness 0.30" in row.shape
+    assert row.delivers and abs(row.rate - 0.05) < 0.02

@@ -147,6 +147,15 @@ properties:
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
           replicates: {type: integer, minimum: 10}
+      ratio:
+        type: object
+        additionalProperties: false
+        required: [seeds, sigmas, levels, ensembles]
+        properties:
+          seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1}
+          sigmas: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
       ledger:
         type: object
         additionalProperties: false

@@ -213,6 +213,30 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
     return [Row("ledger", words, name, n, level, m_total, e) for name, e in errors.items()]
 
 
+def ratio_rows(spec: dict, rng) -> list[Row]:
+    """A ratio of two means over runs (claims 2b, 4, 5, 6b), by Student t on its log (the delta method,
+    ensemble.log_ratio_t): per-run values lognormal with log-spread ``sigma`` at both points, the same mean, so
+    the true ratio is 1."""
+    from ..analysis import ensemble
+
+    out = []
+    for n in spec["seeds"]:
+        for sigma in spec["sigmas"]:
+            x = rng.lognormal(0.0, sigma, (spec["ensembles"], 2, n))
+            m, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
+            for level in spec["levels"]:
+                misses = 0
+                for i in range(spec["ensembles"]):
+                    d = ensemble.log_ratio_t(ensemble.StudentT(m[i, 0], se[i, 0], n - 1.0),
+                                             ensemble.StudentT(m[i, 1], se[i, 1], n - 1.0))
+                    lo, hi = ensemble.dist_interval(d, level)
+                    misses += not lo <= 1.0 <= hi
+                skew = (math.exp(sigma**2) + 2.0) * math.sqrt(math.exp(sigma**2) - 1.0)
+                out.append(Row("ratio", f"lognormal runs, log-spread {sigma:g} (skewness {skew:.2f}), true ratio 1",
+                               "Student t on the log", n, level, spec["ensembles"], misses))
+    return out
+
+
 def run_study(spec: dict) -> list[Row]:
     """Every row of the calibration table for a config's ``calibration`` section."""
     rng = np.random.default_rng(spec.get("seed", 0))
@@ -221,6 +245,8 @@ def run_study(spec: dict) -> list[Row]:
         rows += ledger_rows(spec["ledger"], rng)
     if spec.get("alpha"):
         rows += alpha_rows(spec["alpha"], rng)
+    if spec.get("ratio"):  # after alpha: adding it left every earlier row as it was
+        rows += ratio_rows(spec["ratio"], rng)
     return rows
 
 
