@@ -173,3 +173,8 @@ def test_a_config_with_no_runs_to_calibrate_on_is_refused(tmp_path, capsys):
     assert "no finished runs" in err and len(err.strip().splitlines()) == 1
     with pytest.raises(ValueError, match="no measured runs"):
         cost.fit_costs([])
+
+
+def test_a_driving_whose_runs_only_jumped_has_nothing_to_scale_from():
+    runs = [_run(_params(mode="fixed", x=0.01), 10, 1e4, 1e4, 5, clogs=1)]  # fast-forwarded all the way
+    assert cost.Flow(runs).times(_params(mode="fixed", x=0.01)) is None

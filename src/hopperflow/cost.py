@@ -184,16 +184,18 @@ class Flow:
         def per_point(f):
             return {v: _median([f(r) for r in rs]) for v, rs in pts.items()}
 
-        flowing = {v: [r for r in rs if r["time"] > r["jumped"]] for v, rs in pts.items()}
+        flowing = {v: f for v, rs in pts.items() if (f := [r for r in rs if r["time"] > r["jumped"]])}
+        if not flowing:  # every measured run of this driving jumped its whole time: nothing to scale from
+            return None
         if p.driving.mode == "compliance":
             needed = self.kappa * exits / x
             t = min(run.max_time, needed)
             f = _curve({v: _median([(r["time"] - r["jumped"]) / r["exits"] for r in rs])
-                        for v, rs in flowing.items() if rs}, x, power_law=True)
+                        for v, rs in flowing.items()}, x, power_law=True)
             flow, passed = min(t, exits * f), exits * t / needed
         else:
             q = _curve({v: _median([r["exits"] / (r["time"] - r["jumped"]) for r in rs])
-                        for v, rs in flowing.items() if rs}, x, power_law=True)
+                        for v, rs in flowing.items()}, x, power_law=True)
             c = _curve(per_point(lambda r: r["clogs"] / r["exits"]), x, power_law=False)
             phi = min(1.0, max(1e-3, _curve(per_point(lambda r: 1.0 - r["jumped"] / r["time"]), x,
                                             power_law=False)))
