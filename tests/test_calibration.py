@@ -8,12 +8,15 @@ from conftest import ROOT
 from hopperflow.studies import calibration
 
 
-def test_the_ledgers_bootstrap_of_a_rank_correlation_decides_a_sign_too_often_and_the_permutation_test_does_not():
-    spec = {"points": [7], "seeds": [8], "levels": [0.998], "ensembles": 1000, "replicates": 300}
+def test_a_rank_correlations_sign_with_no_trend_by_the_permutation_null_and_the_ledgers_bootstrap_rule():
+    spec = {"points": [7], "seeds": [8], "levels": [0.99], "ensembles": 300, "replicates": 4000}
     rows = {r.method: r for r in calibration.rank_rows(spec, np.random.default_rng(1))}
-    assert rows["percentile bootstrap"].nominal == pytest.approx(0.001)
-    assert not rows["percentile bootstrap"].delivers, rows["percentile bootstrap"]
+    assert rows["percentile bootstrap"].nominal == pytest.approx(0.005) and rows["permutation"].sided
     assert rows["permutation"].delivers
+    # with too few replicates the ledger's Monte Carlo p-value, 2 (k + 1) / (R + 1), never reaches 0.998
+    few = {r.method: r for r in calibration.rank_rows(dict(spec, levels=[0.998], replicates=300),
+                                                     np.random.default_rng(1))}
+    assert few["percentile bootstrap"].misses == 0
 
 
 def test_the_exact_null_of_spearman_over_k_points():

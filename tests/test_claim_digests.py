@@ -52,7 +52,7 @@ def test_a_changed_claim_is_a_deviation_and_an_undeclared_one_is_shown_so():
     rows = {d["claim_id"]: d for d in cd.deviations(cd.current_from_claims(claims), first)}
     assert rows["9x"]["kind"] == "changed" and rows["9x"]["reason"] is None  # nothing declared for 9x
     assert rows["new1"]["kind"] == "new" and rows["gone"]["kind"] == "removed"
-    assert rows["6a-w1.4"]["kind"] == "earlier" if cd.reason("6a-w1.4", cd.EARLIER) else "6a-w1.4" not in rows
+    assert cd.reason("6a-w1.4", cd.EARLIER) is None and "6a-w1.4" not in rows  # unchanged, nothing earlier
     assert cd.reason("9c-w2", cd.DEVIATIONS) == cd.DEVIATIONS["9c"] and cd.reason("1b", cd.EARLIER) == cd.EARLIER["1"]
 
 

@@ -69,7 +69,8 @@ def test_a_planned_compliance_runs_time_follows_its_exits_and_the_measured_flowi
     fast = flow.times(_params(x=1.0, exits=300, transient_exits=100))
     assert fast[1] == 0.0 and fast[0] == pytest.approx(400.0)
     # a run capped by max_time passes the exits that fit in it
-    assert flow.times(p.replace({"run.max_time": 1e5}))[2] == pytest.approx(100.0)
+    capped = flow.times(p.replace({"run.max_time": 1e5}))
+    assert capped[2] == pytest.approx(100.0) and capped[0] == pytest.approx(100 * 50.0)
     # without fast-forward nothing is jumped
     p_noff = p.replace({"fastforward.enabled": False})
     assert flow.times(p_noff) == (pytest.approx(4e5), 0.0, pytest.approx(400.0))

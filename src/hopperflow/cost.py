@@ -17,8 +17,9 @@ report.
 
 A planned run's X, S and J come from its stop rules and the flow measured in the calibration runs at the
 nearest exit width (any size, any kind: the flow is the physics', not the engine's):
-- compliance: simulated time T = kappa (exits + transient_exits) / r, kappa the measured median of
-  T r / exits; flowing time F = min(T, exits x f(r)), f the flowing time per exit;
+- compliance: simulated time T = kappa (exits + transient_exits) / r (at most max_time), kappa the
+  measured median of T r / exits; X the exits that fit in T; flowing time F = min(T, X f(r)), f the
+  flowing time per exit;
 - fixed g: flowing flux q(g), clogs per exit c(g) and flowing fraction phi(g); the run stops at
   E = min(exits, clogs / c) exits, T = min(max_time, E / (q phi)), F = phi T;
 - J = T - F (without fast-forward F = T, J = 0); S = F / dt with fixed steps, F times the steps per
@@ -192,7 +193,8 @@ class Flow:
             t = min(run.max_time, needed)
             f = _curve({v: _median([(r["time"] - r["jumped"]) / r["exits"] for r in rs])
                         for v, rs in flowing.items()}, x, power_law=True)
-            flow, passed = min(t, exits * f), exits * t / needed
+            passed = exits * t / needed  # fewer where max_time cuts the run short
+            flow = min(t, passed * f)
         else:
             q = _curve({v: _median([r["exits"] / (r["time"] - r["jumped"]) for r in rs])
                         for v, rs in flowing.items()}, x, power_law=True)
@@ -254,9 +256,10 @@ def estimate(cfg: dict, runs: list, exact_over_lagged: float = EXACT_OVER_LAGGED
         if sub:
             substitutes[kind_name(kind(p))] = sub
         times = flow.times(p)
-        if times is None:  # no run with this driving: fixed steps to max_time, an upper bound
+        if times is None:  # no run with this driving and flowing time: explicit steps to max_time, an upper bound
             unmeasured_driving.add(p.driving.mode)
-            flowing, jumped, passed = (p.run.max_time if math.isfinite(p.run.max_time) else math.inf), 0.0, 0.0
+            flowing = p.run.max_time if math.isfinite(p.run.max_time) else math.inf
+            jumped, passed = 0.0, float(p.run.exits + p.run.transient_exits)
         else:
             flowing, jumped, passed = times
         steps = flowing * flow.steps_per_time(p, [r for r in adaptive if kind(r["p"]) == kind(p)] or adaptive)

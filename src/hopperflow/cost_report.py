@@ -58,7 +58,8 @@ def report(args) -> int:
     for k, sub in est["substitutes"].items():
         print(f"  {k}: not measured, costed as {sub} (run a config with this kind to calibrate it)")
     for mode in est["unmeasured_driving"]:
-        print(f"  no {mode} run measured: its runs are costed at their steps to max_time, an upper bound")
+        print(f"  no {mode} run with flowing time measured: its runs are costed at explicit steps to max_time, "
+              "an upper bound")
     if args.by_group:
         print_groups(cfg, est, args.measured)
     return 0

@@ -20,12 +20,14 @@ UNTESTED = "untested"
 # What the calibration study (hopperflow.studies.calibration, docs/generated/calibration.md) measured of each
 # interval method the ledger uses, at the ledger's levels: whether its verdicts can be read at their level.
 CALIBRATION = {
-    "Student t": "delivers (means of 6 or 8 runs, skewness to 0.5 within 1.35x of nominal at 8 runs)",
-    "Student t on the log": "delivers at 0.99 and 0.998 (ratios of means of 6 or 8 lognormal runs, log-spread to "
-                            "0.6); at 0.95 up to 1.25x nominal at log-spread 0.6",
+    "Student t": "delivers for symmetric runs (means of 6 or 8); misses up to 1.5x nominal at skewness 0.5 and "
+                 "4.5x at 0.95",
+    "Student t on the log": "delivers at 0.998 (ratios of means of 6 or 8 lognormal runs, log-spread to 0.6); "
+                            "up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
     "F": "not measured (normal per-run values assumed)",
-    "bootstrap": "does not deliver (misses 17x nominal for a mean of 8 runs at 0.998, 3.5x for pooled alpha at "
-                 "0.99, decides a rank correlation's sign 2.4-2.7x too often at 0.998)",
+    "bootstrap": "does not deliver for means (17x nominal over 8 runs at 0.998) or pooled alpha (3.2-3.9x at "
+                 "0.99); a rank correlation's sign within Monte Carlo error over 7 and 9 points, 1.3-1.9x too "
+                 "often over 6",
 }
 
 

@@ -7,10 +7,11 @@ Three kinds of statistic, as the ledger has them:
   ledger's seed counts; each method of ``analysis.coverage`` (Student t, the percentile bootstrap the ledger
   uses for bootstrap claims, bootstrap-t, BCa; the jackknife of a mean is Student t); two-sided misses.
 - ``rank``: Spearman's rho over K sweep points of per-point means of n runs each, with no trend (every point
-  the same population): how often a sign claim would be decided, that is the one-sided interval of rho
-  wholly below 0 (or above), against its nominal (1 - level)/2. Methods: the ledger's percentile bootstrap
-  over the runs at every point, and the exact permutation distribution of rho over K points (the point means
-  exchangeable without a trend).
+  the same population): how often a sign claim would be decided ("rho < 0"), against its nominal
+  (1 - level)/2. Methods: the ledger's bootstrap over the runs at every point, deciding as the ledger does
+  (its Monte Carlo p-value 2 (k + 1)/(R + 1) of the k replicates on the wrong side, floored at 2 n^(1 - n),
+  at most 1 - level; give it the ledger's 4000 replicates), and the exact permutation distribution of rho
+  over K points (the point means exchangeable without a trend).
 - ``alpha``: the pooled power-law exponent of n runs' exit intervals (each run a sample of the real size from a
   power law above x_min, optionally mixed with an exponential body), refitted with x_min by KS on every
   bootstrap resample of the runs; the truth is the generating exponent. Refits are dear, so fewer ensembles
@@ -113,15 +114,19 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                 m_total, replicates = spec["ensembles"], spec["replicates"]
                 miss = dict.fromkeys(RANK_METHODS, 0)
                 done = 0
+                floor = 2.0 * n ** (1 - n)
                 while done < m_total:
-                    m_ = min(200, m_total - done)
+                    m_ = min(40, m_total - done)
                     x = rng.standard_normal((m_, k, n))  # no trend: every point the same population
                     rho = _spearman_rows(x.mean(-1))
                     idx = rng.integers(0, n, (m_, replicates, k, n))
                     xs = np.take_along_axis(x[:, None, :, :].repeat(replicates, 1), idx, axis=3)
                     reps = _spearman_rows(xs.mean(-1))
-                    hi = np.quantile(reps, 1.0 - a, axis=1)
-                    miss["percentile bootstrap"] += int(np.count_nonzero(hi < 0.0))  # "rho < 0" decided
+                    # "rho < 0" decided as the ledger decides it (claims.Claim.p_values): the Monte Carlo p-value
+                    # of the replicates on the wrong side, 2 (k + 1) / (R + 1), floored, at most 1 - level
+                    wrong = (reps >= 0.0).sum(1)
+                    p_boot = np.maximum(floor, 2.0 * (wrong + 1) / (replicates + 1))
+                    miss["percentile bootstrap"] += int(np.count_nonzero(p_boot <= 1.0 - level))
                     # exact one-sided p-value of rho this low under exchangeability
                     p = np.searchsorted(null, rho, side="right") / null.size
                     miss["permutation"] += int(np.count_nonzero(p <= a))
