@@ -31,7 +31,7 @@ def test_the_surrogate_ledger_errs_far_beyond_five_percent_as_it_is_and_not_with
     spec = {"claims": 32, "bootstrap": 19, "seeds": 8, "level": 0.95, "ensembles": 300, "replicates": 4000}
     rows = {r.method: r for r in calibration.ledger_rows(spec, np.random.default_rng(3))}
     assert rows["as the ledger is"].nominal == pytest.approx(0.05)
-    assert rows["as the ledger is"].exact()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
+    assert rows["as the ledger is"].exact_interval()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
     assert rows["Student t for every claim"].delivers
 
 

@@ -202,13 +202,8 @@ class Claim:
             return math.nan, math.nan
         n_below, n_above = int(self.band.below(r).sum()), int(self.band.above(r).sum())  # NaN is in neither
         n_undefined = int(np.isnan(r).sum())
-        floor = 2.0 * ensemble.one_run_resample(m.n)  # the smallest two-sided level the bootstrap resolves
-
-        def monte_carlo(k):  # k of R replicates in a tail: (k + 1)/(R + 1), never 0 (Davison & Hinkley, ch. 4)
-            return min(1.0, max(floor, 2.0 * (k + 1) / (r.size + 1)))
-
-        p_agree = monte_carlo(max(n_below, n_above) + n_undefined)
-        p_dis = monte_carlo(r.size - max(n_below, n_above))  # wholly above high, or wholly below low
+        p_agree = ensemble.monte_carlo_p(max(n_below, n_above) + n_undefined, r.size, m.n)
+        p_dis = ensemble.monte_carlo_p(r.size - max(n_below, n_above), r.size, m.n)  # wholly outside the band
         return p_agree, p_dis
 
     @property

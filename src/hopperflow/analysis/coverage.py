@@ -129,10 +129,11 @@ class Coverage:
     level: float
     ensembles: int
     misses: int
+    sided: bool = False  # one tail counted (a sign decided): nominal (1 - level)/2
 
     @property
     def nominal(self) -> float:
-        return 1.0 - self.level
+        return (1.0 - self.level) / (2.0 if self.sided else 1.0)
 
     @property
     def rate(self) -> float:

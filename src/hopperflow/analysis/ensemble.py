@@ -65,6 +65,14 @@ def one_run_resample(n: int) -> float:
     return 1.0 if n <= 1 else float(n) ** (1 - n)
 
 
+def monte_carlo_p(k, replicates: int, n: int):
+    """The two-sided Monte Carlo p-value of ``k`` of ``replicates`` bootstrap replicates in a tail, 2 (k + 1)/(R + 1)
+    (never 0; Davison & Hinkley, ch. 4), at least 2 n^(1 - n), the smallest two-sided level a bootstrap over n runs
+    resolves, and at most 1. ``k`` may be an array (the calibration study's ensembles)."""
+    p = np.clip(2.0 * (np.asarray(k, float) + 1.0) / (replicates + 1), 2.0 * one_run_resample(n), 1.0)
+    return float(p) if p.ndim == 0 else p
+
+
 def bootstrap_resolves(n: int, confidence: float) -> bool:
     """Whether a percentile bootstrap over n runs can deliver a two-sided ``confidence`` interval: its tail
     (1 - confidence)/2 is at least the probability of a resample of one run repeated."""

@@ -27,12 +27,12 @@ bit-identical for a config.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import stats
 
-from ..analysis import coverage
+from ..analysis import coverage, ensemble
 from ..analysis.resampling import power_law_sample
 from ..analysis.tails import fit_power_law
 
@@ -41,35 +41,11 @@ ALPHA_METHODS = ("percentile bootstrap", "Student t on per-run alpha", "bootstra
 
 
 @dataclass(frozen=True)
-class Row:
-    statistic: str  # mean, rank or alpha
-    shape: str  # the population, in words
-    method: str
-    n: int
-    level: float
-    ensembles: int
-    misses: int
-    sided: bool = False  # one-sided (rank: a sign decided), nominal (1 - level)/2
+class Row(coverage.Coverage):
+    """One row of the table: a method's misses (coverage.Coverage) on one kind of statistic and population."""
 
-    @property
-    def nominal(self) -> float:
-        return (1.0 - self.level) / (2.0 if self.sided else 1.0)
-
-    @property
-    def rate(self) -> float:
-        return self.misses / self.ensembles
-
-    def exact(self) -> tuple[float, float]:
-        ci = stats.binomtest(self.misses, self.ensembles).proportion_ci(0.95, method="exact")
-        return float(ci.low), float(ci.high)
-
-    @property
-    def mc_se(self) -> float:
-        return math.sqrt(self.nominal * (1.0 - self.nominal) / self.ensembles)
-
-    @property
-    def delivers(self) -> bool:
-        return self.exact()[0] <= self.nominal
+    statistic: str = field(kw_only=True)  # mean, rank, alpha, ledger or ratio
+    shape: str = field(kw_only=True)  # the population, in words
 
 
 def mean_rows(spec: dict, rng) -> list[Row]:
@@ -81,8 +57,8 @@ def mean_rows(spec: dict, rng) -> list[Row]:
                 for method in spec["methods"]:
                     c = coverage.miss_rate(method, draw, 0.0, n, level, spec["ensembles"], rng,
                                            replicates=spec["replicates"])
-                    out.append(Row("mean", f"skew-normal, skewness {skew:g}", method, n, level, c.ensembles,
-                                   c.misses))
+                    out.append(Row(method, n, level, c.ensembles, c.misses, statistic="mean",
+                                   shape=f"skew-normal, skewness {skew:g}"))
     return out
 
 
@@ -114,7 +90,6 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                 m_total, replicates = spec["ensembles"], spec["replicates"]
                 miss = dict.fromkeys(RANK_METHODS, 0)
                 done = 0
-                floor = 2.0 * n ** (1 - n)
                 while done < m_total:
                     m_ = min(40, m_total - done)
                     x = rng.standard_normal((m_, k, n))  # no trend: every point the same population
@@ -124,16 +99,15 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                     reps = _spearman_rows(xs.mean(-1))
                     # "rho < 0" decided as the ledger decides it (claims.Claim.p_values): the Monte Carlo p-value
                     # of the replicates on the wrong side, 2 (k + 1) / (R + 1), floored, at most 1 - level
-                    wrong = (reps >= 0.0).sum(1)
-                    p_boot = np.maximum(floor, 2.0 * (wrong + 1) / (replicates + 1))
+                    p_boot = ensemble.monte_carlo_p((reps >= 0.0).sum(1), replicates, n)
                     miss["percentile bootstrap"] += int(np.count_nonzero(p_boot <= 1.0 - level))
                     # exact one-sided p-value of rho this low under exchangeability
                     p = np.searchsorted(null, rho, side="right") / null.size
                     miss["permutation"] += int(np.count_nonzero(p <= a))
                     done += m_
                 for method in RANK_METHODS:
-                    out.append(Row("rank", f"{k} points, no trend", method, n, level, m_total, miss[method],
-                                   sided=True))
+                    out.append(Row(method, n, level, m_total, miss[method], sided=True, statistic="rank",
+                                   shape=f"{k} points, no trend"))
     return out
 
 
@@ -182,7 +156,7 @@ def alpha_rows(spec: dict, rng) -> list[Row]:
             words = f"power law alpha {alpha:g}" + (f", {body:.0%} exponential body" if body else "") + \
                 f", {size} intervals a run"
             for method in ALPHA_METHODS:
-                out.append(Row("alpha", words, method, n, level, spec["ensembles"], miss[method]))
+                out.append(Row(method, n, level, spec["ensembles"], miss[method], statistic="alpha", shape=words))
     return out
 
 
@@ -196,7 +170,6 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
     m_total, n, k, boot = spec["ensembles"], spec["seeds"], spec["claims"], spec["bootstrap"]
     level, replicates = spec["level"], spec["replicates"]
     alpha = 1.0 - level
-    floor = 2.0 * n ** (1 - n)
     errors = {"as the ledger is": 0, "Student t for every claim": 0}
     done = 0
     while done < m_total:
@@ -208,22 +181,20 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
         idx = rng.integers(0, n, (m_, boot, replicates, n))
         reps = np.take_along_axis(xb[:, :, None, :].repeat(replicates, 2), idx, axis=3).mean(-1)
         below, above = (reps < 0).sum(-1), (reps > 0).sum(-1)
-        p_b = np.clip(2.0 * (np.minimum(below, above) + 1) / (replicates + 1), floor, 1.0)
+        p_b = ensemble.monte_carlo_p(np.minimum(below, above), replicates, n)
         now = np.concatenate([p_b, p_t[:, boot:]], axis=1)
         for name, p in (("as the ledger is", now), ("Student t for every claim", p_t)):
             # Holm decides anything only if its smallest p-value passes the first step
             errors[name] += int(np.count_nonzero(p.min(1) <= alpha / k))
         done += m_
     words = f"{k} claims at their band's edge, {boot} by bootstrap, runs normal"
-    return [Row("ledger", words, name, n, level, m_total, e) for name, e in errors.items()]
+    return [Row(name, n, level, m_total, e, statistic="ledger", shape=words) for name, e in errors.items()]
 
 
 def ratio_rows(spec: dict, rng) -> list[Row]:
     """A ratio of two means over runs (claims 2b, 4, 5, 6b), by Student t on its log (the delta method,
     ensemble.log_ratio_t): per-run values lognormal with log-spread ``sigma`` at both points, the same mean, so
     the true ratio is 1."""
-    from ..analysis import ensemble
-
     out = []
     for n in spec["seeds"]:
         for sigma in spec["sigmas"]:
@@ -237,8 +208,8 @@ def ratio_rows(spec: dict, rng) -> list[Row]:
                     lo, hi = ensemble.dist_interval(d, level)
                     misses += not lo <= 1.0 <= hi
                 skew = (math.exp(sigma**2) + 2.0) * math.sqrt(math.exp(sigma**2) - 1.0)
-                out.append(Row("ratio", f"lognormal runs, log-spread {sigma:g} (skewness {skew:.2f}), true ratio 1",
-                               "Student t on the log", n, level, spec["ensembles"], misses))
+                out.append(Row("Student t on the log", n, level, spec["ensembles"], misses, statistic="ratio",
+                               shape=f"lognormal runs, log-spread {sigma:g} (skewness {skew:.2f}), true ratio 1"))
     return out
 
 
@@ -264,7 +235,7 @@ def to_csv(rows: list[Row]) -> str:
     w.writerow(["statistic", "shape", "method", "n", "level", "nominal", "ensembles", "misses", "rate", "mc_se",
                 "exact_low", "exact_high", "delivers"])
     for r in rows:
-        lo, hi = r.exact()
+        lo, hi = r.exact_interval()
         w.writerow([r.statistic, r.shape, r.method, r.n, f"{r.level:g}", f"{r.nominal:.6g}", r.ensembles, r.misses,
                     f"{r.rate:.6g}", f"{r.mc_se:.3g}", f"{lo:.6g}", f"{hi:.6g}", int(r.delivers)])
     return buf.getvalue()
@@ -279,7 +250,7 @@ def to_markdown(rows: list[Row], command: str) -> str:
              "", "| statistic | population | method | n | level | nominal | ensembles | missed | MC se | exact 95% "
              "| delivers |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lo, hi = r.exact()
+        lo, hi = r.exact_interval()
         lines.append(f"| {r.statistic} | {r.shape} | {r.method} | {r.n} | {r.level:g} | {r.nominal:.3%} | "
                      f"{r.ensembles} | {r.rate:.3%} | {r.mc_se:.2%} | [{lo:.3%}, {hi:.3%}] | "
                      f"{'yes' if r.delivers else '**no**'} |")
