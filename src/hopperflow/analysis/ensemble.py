@@ -310,7 +310,8 @@ def _pool(runs) -> np.ndarray:
     return np.concatenate([np.asarray(r, float) for r in runs]) if len(runs) else np.zeros(0)
 
 
-def _alpha(runs) -> float:
+def alpha_of_runs(runs) -> float:
+    """The power-law exponent of the runs' intervals pooled (x_min by KS): what pooled_alpha resamples."""
     return fit_power_law(_pool(runs))["alpha"]
 
 
@@ -321,7 +322,7 @@ def pooled_alpha(run_intervals: Sequence, replicates: int = RUN_REPLICATES, rng=
     rng = default_rng(rng)
     fit = fit_intervals(_pool(run_intervals), rng=rng, bootstrap=bootstrap)
     per_run = np.array([fit_power_law(np.asarray(x, float))["alpha"] for x in run_intervals], float)
-    reps = bootstrap_runs(list(run_intervals), _alpha, replicates, rng, min_runs)
+    reps = bootstrap_runs(list(run_intervals), alpha_of_runs, replicates, rng, min_runs)
     se = replicate_sd(reps)
     return fit, Ensemble(float(fit["alpha"]), per_run, reps, len(run_intervals), se)
 

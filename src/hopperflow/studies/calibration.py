@@ -34,7 +34,6 @@ from scipy import stats
 
 from ..analysis import coverage, ensemble
 from ..analysis.resampling import power_law_sample
-from ..analysis.tails import fit_power_law
 
 RANK_METHODS = ("percentile bootstrap", "permutation")
 ALPHA_METHODS = ("percentile bootstrap", "Student t on per-run alpha", "bootstrap-t")
@@ -123,10 +122,6 @@ def _run_sample(rng, alpha: float, size: int, body: float) -> np.ndarray:
     return np.concatenate([-scale * np.log1p(-u * (1.0 - math.exp(-1.0 / scale))), tail])
 
 
-def _alpha(runs) -> float:
-    return float(fit_power_law(np.concatenate(runs))["alpha"])
-
-
 def alpha_rows(spec: dict, rng) -> list[Row]:
     out = []
     for shape in spec["shapes"]:
@@ -137,10 +132,10 @@ def alpha_rows(spec: dict, rng) -> list[Row]:
             miss = dict.fromkeys(ALPHA_METHODS, 0)
             for _ in range(spec["ensembles"]):
                 runs = [_run_sample(rng, alpha, size, body) for _ in range(n)]
-                est = _alpha(runs)
-                per_run = np.array([_alpha([r]) for r in runs])
+                est = ensemble.alpha_of_runs(runs)
+                per_run = np.array([ensemble.alpha_of_runs([r]) for r in runs])
                 idx = rng.integers(0, n, (spec["replicates"], n))
-                reps = np.array([_alpha([runs[i] for i in row]) for row in idx])
+                reps = np.array([ensemble.alpha_of_runs([runs[i] for i in row]) for row in idx])
                 lo, hi = np.quantile(reps, [a, 1.0 - a])
                 miss["percentile bootstrap"] += not lo <= alpha <= hi
                 q = stats.t.ppf(1.0 - a, n - 1)
