@@ -29,9 +29,10 @@ scenes:
   # Each studied scene runs the model the per-scene fidelity study chose for it (docs/generated/scenes.md,
   # snakemake study_scenes, rerun with the observables module's estimators): the exact solve at the adaptive
   # step with the original code's outlet for alpha and simpdf; the adaptive step without the outlet for simpic;
-  # the full model (exact solve, outlet, fixed steps) for gravity and gravtime, which no cheaper model matched
-  # (gravity: the pooled 90th percentile of g at w/d 2, r = 1e-3; gravtime: the 10th at s = 3e-5). The engines
-  # are those models' overrides of the engine above.
+  # the full model (exact solve, outlet, fixed steps) for gravity's chamber runs and gravtime, which no cheaper
+  # model matched (gravity: the pooled 90th percentile of g at w/d 2, r = 1e-3; gravtime: the 10th at
+  # s = 3e-5); adaptive steps with the outlet for gravity's fixed-g runs, judged apart. The engines are those
+  # models' overrides of the engine above.
   simpic:
     exit_width: 1.4
     rate: 1.0e-3
@@ -59,6 +60,11 @@ scenes:
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
     g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
     engine: *full
+    # its fixed-g runs, judged apart (scene gravity.fixed): adaptive steps with the outlet, over the full model
+    fixed:
+      engine:
+        fastforward: {preconditioner: ilu, reuse_list: true}
+        integrator: {step: adaptive, viscous: lagged}
   alpha:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
@@ -131,9 +137,14 @@ scenes_study:
                                                           outlet_walls: false},
                              integrator: {viscous: lagged}, packing: {max_time: 1.0e+4}}}
   probes:
-    - {scene: gravity, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}
+    # More seeds where the deciding intervals were wider than their margins at eight (gravity's g_p90 at w/d 2,
+    # alpha at w/d 1.4; docs/numerics.md, "Per-scene fidelity"): 24 runs of the full model and the two
+    # candidates with its outlet. The w/d 1.4 point's runs are shared by gravity and alpha.
+    - {scene: gravity, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4, seeds: &more_seeds {
+        full: &seeds9to24 [9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24],
+        adaptive_outlet: *seeds9to24, exact_adaptive_outlet: *seeds9to24}}
     - {scene: gravity, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}
-    - {scene: gravity, exit_width: 2.0, rate: 1.0e-3, stiffness: 1.0e-4}
+    - {scene: gravity, exit_width: 2.0, rate: 1.0e-3, stiffness: 1.0e-4, seeds: *more_seeds}
     - {scene: gravity, exit_width: 1.4, g: 0.005}
     - {scene: gravity, exit_width: 1.4, g: 0.02}
     - {scene: alpha, exit_width: 1.4, rate: 1.0e-3, stiffness: 1.0e-4}

@@ -198,13 +198,58 @@ def test_the_override_a_scene_needs_to_run_a_model_gives_that_models_engine():
             sweeps.study_model_engines(cfg)[model])
 
 
+def test_a_probe_may_ask_more_seeds_of_some_models_and_probes_sharing_a_run_share_them():
+    cfg = copy.deepcopy(SMOKE)
+    st = cfg["scenes_study"]
+    p = st["probes"][0]
+    full, cand = scenes.models(cfg)[:2]
+    p["seeds"] = {full: [7, 9]}
+    label = scenes.run_label(cfg, p["scene"], scenes.probe_label(p))
+    assert scenes.run_seeds(cfg, full, label) == sorted({*sweeps.study_model_seeds(cfg, full), 7, 9})
+    assert scenes.run_seeds(cfg, cand, label) == sweeps.study_model_seeds(cfg, cand)
+    assert f"{full}/{label}_seed9" in scenes.run_stems(cfg)
+    v = sweeps.engine_packing_variant(cfg, sweeps.study_model_engines(cfg)[full])
+    assert sweeps.packing_name(float(p["exit_width"]), 9, v) in sweeps.packings(cfg)
+    p["seeds"] = {"nosuchmodel": [9]}
+    with pytest.raises(ConfigError, match=r"probes\[0\].seeds.nosuchmodel"):
+        scenes.validate(cfg)
+
+
+def test_a_scene_probed_under_both_drivings_gets_a_model_per_driving():
+    """gravity's fixed-g runs take scenes.gravity.fixed.engine over the scene's engine; its chamber runs do not;
+    the override the study writes for the fixed-g unit, merged over the scene's chosen model, is the model."""
+    cfg = yaml.safe_load(open("config/paper.yaml"))
+    assert [(u, k) for u, s, k in scenes.judged_units(cfg) if s == "gravity"] == [("gravity", "compliance"),
+                                                                                  ("gravity.fixed", "fixed")]
+    cfg2 = copy.deepcopy(cfg)
+    models = sweeps.study_model_engines(cfg)
+    cfg2["scenes"]["gravity"]["engine"] = scenes.scene_override(cfg, "full")
+    cfg2["scenes"]["gravity"]["fixed"] = {"engine": scenes.scene_override(cfg, "adaptive_outlet", over="full"),
+                                         "clogs": 7}
+    assert sweeps.normal_engine(sweeps.scene_engine(cfg2, "gravity", "fixed")) == sweeps.normal_engine(
+        models["adaptive_outlet"])
+    assert sweeps.normal_engine(sweeps.scene_engine(cfg2, "gravity", "compliance")) == sweeps.normal_engine(
+        models["full"])
+    assert sweeps.scene_stops(cfg2, "gravity", "fixed")["clogs"] == 7  # the stop rules without the engine
+    assert "engine" not in sweeps.scene_stops(cfg2, "gravity", "fixed")
+    fixed = [p for p in sweeps.scene_points(cfg2, "gravity") if p.kind == "fixed"]
+    chamber = [p for p in sweeps.scene_points(cfg2, "gravity") if p.kind == "compliance"]
+    assert len({p.variant for p in fixed}) == 1 and {p.variant for p in fixed} != {p.variant for p in chamber}
+    run = sweeps.engine_config(cfg2, fixed[0])
+    assert run["integrator"]["step"] == "adaptive" and run["run"]["clogs"] == 7
+    bad = copy.deepcopy(cfg2)
+    bad["scenes"]["gravity"]["fixed"]["engine"] = {"integrator": {"dt": -1.0}}
+    with pytest.raises(ConfigError, match="scenes.gravity.fixed.engine"):
+        sweeps.validate_points(bad)
+
+
 def _study_page(path="docs/generated/scenes.md") -> dict[str, tuple[str, set[str]]]:
     """The committed study page: scene -> (chosen model, the models that pass it)."""
     import re
 
     out, scene = {}, None
     for line in open(path):
-        m = re.match(r"### Scene (\w+): chosen (\S+)", line)
+        m = re.match(r"### Scene ([\w.]+): chosen (\S+)", line)
         if m:
             scene = m.group(1)
             out[scene] = (m.group(2), set())
@@ -222,10 +267,11 @@ def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed(
     scene already runs at the same points, so that they share runs), or the full model."""
     cfg = yaml.safe_load(open("config/paper.yaml"))
     page = _study_page()
-    assert set(page) == set(scenes.study_scenes(cfg))
+    units = {unit: (scene, kind) for unit, scene, kind in scenes.judged_units(cfg)}
+    assert set(page) == set(units)
     engines = {m: sweeps.normal_engine(e) for m, e in sweeps.study_model_engines(cfg).items()}
-    for scene, (chosen, passing) in page.items():
-        mine = sweeps.normal_engine(sweeps.scene_engine(cfg, scene))
+    for unit, (chosen, passing) in page.items():
+        mine = sweeps.normal_engine(sweeps.scene_engine(cfg, *units[unit]))
         runs = [m for m, e in engines.items() if e == mine]
-        assert runs, f"scenes.{scene}.engine is none of the study's models"
-        assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (scene, runs[0], chosen, passing)
+        assert runs, f"scenes.{unit}.engine is none of the study's models"
+        assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (unit, runs[0], chosen, passing)

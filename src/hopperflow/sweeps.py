@@ -112,14 +112,20 @@ def config_digest(blob) -> str:
     return hashlib.sha256(json.dumps(blob, sort_keys=True).encode()).hexdigest()[:8]
 
 
-def scene_engine(cfg: dict, scene: str) -> dict:
-    """The engine config of a scene: its own ``engine`` mapping merged over the top-level one."""
-    return merge_config(cfg["engine"], cfg["scenes"][scene].get("engine") or {})
+def scene_engine(cfg: dict, scene: str, kind: str | None = None) -> dict:
+    """The engine config of a scene: its own ``engine`` mapping merged over the top-level one and, for its
+    runs of one driving kind, that kind's ``engine`` (``scenes.gravity.fixed.engine``) over both: a scene
+    whose two drivings the fidelity study judged apart runs each with the model chosen for it."""
+    sc = cfg["scenes"][scene]
+    engine = merge_config(cfg["engine"], sc.get("engine") or {})
+    per_kind = (sc.get(kind) or {}).get("engine") if kind else None
+    return merge_config(engine, per_kind) if per_kind else engine
 
 
 def scene_stops(cfg: dict, scene: str, kind: str) -> dict:
     """The stop rules of a scene's runs of this kind (``compliance`` or ``fixed``)."""
-    return {**cfg[kind], **(cfg["scenes"][scene].get(kind) or {})}
+    own = {k: v for k, v in (cfg["scenes"][scene].get(kind) or {}).items() if k != "engine"}
+    return {**cfg[kind], **own}
 
 
 def scene_seeds(cfg: dict, scene: str) -> list[int]:
@@ -152,9 +158,10 @@ def engine_packing_variant(cfg: dict, engine: dict) -> str:
     return "" if mine == _packing_part(merge_config(cfg["engine"], {})) else config_digest(mine)
 
 
-def packing_variant(cfg: dict, scene: str) -> str:
-    """"" if the scene's packings are the top level's, else the digest of what makes them differ."""
-    return engine_packing_variant(cfg, scene_engine(cfg, scene))
+def packing_variant(cfg: dict, scene: str, kind: str | None = None) -> str:
+    """"" if the scene's packings (for its runs of this kind) are the top level's, else the digest of what
+    makes them differ."""
+    return engine_packing_variant(cfg, scene_engine(cfg, scene, kind))
 
 
 def study_model_seeds(cfg: dict, model: str) -> list[int]:
@@ -176,7 +183,7 @@ def study_model_engines(cfg: dict) -> dict[str, dict]:
 
 def run_variant(cfg: dict, scene: str, kind: str) -> str:
     """"" if the scene's runs of this kind use the top level's settings, else their digest."""
-    engine, stops = normal_engine(scene_engine(cfg, scene)), scene_stops(cfg, scene, kind)
+    engine, stops = normal_engine(scene_engine(cfg, scene, kind)), scene_stops(cfg, scene, kind)
     if engine == normal_engine(merge_config(cfg["engine"], {})) and stops == cfg[kind]:
         return ""
     return config_digest({"engine": engine, "stops": stops})
@@ -187,7 +194,8 @@ def _variants(cfg: dict) -> dict[str, tuple[dict, dict]]:
     out = {kind: {"": (merge_config(cfg["engine"], {}), cfg[kind])} for kind in ("compliance", "fixed")}
     for scene in RUN_SCENES:
         for kind in out:
-            out[kind][run_variant(cfg, scene, kind)] = (scene_engine(cfg, scene), scene_stops(cfg, scene, kind))
+            out[kind][run_variant(cfg, scene, kind)] = (scene_engine(cfg, scene, kind),
+                                                        scene_stops(cfg, scene, kind))
     return out
 
 
@@ -207,9 +215,8 @@ def scene_points(cfg: dict, figure: str) -> list[Point]:
         return _no_points(figure)
     sc = cfg["scenes"][figure]
     seeds = scene_seeds(cfg, figure)
-    pv = packing_variant(cfg, figure)
-    cv = (run_variant(cfg, figure, "compliance"), pv)
-    fv = (run_variant(cfg, figure, "fixed"), pv)
+    cv = (run_variant(cfg, figure, "compliance"), packing_variant(cfg, figure, "compliance"))
+    fv = (run_variant(cfg, figure, "fixed"), packing_variant(cfg, figure, "fixed"))
     if figure == "intervala":  # one drawn run; simpic runs every seed for claim 1 and its figure draws the first
         seeds = seeds[:1]
     if figure in ("simpic", "intervala"):
@@ -278,7 +285,8 @@ def _packing_engines(cfg: dict) -> dict[str, dict]:
     """Every packing variant in use -> an engine config it is settled with ("" for the top level's)."""
     out = {"": merge_config(cfg["engine"], {})}
     for scene in ("chamber", *RUN_SCENES):
-        out.setdefault(packing_variant(cfg, scene), scene_engine(cfg, scene))
+        for kind in (None, "compliance", "fixed"):
+            out.setdefault(packing_variant(cfg, scene, kind), scene_engine(cfg, scene, kind))
     for engine in study_model_engines(cfg).values():
         out.setdefault(engine_packing_variant(cfg, engine), engine)
     return out
@@ -307,9 +315,15 @@ def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
     study = cfg.get("scenes_study")  # the per-scene fidelity study: each model's packings at its probes' widths
     if study:
         widths = {float(p["exit_width"]) for p in study["probes"]}
-        for name, engine in study_model_engines(cfg).items():
+        engines = study_model_engines(cfg)
+        for name, engine in engines.items():
             v = engine_packing_variant(cfg, engine)
             pk.update((w, int(s), v) for w in widths for s in study_model_seeds(cfg, name))
+        for p in study["probes"]:  # a probe's own extra seeds, per model
+            for name, seeds in (p.get("seeds") or {}).items():
+                if name in engines:
+                    v = engine_packing_variant(cfg, engines[name])
+                    pk.update((float(p["exit_width"]), int(s), v) for s in seeds)
     return {packing_name(*k): k for k in sorted(pk)}
 
 
@@ -339,13 +353,17 @@ def check_override(override, where: str, point_keys: bool = True) -> None:
 def validate_points(cfg: dict) -> None:
     """Validate each scene's engine override and every point's engine config now, before any job runs."""
     for scene in ("chamber", *RUN_SCENES):
-        if cfg["scenes"][scene].get("engine") is not None:
-            check_override(cfg["scenes"][scene]["engine"], f"scenes.{scene}.engine")
+        for kind in (None, "compliance", "fixed"):
+            sec = cfg["scenes"][scene] if kind is None else cfg["scenes"][scene].get(kind) or {}
+            if sec.get("engine") is None:
+                continue
+            where = f"scenes.{scene}.engine" if kind is None else f"scenes.{scene}.{kind}.engine"
+            check_override(sec["engine"], where)
             try:
-                load_params(scene_engine(cfg, scene))
+                load_params(scene_engine(cfg, scene, kind))
             except ConfigError as exc:
                 lines = str(exc).splitlines()
-                raise ConfigError("\n".join(f"scenes.{scene}.engine: {line}" for line in lines)) from None
+                raise ConfigError("\n".join(f"{where}: {line}" for line in lines)) from None
     for p in all_points(cfg):
         try:
             load_params(engine_config(cfg, p))

@@ -151,12 +151,15 @@ def scenes(ds, config_text: str | None) -> list[str]:
               "cycles). `equivalent`: the interval inside the margin; `different`: it excludes 0. A row is not "
               "resolvable where the full model's own noise puts the margin out of reach of these runs; there a "
               "model passes when no difference is detected. A scene's chosen model is the cheapest that passes "
-              "every row: equivalent where resolvable, no difference detected elsewhere.", ""]
+              "every row: equivalent where resolvable, no difference detected elsewhere. A scene probed under "
+              "both drivings is judged per driving: `gravity` its chamber-driven runs, `gravity.fixed` its "
+              "fixed-g runs.", ""]
     for scene in dict.fromkeys(str(x) for x in ds.scene.values):
         lines += [f"### Scene {scene}: chosen {ds.attrs.get(f'chosen_{scene}', 'full')}", ""]
         if ds.attrs.get(f"engine_{scene}"):
-            lines += ["Its engine over the top-level one (`scenes." + scene + ".engine`):", "", "```yaml",
-                      ds.attrs[f"engine_{scene}"], "```", ""]
+            where = ("Its engine over the top-level one (`scenes." + scene + ".engine`):" if "." not in scene else
+                     "Its engine over its scene's chosen one (`scenes." + scene + ".engine`):")
+            lines += [where, "", "```yaml", ds.attrs[f"engine_{scene}"], "```", ""]
         lines += _table(["model", "CPU ratio", "worst \\|difference\\| / margin", "rows not resolvable",
                          "passes", "fails"],
                         [[x["model"], _num(x["cost_ratio"], 3), _num(x["worst"], 3),

@@ -15,8 +15,19 @@ definitions:
       max_time: {type: number, exclusiveMinimum: 0}
       clogs: {type: integer, minimum: 1}
     required: [exits, transient_exits, max_time]
+  scene_runs:
+    description: a scene's runs of one driving kind, their own stop rules merged over the top-level ones and
+      their own engine merged over the scene's (where the fidelity study chose a model per driving)
+    type: object
+    additionalProperties: false
+    properties:
+      engine: {$ref: "#/definitions/engine_override"}
+      exits: {type: integer, minimum: 1}
+      transient_exits: {type: integer, minimum: 0}
+      max_time: {type: number, exclusiveMinimum: 0}
+      clogs: {type: integer, minimum: 1}
   stop_override:
-    description: a scene's own stop rules, merged over the top-level ones
+    description: a study's own stop rules, merged over the top-level ones
     type: object
     additionalProperties: false
     properties:
@@ -218,6 +229,9 @@ properties:
             rate: {$ref: "#/definitions/posnum"}
             stiffness: {$ref: "#/definitions/posnum"}
             g: {$ref: "#/definitions/posnum"}
+            seeds:   # model -> the seeds it runs at this probe besides its own
+              type: object
+              additionalProperties: {type: array, items: {type: integer, minimum: 0}, minItems: 1, uniqueItems: true}
           oneOf:
             - {required: [rate, stiffness]}
             - {required: [g]}
@@ -247,8 +261,8 @@ properties:
           stiffness: {$ref: "#/definitions/posnum"}
           engine: {$ref: "#/definitions/engine_override"}
           seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/stop_override"}
-          fixed: {$ref: "#/definitions/stop_override"}
+          compliance: {$ref: "#/definitions/scene_runs"}
+          fixed: {$ref: "#/definitions/scene_runs"}
       intervala:
         type: object
         additionalProperties: false
@@ -261,8 +275,8 @@ properties:
           snapshot_dt: {$ref: "#/definitions/posnum"}
           engine: {$ref: "#/definitions/engine_override"}
           seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/stop_override"}
-          fixed: {$ref: "#/definitions/stop_override"}
+          compliance: {$ref: "#/definitions/scene_runs"}
+          fixed: {$ref: "#/definitions/scene_runs"}
       gravtime: &rate_sweep
         type: object
         additionalProperties: false
@@ -273,8 +287,8 @@ properties:
           rates: {$ref: "#/definitions/rates"}
           engine: {$ref: "#/definitions/engine_override"}
           seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/stop_override"}
-          fixed: {$ref: "#/definitions/stop_override"}
+          compliance: {$ref: "#/definitions/scene_runs"}
+          fixed: {$ref: "#/definitions/scene_runs"}
       simpdf: *rate_sweep
       gravity:
         type: object
@@ -287,8 +301,8 @@ properties:
           g: {$ref: "#/definitions/rates"}
           engine: {$ref: "#/definitions/engine_override"}
           seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/stop_override"}
-          fixed: {$ref: "#/definitions/stop_override"}
+          compliance: {$ref: "#/definitions/scene_runs"}
+          fixed: {$ref: "#/definitions/scene_runs"}
       alpha:
         type: object
         additionalProperties: false
@@ -301,6 +315,6 @@ properties:
           stiffnesses: {$ref: "#/definitions/rates"}
           engine: {$ref: "#/definitions/engine_override"}
           seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/stop_override"}
-          fixed: {$ref: "#/definitions/stop_override"}
+          compliance: {$ref: "#/definitions/scene_runs"}
+          fixed: {$ref: "#/definitions/scene_runs"}
 required: [compliance, fixed, scenes]

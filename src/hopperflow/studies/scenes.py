@@ -6,8 +6,9 @@ point, so the study compares models at probe points that span each scene
 (config section ``scenes_study``: ``seeds``; ``models``, a list whose first
 entry is the full model, each a ``name`` and an ``engine`` override (the
 full model's over the top-level engine, a candidate's over the full
-model's); ``probes``, a list of points each naming its ``scene``; and
-``margins`` per observable).  Lists, because Snakemake merges the mappings
+model's); ``probes``, a list of points each naming its ``scene`` and,
+where a deciding interval is wider than its margin, ``seeds`` (model ->
+the seeds it runs there besides its own); and ``margins`` per observable).  Lists, because Snakemake merges the mappings
 of config files given one after another: a list in an overlay replaces the
 whole list.
 
@@ -23,7 +24,8 @@ all, would still fail) the row is not resolvable: there a candidate passes
 when no difference is detected, a weaker statement the table names.  Fewer
 than two runs on either side never pass.  Per scene the cheapest candidate
 (CPU over the scene's probe runs) that passes everything is the one chosen;
-with none, the full model.
+with none, the full model.  A scene probed under both drivings is judged
+per driving (``judged_units``).
 
 Run with ``snakemake --cores all study_scenes``; the table is
 ``results/<config>/studies/scenes.{nc,csv}`` and ``fig_scenes`` plots cost against
@@ -99,6 +101,26 @@ def _kind(probe: dict) -> str:
     return "fixed" if "g" in probe else "compliance"
 
 
+def judged_units(cfg: dict) -> list[tuple[str, str, str | None]]:
+    """What gets a model of its own: (name, scene, kind).  A scene whose probes are of one driving kind is one
+    unit (kind None: its ``scenes.<scene>.engine``); a scene probed under both (gravity: the chamber's sweep and
+    the fixed-g sweep) is judged per driving, since its figure reads different observables of each and one
+    failing row of one driving says nothing of the other.  Its compliance runs take the scene's engine, its
+    fixed-g runs ``scenes.<scene>.fixed.engine`` over that (unit ``<scene>.fixed``)."""
+    out = []
+    for scene in study_scenes(cfg):
+        kinds = list(dict.fromkeys(_kind(p) for p in probes(cfg, scene).values()))
+        if len(kinds) == 1:
+            out.append((scene, scene, None))
+        else:
+            out += [(scene if k == "compliance" else f"{scene}.{k}", scene, k) for k in kinds]
+    return out
+
+
+def unit_probes(cfg: dict, scene: str, kind: str | None) -> dict[str, dict]:
+    return {label: p for label, p in probes(cfg, scene).items() if kind is None or _kind(p) == kind}
+
+
 def study_stops(cfg: dict, scene: str, kind: str) -> dict:
     """A scene's stop rules in the study: the scene's own, then the study's ``compliance`` / ``fixed``
     overrides (shorter runs than the figures', the same for every model)."""
@@ -123,10 +145,18 @@ def study_runs(cfg: dict) -> dict[str, tuple[dict, dict]]:
     return out
 
 
+def run_seeds(cfg: dict, model: str, label: str) -> list[int]:
+    """The seeds a model runs at one run label: its own, and those a probe reading that run asks of it
+    (``probes[k].seeds``, model -> seeds: more runs where a deciding interval is wider than its margin)."""
+    extra = [int(k) for scene in study_scenes(cfg) for lab, p in probes(cfg, scene).items()
+             if run_label(cfg, scene, lab) == label for k in (p.get("seeds") or {}).get(model, [])]
+    return sorted({*study_model_seeds(cfg, model), *extra})
+
+
 def run_stems(cfg: dict) -> list[str]:
     """<model>/<run label>_seed<k> of every run of the study."""
     return [f"{m}/{label}_seed{k}" for m in models(cfg) for label in study_runs(cfg)
-            for k in study_model_seeds(cfg, m)]
+            for k in run_seeds(cfg, m, label)]
 
 
 def run_config(cfg: dict, model: str, label: str, seed: int) -> dict:
@@ -164,6 +194,10 @@ def validate(cfg: dict) -> None:
         kind = _kind(p)
         if kind not in OBSERVABLES[scene]:
             errs.append(f"scenes_study.probes[{k}]: {probe_label(p)}: the {scene} figure reads no {kind} runs")
+        for name in (p.get("seeds") or {}):
+            if name not in models(cfg):
+                errs.append(f"scenes_study.probes[{k}].seeds.{name}: not a model of the study (one of "
+                            f"{', '.join(models(cfg))})")
     for k, m in enumerate(st["models"]):
         try:
             check_override(m["engine"], f"scenes_study.models[{k}].engine")
@@ -278,10 +312,12 @@ def _margin(cfg, obs: str, full_mean: float) -> float:
     return m if obs in ABSOLUTE else m * abs(full_mean)
 
 
-def scene_override(cfg: dict, model: str) -> dict:
+def scene_override(cfg: dict, model: str, over: str | None = None) -> dict:
     """The ``scenes.<scene>.engine`` mapping that runs a scene with this model: every engine key whose value
-    (as the engine reads it) differs from the top level's."""
-    top, mine = normal_engine(merge_config(cfg["engine"], {})), normal_engine(study_model_engines(cfg)[model])
+    (as the engine reads it) differs from the top level's; with ``over`` (a model), the keys that differ from
+    that model's, the ``scenes.<scene>.fixed.engine`` merged over a scene whose engine runs ``over``."""
+    base = study_model_engines(cfg)[over] if over else merge_config(cfg["engine"], {})
+    top, mine = normal_engine(base), normal_engine(study_model_engines(cfg)[model])
     out = {sec: {k: v for k, v in keys.items() if top.get(sec, {}).get(k) != v} for sec, keys in mine.items()}
     return {sec: keys for sec, keys in out.items() if keys and sec not in ("driving", "run")}
 
@@ -305,37 +341,40 @@ def table(cfg: dict, results_dir: str, bench_dir: str) -> xr.Dataset:
                                                           rng=ensemble.keyed_rng("scenes", model, run, o))
         return estimates[model, run, o]
 
-    # a scene's cost: the mean CPU of one run (models may have different seed counts) summed over its
+    units = judged_units(cfg)
+    # a unit's cost: the mean CPU of one run (models may have different seed counts) summed over its
     # probes, as if it ran alone (a run two scenes share counts for each)
-    cpu = {(scene, model): sum(float(np.mean(run_cpu[(model, run_label(cfg, scene, label))]))
-                               for label in probes(cfg, scene))
-           for scene in study_scenes(cfg) for model in models(cfg)}
+    cpu = {(unit, model): sum(float(np.mean(run_cpu[(model, run_label(cfg, scene, label))]))
+                              for label in unit_probes(cfg, scene, kind))
+           for unit, scene, kind in units for model in models(cfg)}
     rows = []
     chosen = {}
     full = models(cfg)[0]
-    for scene in study_scenes(cfg):
+    for unit, scene, kind in units:
         passing = []
         for model in models(cfg)[1:]:
             ok = True
-            for label, p in probes(cfg, scene).items():
-                kind = _kind(p)
+            for label, p in unit_probes(cfg, scene, kind).items():
                 run = run_label(cfg, scene, label)
-                for o in OBSERVABLES[scene][kind]:
+                for o in OBSERVABLES[scene][_kind(p)]:
                     f, c = estimate(full, run, o), estimate(model, run, o)
                     fs, cs = Side.of(f), Side.of(c)
                     margin = _margin(cfg, o, fs.estimate)
                     eq = equivalence(f, c, margin)
                     ok &= eq["passes"]
-                    rows.append({"scene": scene, "probe": label, "observable": o, "model": model,
+                    rows.append({"scene": unit, "probe": label, "observable": o, "model": model,
                                  "full_mean": fs.estimate, "full_se": math.sqrt(fs.var), "model_mean": cs.estimate,
                                  "model_se": math.sqrt(cs.var), "margin": margin, "n_full": fs.n,
-                                 "n_model": cs.n, "cost_ratio": cpu[(scene, model)] / cpu[(scene, full)], **eq})
+                                 "n_model": cs.n, "cost_ratio": cpu[(unit, model)] / cpu[(unit, full)], **eq})
             # chosen only if measurably cheaper than the full model (a run without a benchmark file has no cost)
-            if ok and cpu[(scene, model)] < cpu[(scene, full)]:
-                passing.append((cpu[(scene, model)], model))
-        chosen[scene] = min(passing)[1] if passing else full
-    overrides = {scene: yaml.safe_dump(scene_override(cfg, m), default_flow_style=None, sort_keys=True).strip()
-                 for scene, m in chosen.items()}
+            if ok and cpu[(unit, model)] < cpu[(unit, full)]:
+                passing.append((cpu[(unit, model)], model))
+        chosen[unit] = min(passing)[1] if passing else full
+    overrides = {}
+    for unit, scene, kind in units:  # a per-driving unit's engine is stated over its scene's chosen model
+        over = chosen[scene] if unit != scene else None
+        overrides[unit] = yaml.safe_dump(scene_override(cfg, chosen[unit], over), default_flow_style=None,
+                                         sort_keys=True).strip()
     return _dataset(rows, chosen, cpu, overrides)
 
 
