@@ -165,8 +165,11 @@ calibration:
   seed: 1
   mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998],
          methods: [Student t, percentile bootstrap, bootstrap-t, BCa], ensembles: 10000, replicates: 1000}
-  rank: {points: [6, 7, 9], seeds: [8], levels: [0.95, 0.99, 0.998], ensembles: 10000, replicates: 4000}
-  ledger: {claims: 32, bootstrap: 19, seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000}   # the ledger's
+  rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998], ensembles: 10000, replicates: 4000}
+  # the ledger's claims, its trend claims' points (the permutation tests), and as it was: 19 claims by the
+  # percentile bootstrap (4000 replicates)
+  ledger: {claims: 38, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
+           ensembles: 4000, replicates: 4000}
   ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998], ensembles: 10000}
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)
     seeds: [8]

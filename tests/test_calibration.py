@@ -20,19 +20,25 @@ def test_a_rank_correlations_sign_with_no_trend_by_the_permutation_null_and_the_
 
 
 def test_the_exact_null_of_spearman_over_k_points():
-    null = calibration._permutation_null(4)
-    assert null.size == 24 and null.max() == 1.0 and null.min() == -1.0
+    from hopperflow.analysis import rank_trend
+
+    null = rank_trend.null_rhos(np.arange(4), np.arange(4))
+    assert null.size == 24 and null.max() == pytest.approx(1.0) and null.min() == pytest.approx(-1.0)
     assert np.mean(null) == pytest.approx(0.0, abs=1e-12)
     # rho of rows against their index
     assert calibration._spearman_rows(np.array([[1.0, 2.0, 3.0], [3.0, 2.0, 1.0]])).tolist() == [1.0, -1.0]
 
 
-def test_the_surrogate_ledger_errs_far_beyond_five_percent_as_it_is_and_not_with_student_t():
-    spec = {"claims": 32, "bootstrap": 19, "seeds": 8, "level": 0.95, "ensembles": 300, "replicates": 4000}
+def test_the_surrogate_ledger_erred_far_beyond_five_percent_with_its_bootstrap_and_delivers_as_it_is():
+    """The small calibration CI runs: the ledger as it was (19 claims by the percentile bootstrap over 8 runs)
+    fails its 95% family-wise; as it is (Student t, and permutation tests for its trends) it delivers."""
+    spec = {"claims": 36, "bootstrap": 19, "trends": [9, 9, 6, 6, 6, 6, 7, 7, 6, 8, 7, 7], "seeds": 8,
+            "level": 0.95, "ensembles": 300, "replicates": 4000}
     rows = {r.method: r for r in calibration.ledger_rows(spec, np.random.default_rng(3))}
-    assert rows["as the ledger is"].nominal == pytest.approx(0.05)
-    assert rows["as the ledger is"].exact_interval()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
-    assert rows["Student t for every claim"].delivers
+    assert rows["as the ledger was"].nominal == pytest.approx(0.05)
+    assert rows["as the ledger was"].exact_interval()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
+    assert rows["as the ledger is"].delivers and rows["Student t for every claim"].delivers
+    assert "12 trends by permutation" in rows["as the ledger is"].shape
 
 
 def test_alpha_rows_refit_every_resample_and_know_their_truth():

@@ -3,6 +3,7 @@ unresolved), tolerance bands, one seed, Holm's order; the `hopperflow claims` co
 
 import csv
 import io
+import itertools
 import math
 from dataclasses import replace
 
@@ -10,14 +11,15 @@ import numpy as np
 import pytest
 import xarray as xr
 from conftest import snakemake
+from scipy import stats
 
 from hopperflow import cli
-from hopperflow.analysis import claims, ensemble
+from hopperflow.analysis import claims, ensemble, rank_trend
 from hopperflow.analysis import ledger as ledger_file
 from hopperflow.analysis.claims import AGREES, DISAGREES, UNRESOLVED, Band, Claim, Measured
 
 RATES = np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2])
-STIFFNESSES = np.array([3e-5, 1e-4, 1e-3])
+STIFFNESSES = np.array([3e-5, 1e-4, 3e-4, 1e-3, 2e-3])
 
 
 def _ensemble_of(rng, mean, noise, n_runs):
@@ -32,7 +34,7 @@ def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None) ->
     rng = np.random.default_rng(seed)
     data = {}
     for name, axis, means, noises in (("alpha_vs_rate", "rate", rate_means, rate_noise),
-                                      ("alpha_vs_stiffness", "stiffness", [1.7, 2.2, 4.0], None)):
+                                      ("alpha_vs_stiffness", "stiffness", [1.7, 2.0, 2.2, 4.0, 4.5], None)):
         per, est, reps, n = [], [], [], []
         for m, sd in zip(means, [noise] * len(means) if noises is None else noises, strict=True):
             p, e = _ensemble_of(rng, m, sd, n_runs)
@@ -57,30 +59,72 @@ def _verdict(ds, claim_id):
 
 def test_a_true_trend_agrees():
     c = _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size)), "7a-w1.4")
-    assert c.verdict == AGREES and c.measured.value == 1.0 and c.ci_low > 0 and c.measured.n == 8
+    assert c.verdict == AGREES and c.measured.value == 1.0 and c.measured.n == 8
+    # the exact permutation test over 5 points: the observed ordering is 1 of 120
+    assert c.measured.method == "permutation test" and c.p_values() == pytest.approx((2 / 120, 1.0))
+    assert math.isnan(c.ci_low)  # a permutation test has no interval for rho
 
 
 def test_a_reversed_trend_disagrees():
     c = _verdict(_alpha_summary(np.linspace(3.5, 1.5, RATES.size)), "7a-w1.4")
-    assert c.verdict == DISAGREES and c.measured.value == -1.0 and c.ci_high < 0
+    assert c.verdict == DISAGREES and c.measured.value == -1.0
 
 
 def test_pure_noise_is_unresolved():
     c = _verdict(_alpha_summary(np.full(RATES.size, 2.0), noise=0.5), "7a-w1.4")
-    assert c.verdict == UNRESOLVED and c.ci_low < 0 < c.ci_high
+    assert c.verdict == UNRESOLVED and min(c.p_values()) > 0.05
+
+
+def test_a_trend_over_four_points_can_never_be_decided():
+    """2/4! = 0.083 > 0.05: the smallest two-sided p-value of a permutation test over 4 points."""
+    trend = rank_trend.rank_trend([1, 2, 3, 4], [1.0, 2.0, 3.0, 4.0])
+    assert trend.p_values(0.0, math.inf) == pytest.approx((2 / 24, 1.0))
+    c = Claim("t", "", "", "", "", "", "", claims.POSITIVE, Measured(1.0, np.full(R, np.nan), 8, trend))
+    assert claims.holm([c])[0].verdict == UNRESOLVED
+
+
+def test_ties_are_kept_in_the_permutation_null():
+    """P_clog = 0 at the three largest g: the null is of the observed values' own ranks."""
+    trend = rank_trend.rank_trend([1, 2, 3, 4, 5, 6], [0.3, 0.2, 0.1, 0.0, 0.0, 0.0])
+    brute = [rank_trend.spearman_rho([1, 2, 3, 4, 5, 6], np.array([0.3, 0.2, 0.1, 0.0, 0.0, 0.0])[list(p)])
+             for p in itertools.permutations(range(6))]
+    assert trend.tail("-") == pytest.approx(np.mean(np.array(brute) <= trend.rho + 1e-12))
+    assert trend.tail("-") > 1 / 720  # the tied orderings count: not the untied 1/720
+
+
+def test_no_trend_claim_only_disagrees():
+    """9c's band, no trend: a detected trend disagrees; no permutation test can show that there is none."""
+    trend = rank_trend.rank_trend(np.arange(7), np.arange(7.0))
+    c = Claim("n", "", "", "", "", "", "", claims.NO_TREND, Measured(1.0, np.full(R, np.nan), 8, trend))
+    assert c.p_values() == pytest.approx((1.0, 2 / 5040))
+    assert claims.holm([c])[0].verdict == DISAGREES
+    flat = rank_trend.rank_trend(np.arange(7), np.array([3.0, 1.0, 4.0, 1.5, 5.0, 9.0, 2.0]))
+    assert claims.holm([replace(c, measured=Measured(flat.rho, np.full(R, np.nan), 8, flat))])[0].verdict == UNRESOLVED
 
 
 def test_alpha_rising_with_stiffness_to_exponential_agrees():
     ds = _alpha_summary(np.linspace(1.5, 3.5, RATES.size))
     assert _verdict(ds, "8a-w1.4").verdict == AGREES
     assert _verdict(ds, "8b-w1.4").verdict == AGREES  # alpha = 4 > 3 at s = 1e-3
+    rise = _verdict(ds, "8c-w1.4")  # alpha at the largest s minus at the smallest, Welch t
+    assert rise.verdict == AGREES and rise.measured.value == pytest.approx(4.5 - 1.7, abs=0.1)
 
 
-def _quantity(rng, centre, spread, n=8):
-    return Measured(centre, rng.normal(centre, spread, ensemble.RUN_REPLICATES), n)
+def test_a_fall_inside_the_sweep_is_not_hidden_by_the_rise_it_is_judged_on():
+    """7c judges the size of the rise end to end; a rate sweep that rises overall agrees on both."""
+    ds = _alpha_summary(np.array([2.0, 1.6, 2.4, 2.8, 3.5]))
+    assert _verdict(ds, "7c-w1.4").verdict == AGREES and _verdict(ds, "7c-w1.4").measured.method == "Student t"
+    flat = _alpha_summary(np.array([2.0, 1.6, 2.4, 2.8, 2.0]))
+    assert _verdict(flat, "7c-w1.4").verdict == UNRESOLVED
+
+
+def _quantity(centre, se, n=8):
+    """A mean over n runs at ``centre`` with standard error ``se`` (Student t at n - 1)."""
+    return Measured(centre, np.full(R, np.nan), n, ensemble.StudentT(centre, se, n - 1.0), "Student t")
 
 
 ALPHA_17 = Band(1.4, 2.0)
+R = ensemble.RUN_REPLICATES
 
 
 @pytest.mark.parametrize("centre, spread, verdict", [(1.7, 0.05, AGREES),      # inside |alpha - 1.7| <= 0.3
@@ -88,8 +132,7 @@ ALPHA_17 = Band(1.4, 2.0)
                                                      (2.0, 0.2, UNRESOLVED),   # straddling the band's edge
                                                      (1.7, 1.0, UNRESOLVED)])  # wider than the band
 def test_a_quantitative_claim_against_its_tolerance(centre, spread, verdict):
-    c = Claim("q", "simpic", "", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "", ALPHA_17,
-              _quantity(np.random.default_rng(1), centre, spread))
+    c = Claim("q", "simpic", "", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "", ALPHA_17, _quantity(centre, spread))
     got = claims.holm([c])[0]
     assert got.verdict == verdict
     assert got.ci_level == pytest.approx(0.95)
@@ -100,46 +143,30 @@ def test_a_quantitative_claim_against_its_tolerance(centre, spread, verdict):
 
 
 def test_one_seed_is_always_unresolved():
-    tight = _quantity(np.random.default_rng(2), 1.7, 0.001, n=1)
-    got = claims.holm([Claim("q", "simpic", "", "alpha", "1.7", "", "", ALPHA_17, tight)])[0]
-    assert got.verdict == UNRESOLVED and math.isnan(got.ci_low)
+    got = claims.holm([Claim("q", "simpic", "", "alpha", "1.7", "", "", ALPHA_17, _quantity(1.7, 0.001, n=1))])[0]
+    assert got.verdict == UNRESOLVED
 
 
 def test_nothing_agrees_by_default():
     c = Claim("q", "simpic", "", "alpha", "1.7", "", "", ALPHA_17)
     assert c.verdict == UNRESOLVED and math.isnan(c.p_values()[0])
     assert claims.holm([c])[0].verdict == UNRESOLVED
-    assert _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size), n_runs=3), "7a-w1.4").verdict == UNRESOLVED
+    assert _verdict(_alpha_summary(np.linspace(1.5, 3.5, RATES.size), n_runs=1), "7a-w1.4").verdict == UNRESOLVED
 
 
-R = ensemble.RUN_REPLICATES
+def test_a_claim_without_a_calibrated_method_is_never_tested():
+    """Bootstrap replicates alone (no t, F or permutation distribution) decide nothing: the calibration study
+    measured the percentile bootstrap over 8 runs missing several times its level."""
+    c = Claim("b", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, np.full(R, 0.5), 8))
+    assert math.isnan(c.p_values()[0]) and claims.holm([c])[0].verdict == UNRESOLVED
+    assert c.measured.method == "none" and not c.measured.resolves(0.95)
 
 
-def test_undefined_replicates_count_against_both_verdicts():
-    reps = np.full(R, 0.5)
-    k = int(0.02 * R) - 1
-    reps[:k] = np.nan  # 2% undefined, less the Monte Carlo p-value's 1: p for agreement 0.04
-    c = Claim("q", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
-    assert claims.holm([c])[0].verdict == AGREES and c.p_values()[0] == pytest.approx(2 * (k + 1) / (R + 1))
-    reps[: int(0.03 * R)] = np.nan  # 3%: p 0.06
-    assert claims.holm([replace(c, measured=Measured(0.5, reps.copy(), 8))])[0].verdict == UNRESOLVED
-    reps[: R // 2] = np.nan  # half undefined: not tested at all
-    assert math.isnan(replace(c, measured=Measured(0.5, reps, 8)).p_values()[0])
-
-
-def _with_p(claim_id, p):
-    """A claim inside [0, 1] but for k of its replicates below it, its p for agreement 2 (k + 1)/(R + 1) = p."""
-    reps = np.full(R, 0.5)
-    reps[: round(p * (R + 1) / 2) - 1] = -1.0
-    return Claim(claim_id, "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, 8))
-
-
-def test_a_bootstrap_p_value_is_never_below_what_its_replicates_resolve():
-    c = _bootstrap(8)[0]  # every replicate inside the band: p = 2/(R + 1), not 0 (nor the 8 runs' floor, 1e-6)
-    assert c.p_values() == pytest.approx((2 / (R + 1), 1.0))
-    few = [replace(b, measured=Measured(0.5, np.full(100, 0.5), 8)) for b in _bootstrap(8, 10)]
-    assert {v.verdict for v in claims.holm(few)} == {UNRESOLVED}  # 100 replicates: p 0.02, Holm's first 0.005
-    assert {v.verdict for v in claims.holm(_bootstrap(8, 10))} == {AGREES}
+def _with_p(claim_id, p, n=8):
+    """A mean inside [0, 1] whose p for agreement, 2 max(F(0), 1 - F(1)), is ``p``."""
+    scale = 0.5 / stats.t.isf(p / 2, n - 1)
+    return Claim(claim_id, "", "", "", "", "", "", Band(0.0, 1.0),
+                 Measured(0.5, np.full(R, np.nan), n, ensemble.StudentT(0.5, scale, n - 1.0), "Student t"))
 
 
 def test_holm_decides_in_order_of_p_and_stops_at_the_first_failure():
@@ -154,8 +181,8 @@ def test_holm_decides_in_order_of_p_and_stops_at_the_first_failure():
 
 
 def test_the_table_has_the_ledgers_columns_and_every_verdict():
-    ledger = claims.holm([Claim("q", "simpic", "w/d = 1.4", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "pooled",
-                                ALPHA_17, _quantity(np.random.default_rng(3), 1.7, 0.05)), _with_p("u", 0.8)])
+    ledger = claims.holm([Claim("q", "simpic", "w/d = 1.4", "alpha", "1.7", "|alpha - 1.7| <= 0.3", "per run",
+                                ALPHA_17, _quantity(1.7, 0.05)), _with_p("u", 0.8)])
     rows = list(csv.DictReader(io.StringIO(ledger_file.to_csv(ledger))))
     assert tuple(rows[0]) == claims.COLUMNS
     assert [r["verdict"] for r in rows] == [AGREES, UNRESOLVED] and rows[0]["n_seeds"] == "8"
@@ -164,24 +191,9 @@ def test_the_table_has_the_ledgers_columns_and_every_verdict():
     assert "| q | simpic | w/d = 1.4 | alpha |" in page and "**agrees**" in page
 
 
-def _bootstrap(n, k=1):
-    """k bootstrap claims well inside [0, 1] (every replicate at 0.5) resting on n runs."""
-    reps = np.full(R, 0.5)
-    return [Claim(f"b{i}", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, reps, n)) for i in range(k)]
-
-
-def test_a_bootstrap_claim_with_too_few_runs_for_its_level_is_unresolved():
-    # alone at 95%: the tail 2.5% is more than the chance of a one-run resample of 4 runs (1.6%)
-    assert claims.holm(_bootstrap(4))[0].verdict == AGREES
-    # three together: the first is judged at 1 - 0.05/3, a tail of 0.83% that 4 runs cannot resolve
-    got = claims.holm(_bootstrap(4, 3))
-    assert {c.verdict for c in got} == {UNRESOLVED} and got[0].p_values()[0] == pytest.approx(2 * 4.0**-3)
-    assert not got[0].measured.resolves(got[0].ci_level)
-    assert " †" in ledger_file.markdown(got, "x", [])
-    assert {c.verdict for c in claims.holm(_bootstrap(6, 3))} == {AGREES}  # 6 runs resolve 0.013%
-    # a mean's t interval has no such floor: four runs far inside the band agree at any Holm step
-    t = Measured(0.5, np.full(ensemble.RUN_REPLICATES, np.nan), 4, ensemble.StudentT(0.5, 0.01, 3.0))
-    means = [replace(c, measured=t) for c in _bootstrap(4, 3)]
+def test_a_t_claim_has_no_bootstrap_floor():
+    """Four runs far inside the band agree at any Holm step (a bootstrap over 4 runs could not)."""
+    means = [_with_p(f"m{i}", 1e-6, n=4) for i in range(3)]
     assert {c.verdict for c in claims.holm(means)} == {AGREES} and means[0].measured.method == "Student t"
 
 

@@ -33,5 +33,5 @@ def test_every_claim_of_the_ledger_sits_under_exactly_one_finding_and_the_page_l
     assert page.index("## Findings") < page.index("## Claims") < page.index("| claim | figure |")
     assert f"{len(findings.FINDINGS)} findings of the paper:" in page
     assert "decided claims, by interval method and what the calibration study" in page
-    assert findings.calibration_of("bootstrap").startswith("does not deliver")
+    assert findings.calibration_of("permutation test").startswith("exact for exchangeable points")
     assert findings.calibration_of("Student t").startswith("delivers for symmetric runs")

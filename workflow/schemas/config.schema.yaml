@@ -170,10 +170,11 @@ properties:
       ledger:
         type: object
         additionalProperties: false
-        required: [claims, bootstrap, seeds, level, ensembles, replicates]
+        required: [claims, trends, seeds, level, ensembles]
         properties:
           claims: {type: integer, minimum: 1}
-          bootstrap: {type: integer, minimum: 0}
+          trends: {type: array, items: {type: integer, minimum: 3, maximum: 9}}   # each trend claim's points
+          bootstrap: {type: integer, minimum: 0}   # the ledger as it was: its claims by the percentile bootstrap
           seeds: {type: integer, minimum: 2}
           level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           ensembles: {type: integer, minimum: 10}

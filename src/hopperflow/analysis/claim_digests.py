@@ -29,13 +29,40 @@ PUBLISHED_AT = "f544938"  # the commit whose docs/generated/claims.md is the fir
 
 # Reasons for the claims whose definition moved after the first published ledger, by claim id or by the id's
 # stem (before its -w/-r suffix).  Each names the change and the issue that made it.
+_CENSORED = ("P_clog per point is the censored estimate, clogs over every droplet passed (the droplets after a run's "
+             "last clog counted), not clogs over the exits before the last clog (the observables issue)")
+_FLOWING = ("fixed-g likelihood ratios from flowing intervals only (an interval spanning a clog and its arch "
+            "reset left out)")
+_PERMUTATION = ("the sign of the rank correlation decided by an exact permutation test of the points' estimates, not "
+                "by the percentile bootstrap over runs, which the calibration study shows deciding a sign 1.3-1.9 "
+                "times as often as its level allows over 6 points (the verdicts issue)")
+_PER_RUN = ("alpha as the mean over runs of each run's own fit with a Student t interval, not the pooled fit with a "
+            "percentile bootstrap over runs, which the calibration study shows missing 3.2-3.9 times as often as "
+            "nominal at 0.99 (the verdicts issue)")
 DEVIATIONS: dict[str, str] = {
-    "6a": "P_clog per point is the censored estimate, clogs over every droplet passed (the droplets after a run's "
-          "last clog counted), not clogs over the exits before the last clog (the observables issue)",
+    "1a": _PER_RUN,
+    "2a": ("the lowest rate's relative spread of g over the highest rate's (> 2, Student t on the log), not the "
+           "sign of a rank correlation over the scene's 4 rates, which no calibrated test can decide at 95% (the "
+           "permutation test's smallest p-value over 4 points is 2/24) (the verdicts issue)"),
+    "3a": _PER_RUN,
+    "3b": _PER_RUN,
+    "3c": ("the likelihood ratio as the mean over runs of each run's own, Student t, not the pooled ratio with a "
+           "percentile bootstrap (the verdicts issue)"),
+    "6a": f"{_CENSORED}; {_PERMUTATION}",
     "6b": "the same censored P_clog in both sums (the observables issue)",
-    "9a": "fixed-g likelihood ratios from flowing intervals only (an interval spanning a clog and its arch reset "
-          "left out) (the observables issue)",
-    "9c": "fixed-g likelihood ratios from flowing intervals only (the observables issue)",
+    "7a": _PERMUTATION,
+    "7c": ("new: the rise of alpha from the sweep's smallest to its largest value, Welch t on per-run fits, so that "
+           "a fall between two points is not hidden by the rank correlation's sign (the verdicts issue)"),
+    "8a": _PERMUTATION,
+    "8b": _PER_RUN,
+    "8c": ("new: the rise of alpha from the sweep's smallest to its largest stiffness, Welch t on per-run fits "
+           "(the verdicts issue)"),
+    "9a": (f"{_FLOWING} (the observables issue); the difference of the means over runs of each run's ratio, Welch "
+           "t, not of the pooled ratios with a bootstrap (the verdicts issue)"),
+    "9b": _PERMUTATION,
+    "9c": (f"{_FLOWING} (the observables issue); by permutation, which can only detect a trend (then it "
+           "disagrees): no calibrated method shows |rho| <= 0.5, so it cannot agree (the verdicts issue)"),
+    "10": _PERMUTATION,
 }
 # Rules changed after verdicts were seen, before the first published ledger: declared, not detected.
 EARLIER: dict[str, str] = {
@@ -48,6 +75,9 @@ EARLIER: dict[str, str] = {
 }
 # Changes after the data that touch every claim of a kind, not one definition.
 GENERAL: tuple[str, ...] = (
+    "No claim is decided by a bootstrap (the verdicts issue): every claim has a method the calibration study "
+    "measured (Student t, on the log for ratios, F for a spread ratio, the permutation test for a trend), and a "
+    "claim whose method cannot apply to its data (fewer than 2 runs with a value) is unresolved.",
     "Every bootstrap claim's replicates: the resampling streams are keyed by the point's parameter values and "
     "the claim's id, where they followed a point's index in its grid and the claims' order (the observables "
     "issue); on the same runs the claims that read no P_clog and no fixed-g interval kept their estimates, and "

@@ -41,9 +41,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy import stats
 
-from . import ensemble
+from . import ensemble, rank_trend
 from . import observables as obs
 
 CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together (Holm)
@@ -58,8 +57,8 @@ POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (th
 EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
 SIMILAR_RATIO = 1.25  # "similar": within this factor either way
 ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolated, or extrapolated below, _fixed_g_at)
+SAWTOOTH_RATIO = 2.0  # a sawtooth against "nearly steady": the relative spread of g at least twice as large
 NEARLY_CONSTANT_RATIO = 1.5  # the 10-90% spread "nearly constant": within this factor between the lowest rates
-NO_TREND_RHO = 0.5  # "does not change with flux": |Spearman rho| at most this
 HIGH_RATE = 1e-2  # the paper's "r > 1e-2", where fixing g or r gives the same result
 MATCHED_FLUX_FACTOR = 2.0  # "at matched mean flux": the nearest fixed-g flux within this factor of the rate
 CROSSOVER_STIFFNESS = 1e-3  # the paper's "s >= 1e-3", crossing over to exponential
@@ -88,6 +87,7 @@ class Band:
 
 POSITIVE = Band(0.0, math.inf, open_low=True)  # a rank correlation > 0: the trend the paper states
 NEGATIVE = Band(-math.inf, 0.0, open_high=True)
+NO_TREND = Band(0.0, 0.0)  # rho = 0: only a permutation test's detected trend decides it (as disagreement)
 
 
 @dataclass(frozen=True)
@@ -100,19 +100,20 @@ class Measured:
     replicates: np.ndarray
     n: int
     dist: object = None
+    declared: str = ""  # the method the claim is defined with, whether or not the data let it apply
 
     @property
     def method(self) -> str:
-        return self.dist.method if self.dist is not None else "bootstrap"
+        return self.declared or (self.dist.method if self.dist is not None else "none")
 
     def interval(self, confidence: float) -> tuple[float, float]:
         if self.dist is not None:
             return ensemble.dist_interval(self.dist, confidence)
-        return ensemble.percentile_interval(self.replicates, confidence)
+        return math.nan, math.nan
 
     def resolves(self, confidence: float) -> bool:
-        """Whether the interval can deliver ``confidence``: a bootstrap needs enough runs for its tail."""
-        return self.dist is not None or ensemble.bootstrap_resolves(self.n, confidence)
+        """Whether the claim has a method whose coverage the calibration study measured (not a bootstrap)."""
+        return self.dist is not None
 
 
 def _nan_replicates() -> np.ndarray:
@@ -133,35 +134,20 @@ def combine(fn: Callable, *parts: Measured) -> Measured:
     dist = None
     if all(isinstance(p.dist, ensemble.StudentT) for p in parts):
         dist = ensemble.delta_t(fn, [p.dist for p in parts])
-    return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None)
-
-
-def _ranks(a: np.ndarray) -> np.ndarray:
-    return stats.rankdata(a, axis=-1)
+    declared = "Student t" if all(p.method == "Student t" for p in parts) else ""
+    return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None,
+                    declared)
 
 
 def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
-    """Spearman's rank correlation of the quantities against x, estimate and replicate by replicate.
-
-    Needs 3 points; a replicate with a NaN point, or with every point equal, is NaN.
-    """
-    if len(parts) < 3:
-        return Measured(math.nan, _nan_replicates(), min((p.n for p in parts), default=0))
-    x = np.asarray(x, float)
-    y = np.array([p.value for p in parts])
-    reps = np.stack([p.replicates for p in parts], axis=-1)  # (replicate, point)
-
-    def rho(v):
-        v = np.atleast_2d(v)
-        bad = ~np.isfinite(v).all(axis=-1)
-        rx, ry = _ranks(np.broadcast_to(x, v.shape)), _ranks(np.where(np.isfinite(v), v, 0.0))
-        rx, ry = rx - rx.mean(-1, keepdims=True), ry - ry.mean(-1, keepdims=True)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            r = (rx * ry).sum(-1) / np.sqrt((rx**2).sum(-1) * (ry**2).sum(-1))
-        r[bad] = math.nan
-        return r
-
-    return Measured(float(rho(y)[0]), rho(reps), min(p.n for p in parts))
+    """Spearman's rank correlation of the quantities' estimates against x, tested by permutation of the points
+    (rank_trend.RankTrend: exact over K <= 9 points).  Needs 3 points with an estimate each, not all equal."""
+    n = min((p.n for p in parts), default=0)
+    y = np.array([p.value for p in parts], float)
+    trend = rank_trend.rank_trend(x, y) if len(parts) >= 3 else None
+    if trend is None:
+        return Measured(math.nan, _nan_replicates(), n, declared=rank_trend.RankTrend.method)
+    return Measured(trend.rho, _nan_replicates(), n, trend, rank_trend.RankTrend.method)
 
 
 @dataclass(frozen=True)
@@ -191,20 +177,12 @@ class Claim:
         or an undefined estimate, the claim is not tested.
         """
         m = self.measured
-        if m.n < MIN_SEEDS or math.isnan(m.value):
+        if m.n < MIN_SEEDS or math.isnan(m.value) or m.dist is None:
             return math.nan, math.nan
-        if m.dist is not None:  # a known distribution: no replicates, no floor
-            below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
-            return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
-        r = np.asarray(m.replicates, float)
-        undefined = self.undefined
-        if undefined >= 0.5:
-            return math.nan, math.nan
-        n_below, n_above = int(self.band.below(r).sum()), int(self.band.above(r).sum())  # NaN is in neither
-        n_undefined = int(np.isnan(r).sum())
-        p_agree = ensemble.monte_carlo_p(max(n_below, n_above) + n_undefined, r.size, m.n)
-        p_dis = ensemble.monte_carlo_p(r.size - max(n_below, n_above), r.size, m.n)  # wholly outside the band
-        return p_agree, p_dis
+        if hasattr(m.dist, "p_values"):  # a permutation test: its own p-values, no interval
+            return tuple(float(p) for p in m.dist.p_values(self.band.low, self.band.high))
+        below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
+        return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
 
     @property
     def undefined(self) -> float:
@@ -283,7 +261,7 @@ def mean_of(ds, name: str, **sel) -> Measured:
 
 def _t_measured(e: ensemble.Ensemble) -> Measured:
     t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
-    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None)
+    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None, ensemble.StudentT.method)
 
 
 def p_clog_of(ds, **sel) -> Measured:
@@ -294,7 +272,7 @@ def p_clog_of(ds, **sel) -> Measured:
     if e.estimate == 0 and e.n >= ensemble.MIN_RUNS_SE:
         # no clog in any run: 0, with no spread to measure; in a sum over g (claim 6b) it adds 0 +- 0, its
         # exact bound (-ln(0.05)/droplets) being small against the points that clog
-        return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)))
+        return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)), ensemble.StudentT.method)
     return _t_measured(e)
 
 
@@ -305,15 +283,15 @@ def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
     n = int(min(np.isfinite(a).sum(), np.isfinite(b).sum()))
     dist = ensemble.sd_ratio(a, b)
     if dist is None:
-        return Measured(math.nan, _nan_replicates(), n)
-    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None)
+        return Measured(math.nan, _nan_replicates(), n, declared=ensemble.SdRatio.method)
+    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None, ensemble.SdRatio.method)
 
 
 def ratio(a: Measured, b: Measured) -> Measured:
     """a / b; of means, its interval from the delta method on the log (``ensemble.log_ratio_t``)."""
     m = combine(lambda x, y: x / y, a, b)
     t = ensemble.log_ratio_t(a.dist, b.dist) if m.dist is not None else None
-    return replace(m, dist=t if t is not None and t.defined() else None)
+    return replace(m, dist=t if t is not None and t.defined() else None, declared=ensemble.LogStudentT.method)
 
 
 def _scene(**params) -> str:
@@ -331,14 +309,16 @@ def _alpha_band(value: float) -> Band:
 
 
 ALPHA_TOL_TEXT = f"|alpha - paper| <= {ALPHA_TOLERANCE:g}"
-POOLED = "pooled fit of all seeds' intervals (x_min by KS); interval: bootstrap over runs"
+PER_RUN = ("mean over runs of each run's own fit (x_min by KS in each run); interval: Student t over runs (a pooled "
+           "fit's bootstrap over runs misses 3-4 times too often: docs/generated/calibration.md)")
 MEAN = "mean over runs; interval: Student t over runs (delta method for a function of means)"
 P_CLOG = ("P_clog per point: clogs over droplets passed, summed over runs (censored); interval: Student t from the "
           "runs, the sum and ratio by the delta method")
 
 
 def _trend(kind: str) -> str:
-    return f"sign of Spearman rho over the points ({kind}); interval: bootstrap over runs at every point"
+    return (f"sign of Spearman rho over the points' estimates ({kind}); exact permutation test of the points "
+            "(no interval)")
 
 
 # ---- the claims, figure by figure ---------------------------------------------------------
@@ -346,10 +326,10 @@ def simpic_claims(sums: Mapping) -> list[Claim]:
     """Claim 1: the simpic scene's runs (every seed; its figure draws the first), with the scene's own model."""
     sp = sums["simpic"]
     w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
-    alpha, ratio, source = pooled(sp, "pooled_alpha"), mean_of(sp, "exit_ratio"), "the simpic scene's runs"
+    alpha, ratio, source = mean_of(sp, "pooled_alpha"), mean_of(sp, "exit_ratio"), "the simpic scene's runs"
     scene = _scene(w=w, r=r, s=s)
     return [
-        Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{POOLED} ({source})", _alpha_band(1.7), alpha),
+        Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{PER_RUN} ({source})", _alpha_band(1.7), alpha),
         Claim("1b", "simpic", scene, "exits in 553/r after the transient over 553 (window cut to the run)",
               "500/553 = 0.90", f"|ratio - 0.90| <= {EXIT_RATIO_TOLERANCE:g}", f"{MEAN} ({source})",
               Band(0.90 - EXIT_RATIO_TOLERANCE, 0.90 + EXIT_RATIO_TOLERANCE), ratio),
@@ -361,9 +341,13 @@ def gravtime_claims(sums: Mapping) -> list[Claim]:
     gt = sums["gravtime"]
     rates = np.sort(gt.rate.values)
     scene = _scene(w=gt.attrs["exit_width_d"], s=gt.attrs["stiffness"])
-    cv = spearman(rates, [mean_of(gt, "g_cv", rate=r) for r in rates])
-    out = [Claim("2a", "gravtime", scene, "rho(r, sd(g)/<g>)", "< 0 (sawtooth at r = 1e-3, nearly steady at the "
-                 "highest rates)", "sign", _trend("rates"), NEGATIVE, cv)]
+    # the lowest rate against the highest, not a rank correlation: over the scene's 4 rates a permutation test
+    # can never reach 95% (its smallest two-sided p-value is 2/4! = 0.083)
+    cv = ratio(mean_of(gt, "g_cv", rate=rates[0]), mean_of(gt, "g_cv", rate=rates[-1]))
+    out = [Claim("2a", "gravtime", f"{scene}, r = {rates[0]:g} / {rates[-1]:g}",
+                 "sd(g)/<g> at the lowest rate over that at the highest", "sawtooth at r = 1e-3, nearly steady at "
+                 "the highest rates (the lowest rate's relative spread the larger)",
+                 f"ratio > {SAWTOOTH_RATIO:g}", MEAN, Band(SAWTOOTH_RATIO, math.inf, open_low=True), cv)]
     if rates.size >= 2:
         mx = ratio(mean_of(gt, "g_max", rate=rates[0]), mean_of(gt, "g_max", rate=rates[1]))
         out.append(Claim("2b", "gravtime", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
@@ -378,17 +362,17 @@ def simpdf_claims(sums: Mapping) -> list[Claim]:
     rates = np.sort(sd.rate.values)
     w, s = sd.attrs["exit_width_d"], sd.attrs["stiffness"]
     out = [Claim("3a", "simpdf (c)", _scene(w=w, r=rates[0], s=s), "alpha at the lowest rate", "2.1", ALPHA_TOL_TEXT,
-                 POOLED, _alpha_band(2.1), pooled(sd, "alpha", rate=rates[0]))]
+                 PER_RUN, _alpha_band(2.1), mean_of(sd, "alpha", rate=rates[0]))]
     if rates.size >= 3:
         mid = rates[rates.size // 2]
         out.append(Claim("3b", "simpdf (b)", _scene(w=w, r=mid, s=s), "alpha at the middle rate",
-                         "6.5 (hard to classify)", f"alpha > {POWER_LAW_MAX:g} (the paper's crossover sign)", POOLED,
-                         Band(POWER_LAW_MAX, math.inf, open_low=True), pooled(sd, "alpha", rate=mid)))
+                         "6.5 (hard to classify)", f"alpha > {POWER_LAW_MAX:g} (the paper's crossover sign)", PER_RUN,
+                         Band(POWER_LAW_MAX, math.inf, open_low=True), mean_of(sd, "alpha", rate=mid)))
     if rates.size >= 2:
         out.append(Claim("3c", "simpdf (a)", _scene(w=w, r=rates[-1], s=s),
                          "log-likelihood ratio per interval, power law / exponential (broad sample)",
-                         "exponential (< 0)", "sign", "pooled likelihood ratio; interval: bootstrap over runs",
-                         NEGATIVE, pooled(sd, "lr_broad", rate=rates[-1])))
+                         "exponential (< 0)", "sign", "mean over runs of each run's likelihood ratio; interval: "
+                         "Student t over runs", NEGATIVE, mean_of(sd, "lr_broad", rate=rates[-1])))
     return out
 
 
@@ -455,23 +439,27 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
                          f"factor {MATCHED_FLUX_FACTOR:g})", None
         else:
             g_match = "none (no fixed g with a ratio)" if j is None else f"{gs[j]:g} (flux {f[j]:.3g})"
-        diff = MISSING if j is None else combine(lambda a, b: a - b, lr_c[0], lr_f[j])
+        diff = replace(MISSING, declared="Student t") if j is None else combine(
+            lambda a, b: a - b, mean_of(gr, "lr_broad_compliance", exit_width=w, rate=rates[0]),
+            mean_of(gr, "lr_broad_fixed", exit_width=w, g=gs[j]))
         out.append(Claim(_id("9a", w), "gravity, simpdf", f"{scene}, r = {rates[0]:g} vs fixed g = {g_match}",
                          "likelihood ratio per interval (power law / exponential, broad): compliance minus fixed g "
                          "at matched mean flux (the nearest fixed g with a ratio, within a factor "
                          f"{MATCHED_FLUX_FACTOR:g})",
                          "fixed-g runs closer to exponential (> 0)", "sign",
-                         "pooled likelihood ratios, the fixed-g runs' from flowing intervals only (none spanning a "
-                         "clog); interval: bootstrap over runs", POSITIVE, diff))
+                         "mean over runs of each run's likelihood ratio, the fixed-g runs' from flowing intervals "
+                         "only (none spanning a clog); interval: Student t, Welch's degrees of freedom", POSITIVE,
+                         diff))
     out.append(Claim(_id("9b", w), "gravity, alpha", scene, "rho(r, likelihood ratio) of compliance runs",
                      "compliance runs change class with flux (< 0)", "sign", _trend("rates"), NEGATIVE,
                      spearman(rates, lr_c)))
     g_lr = gs[has_lr]
     g_range = f", g = {g_lr.min():g} to {g_lr.max():g} (those with a ratio)" if g_lr.size else ""
     out.append(Claim(_id("9c", w), "gravity", _scene(w=w) + g_range, "rho(g, likelihood ratio) of fixed-g runs",
-                     "fixed-g runs do not change class with flux", f"|rho| <= {NO_TREND_RHO:g}",
-                     _trend("fixed g") + " of likelihood ratios from flowing intervals only (none spanning a clog)",
-                     Band(-NO_TREND_RHO, NO_TREND_RHO),
+                     "fixed-g runs do not change class with flux",
+                     "no trend: one the permutation test detects (either sign) disagrees; none detected cannot "
+                     "agree", "permutation test of rho over the points' likelihood ratios from flowing intervals "
+                     "only (none spanning a clog); no interval", NO_TREND,
                      spearman(g_lr, [m for m, ok in zip(lr_f, has_lr, strict=True) if ok])))
     out.append(Claim(_id("10", w), "ava (g-i)", scene, "rho(r, skewness of exits per window)",
                      "skewness falls towards 0 as the flow becomes smooth (< 0)", "sign",
@@ -512,6 +500,17 @@ def p_clog_width_ratio(gr, p_clog: Callable = p_clog_of) -> Measured:
     return ratio(total(widths.min()), total(widths.max()))
 
 
+def _rise(base: str, w, al, name: str, coord: str, xs: np.ndarray, scene: str, symbol: str) -> Claim:
+    """alpha at the sweep's largest value minus alpha at its smallest, Welch t on the per-run fits: the size of
+    the rise the rank correlation (7a, 8a) only orders, which a fall between two points inside cannot hide."""
+    hi, lo = (mean_of(al, name, exit_width=w, **{coord: x}) for x in (xs[-1], xs[0]))
+    panel = "alpha (a)" if symbol == "r" else "alpha (b)"
+    return Claim(_id(base, w), panel, f"{scene}, {symbol} = {xs[-1]:g} - {xs[0]:g}",
+                 f"alpha at the largest {symbol} minus alpha at the smallest", f"alpha rises with {symbol} (> 0)",
+                 "difference > 0", PER_RUN.replace("mean over runs", "means over runs") + ", Welch's degrees of "
+                 "freedom", POSITIVE, combine(lambda a, b: a - b, hi, lo))
+
+
 def alpha_claims(sums: Mapping) -> list[Claim]:
     """Claims 7 and 8: alpha rises with r and with s; uncertainty near r ~ 1e-2; exponential for s >= 1e-3."""
     al = sums["alpha"]
@@ -534,16 +533,20 @@ def alpha_claims(sums: Mapping) -> list[Claim]:
                                  "standard deviations over runs (of each run's own alpha); interval: F "
                                  "distribution of the variance ratio (normal per-run alpha)",
                                  Band(1.0, math.inf, open_low=True), sd))
+        if rates.size >= 2:
+            out.append(_rise("7c", w, al, "alpha_vs_rate", "rate", rates, _scene(w=w, s=s), "r"))
         out.append(Claim(_id("8a", w), "alpha (b)", _scene(w=w, r=r), "rho(s, alpha)", "alpha rises with s (> 0)",
                          "sign", _trend("stiffnesses"), POSITIVE,
                          spearman(stiffs, [pooled(al, "alpha_vs_stiffness", exit_width=w, stiffness=x)
                                            for x in stiffs])))
+        if stiffs.size >= 2:
+            out.append(_rise("8c", w, al, "alpha_vs_stiffness", "stiffness", stiffs, _scene(w=w, r=r), "s"))
         stiff = stiffs[stiffs >= CROSSOVER_STIFFNESS * (1 - 1e-9)]
         if stiff.size:
             out.append(Claim(_id("8b", w), "alpha (b)", _scene(w=w, r=r, s=stiff[0]), "alpha at the smallest s >= 1e-3",
-                             "crossing over to exponential", f"alpha > {POWER_LAW_MAX:g}", POOLED,
+                             "crossing over to exponential", f"alpha > {POWER_LAW_MAX:g}", PER_RUN,
                              Band(POWER_LAW_MAX, math.inf, open_low=True),
-                             pooled(al, "alpha_vs_stiffness", exit_width=w, stiffness=stiff[0])))
+                             mean_of(al, "alpha_vs_stiffness", exit_width=w, stiffness=stiff[0])))
     return out
 
 

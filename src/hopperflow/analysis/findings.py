@@ -21,13 +21,12 @@ UNTESTED = "untested"
 # interval method the ledger uses, at the ledger's levels: whether its verdicts can be read at their level.
 CALIBRATION = {
     "Student t": "delivers for symmetric runs (means of 6 or 8); misses up to 1.5x nominal at skewness 0.5 and "
-                 "4.5x at 0.95",
+                 "4.5x at 0.95; on per-run alpha fits delivers at 0.99 (0.6-0.9% misses)",
     "Student t on the log": "delivers at 0.998 (ratios of means of 6 or 8 lognormal runs, log-spread to 0.6); "
                             "up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
     "F": "not measured (normal per-run values assumed)",
-    "bootstrap": "does not deliver for means (17x nominal over 8 runs at 0.998) or pooled alpha (3.2-3.9x at "
-                 "0.99); a rank correlation's sign within Monte Carlo error over 7 and 9 points, 1.3-1.9x too "
-                 "often over 6",
+    "permutation test": "exact for exchangeable points; measured within Monte Carlo error of nominal over 6 to 9 "
+                        "points with no trend",
 }
 
 
@@ -68,12 +67,13 @@ FINDINGS: tuple[Finding, ...] = (
     Finding("F9", "gravity (b)", "For smaller values of g, clogging is easier.", ("6a",)),
     Finding("F10", "gravity (b)", "Additionally, for smaller opening size w/d, clogging is easier", ("6b",)),
     Finding("F11", "alpha (a)", "how the measured power law exponent α varies with the flux rate r at fixed "
-            "stiffness s", ("7a",), "read as: α rises with r (the crossover to exponential as the flow speeds up)"),
+            "stiffness s", ("7a", "7c"),
+            "read as: α rises with r (the crossover to exponential as the flow speeds up)"),
     Finding("F12", "alpha (a)", "The larger uncertainties at r ~ 10^-2 [...] indicate that the power law fits become "
             "dubious", ("7b",)),
     Finding("F13", "alpha (b)", "and how α varies with s at fixed r [...] The larger uncertainties at [...] "
             "s ≥ 10^-3 indicate that the power law fits become dubious, signalling the crossover to exponential "
-            "distributions.", ("8a", "8b")),
+            "distributions.", ("8a", "8c", "8b")),
     Finding("F14", "gravity, simpdf, alpha", "it is the experimental compliance that allows for us to observe the "
             "flow rate dependent crossover from avalanche behavior to continuous flow", ("9a", "9b", "9c")),
     Finding("F15", "ava (g-i)", "avalanche cases have distributions with positive skewness and there is a trend "

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
-from ..analysis import coverage, ensemble
+from ..analysis import coverage, ensemble, rank_trend
 from ..analysis.resampling import power_law_sample
 
 RANK_METHODS = ("percentile bootstrap", "permutation")
@@ -70,19 +70,10 @@ def _spearman_rows(y: np.ndarray) -> np.ndarray:
     return 1.0 - 6.0 * (d**2).sum(-1) / (k * (k * k - 1))
 
 
-def _permutation_null(k: int) -> np.ndarray:
-    """Every value of Spearman's rho over K points under exchangeability, one per permutation (K <= 8)."""
-    import itertools
-
-    perms = np.array(list(itertools.permutations(range(k))), float)
-    d = perms - np.arange(k)
-    return 1.0 - 6.0 * (d**2).sum(-1) / (k * (k * k - 1))
-
-
 def rank_rows(spec: dict, rng) -> list[Row]:
     out = []
     for k in spec["points"]:
-        null = np.sort(_permutation_null(k))
+        null = np.sort(rank_trend.null_rhos(np.arange(k), np.arange(k)))  # every ordering of k untied points
         for n in spec["seeds"]:
             for level in spec["levels"]:
                 a = (1.0 - level) / 2.0
@@ -101,7 +92,7 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                     p_boot = ensemble.monte_carlo_p((reps >= 0.0).sum(1), replicates, n)
                     miss["percentile bootstrap"] += int(np.count_nonzero(p_boot <= 1.0 - level))
                     # exact one-sided p-value of rho this low under exchangeability
-                    p = np.searchsorted(null, rho, side="right") / null.size
+                    p = np.searchsorted(null, rho + 1e-12, side="right") / null.size
                     miss["permutation"] += int(np.count_nonzero(p <= a))
                     done += m_
                 for method in RANK_METHODS:
@@ -156,34 +147,53 @@ def alpha_rows(spec: dict, rng) -> list[Row]:
 
 
 def ledger_rows(spec: dict, rng) -> list[Row]:
-    """The surrogate ledger's family-wise error rate: ``claims`` claims, ``bootstrap`` of them judged by the
-    percentile bootstrap over runs and the rest by Student t, every one at its band's edge (the truth on the
-    boundary, so any verdict but unresolved is an error), each claim's statistic the mean of ``seeds`` normal
-    runs (drawn, not refitted), the p-values made as claims.Claim.p_values makes them (the bootstrap's
-    Monte Carlo p-value with its floor 2 n^(1 - n)) and Holm's procedure at ``level`` over the family. Rows:
-    as the ledger is now, and with every claim judged by Student t (a method the mean rows show delivering)."""
-    m_total, n, k, boot = spec["ensembles"], spec["seeds"], spec["claims"], spec["bootstrap"]
-    level, replicates = spec["level"], spec["replicates"]
+    """The surrogate ledger's family-wise error rate: ``claims`` claims, every one at its band's edge (the truth
+    on the boundary, so any verdict but unresolved is an error), Holm's procedure at ``level`` over the family.
+    Each claim's statistic is drawn, not refitted: the mean of ``seeds`` normal runs for a claim judged by
+    Student t; for a trend claim (one per entry of ``trends``, its number of points) the means of ``seeds``
+    normal runs at each point with no trend, judged by the exact permutation test (rank_trend.RankTrend).
+    Rows: the ledger as it is (those two methods); as it was (``bootstrap`` of the claims by the percentile
+    bootstrap over runs with its Monte Carlo p-value, the rest Student t), where ``bootstrap`` is given; and
+    Student t for every claim."""
+    m_total, n, k = spec["ensembles"], spec["seeds"], spec["claims"]
+    trends, boot = [int(t) for t in spec.get("trends", [])], int(spec.get("bootstrap", 0))
+    level, replicates = spec["level"], spec.get("replicates", 0)
     alpha = 1.0 - level
-    errors = {"as the ledger is": 0, "Student t for every claim": 0}
+    nulls = {kp: np.sort(rank_trend.null_rhos(np.arange(kp), np.arange(kp))) for kp in set(trends)}
+    names = ["as the ledger is", *(["as the ledger was"] if boot else []), "Student t for every claim"]
+    errors = dict.fromkeys(names, 0)
     done = 0
     while done < m_total:
         m_ = min(20, m_total - done)
         x = rng.standard_normal((m_, k, n))
         mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
         p_t = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
-        xb = x[:, :boot]
-        idx = rng.integers(0, n, (m_, boot, replicates, n))
-        reps = np.take_along_axis(xb[:, :, None, :].repeat(replicates, 2), idx, axis=3).mean(-1)
-        below, above = (reps < 0).sum(-1), (reps > 0).sum(-1)
-        p_b = ensemble.monte_carlo_p(np.minimum(below, above), replicates, n)
-        now = np.concatenate([p_b, p_t[:, boot:]], axis=1)
-        for name, p in (("as the ledger is", now), ("Student t for every claim", p_t)):
+        p_now = p_t.copy()
+        for j, kp in enumerate(trends):  # the trend claims: fresh points, no trend
+            rho = _spearman_rows(rng.standard_normal((m_, kp, n)).mean(-1))
+            null = nulls[kp]
+            up = (null.size - np.searchsorted(null, rho - 1e-12, side="left")) / null.size
+            down = np.searchsorted(null, rho + 1e-12, side="right") / null.size
+            p_now[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down))
+        ps = {"as the ledger is": p_now, "Student t for every claim": p_t}
+        if boot:
+            xb = x[:, :boot]
+            idx = rng.integers(0, n, (m_, boot, replicates, n))
+            reps = np.take_along_axis(xb[:, :, None, :].repeat(replicates, 2), idx, axis=3).mean(-1)
+            below, above = (reps < 0).sum(-1), (reps > 0).sum(-1)
+            p_b = ensemble.monte_carlo_p(np.minimum(below, above), replicates, n)
+            ps["as the ledger was"] = np.concatenate([p_b, p_t[:, boot:]], axis=1)
+        for name, p in ps.items():
             # Holm decides anything only if its smallest p-value passes the first step
             errors[name] += int(np.count_nonzero(p.min(1) <= alpha / k))
         done += m_
-    words = f"{k} claims at their band's edge, {boot} by bootstrap, runs normal"
-    return [Row(name, n, level, m_total, e, statistic="ledger", shape=words) for name, e in errors.items()]
+    words = {"as the ledger is": f"{k} claims at their band's edge, {len(trends)} trends by permutation over "
+                                 f"{'/'.join(str(t) for t in sorted(set(trends)))} points, the rest Student t",
+             "as the ledger was": f"{k} claims at their band's edge, {boot} by percentile bootstrap, the rest "
+                                  "Student t",
+             "Student t for every claim": f"{k} claims at their band's edge, all Student t"}
+    return [Row(name, n, level, m_total, e, statistic="ledger", shape=words[name] + ", runs normal")
+            for name, e in errors.items()]
 
 
 def ratio_rows(spec: dict, rng) -> list[Row]:
