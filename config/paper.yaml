@@ -168,7 +168,7 @@ calibration:
   rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998], ensembles: 10000, replicates: 4000}
   # the ledger's claims, its trend claims' points (the permutation tests), and as it was: 19 claims by the
   # percentile bootstrap (4000 replicates)
-  ledger: {claims: 38, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
+  ledger: {claims: 52, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
            ensembles: 4000, replicates: 4000}
   ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998], ensembles: 10000}
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)

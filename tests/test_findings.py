@@ -1,5 +1,6 @@
 """One verdict per finding of the paper (analysis/findings.py)."""
 
+import yaml
 from conftest import ROOT
 
 from hopperflow.analysis import claim_digests, findings
@@ -24,7 +25,10 @@ def test_stems_hold_their_rows_and_only_theirs():
 def test_every_claim_of_the_ledger_sits_under_exactly_one_finding_and_the_page_leads_with_the_findings():
     page = (ROOT / "docs/generated/claims.md").read_text()
     ids = list(claim_digests.parse_ledger(page))
-    assert len(ids) == 34
+    # the calibration study's surrogate ledger is this ledger's shape: its claims and its permutation trends
+    surrogate = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["calibration"]["ledger"]
+    assert len(ids) == len(set(ids)) == surrogate["claims"]
+    assert page.count("| permutation test |") == len(surrogate["trends"])
     for cid in ids:
         holders = [f.finding_id for f in findings.FINDINGS if f.members([cid])]
         assert len(holders) == 1, (cid, holders)

@@ -63,6 +63,15 @@ DEVIATIONS: dict[str, str] = {
     "9c": (f"{_FLOWING} (the observables issue); by permutation, which can only detect a trend (then it "
            "disagrees): no calibrated method shows |rho| <= 0.5, so it cannot agree (the verdicts issue)"),
     "10": _PERMUTATION,
+    "10b": ("new: the model's prediction for the experiments' positive skewness, against the skewness Poisson "
+            "counts of mean 10 a window already have (0.32), not against 0 (the verdicts issue)"),
+    "4a": ("new: the low-r side of Fig. gravity (a) at every rate up to 1e-3, where the first ledger read the "
+           "lowest rate only (the verdicts issue)"),
+    "11": "new: a simulation finding of the paper the first ledger did not test, g ~ 1e-4 - 1e-1 (the verdicts issue)",
+    "12": ("new: a simulation finding of the paper the first ledger did not test, the outflow around r a0 after the "
+           "transient (the verdicts issue)"),
+    "13": ("new: a simulation finding of the paper the first ledger did not test, fluctuations of g larger at small "
+           "r (the verdicts issue)"),
 }
 # Rules changed after verdicts were seen, before the first published ledger: declared, not detected.
 EARLIER: dict[str, str] = {

@@ -1,297 +1,81 @@
 """Does the model reproduce the paper?  Each claim of the paper as a test with a verdict, decided in advance.
 
 The claims are those of Hong, Desmond, Chen & Weeks, "Clogging and avalanches in quasi-2D emulsion hopper
-flow" (Sec. "Simulation results", its figure captions, and the skewness of the experimental Fig. ava), read
-from the stored figure summaries (summaries.py) and their ensembles over seeds (ensemble.py).  Every rule
-and threshold lives in this module:
+flow" (Sec. "Simulation results", its figure captions, and the skewness of the experimental Fig. ava, read as
+the model's prediction), read from the stored figure summaries (summaries.py) and their ensembles over seeds
+(ensemble.py).  The rules (claim_rules.py) and every threshold (here):
 
 - one confidence level, 95% (``ensemble.CONFIDENCE``) for the claims together: Holm's step-down
   correction over every claim that could be tested (``holm``);
 - each claim says beforehand what agreeing means, a band for its quantity (``Band``): a quantitative claim
-  a tolerance around the paper's value wide enough for the fit method's own systematic (|alpha - 1.7| <=
-  0.3: the x_min rule moves alpha by about that much between reasonable tails), a trend the sign of a
-  Spearman rank correlation over the sweep's points;
-- its uncertainty comes from whole runs (``ensemble``), its interval at the claim's Holm level: a mean over
-  runs (<g>, the flux, the exit ratio; P_clog, the censored ratio over runs of observables.p_clog, with its
-  standard error from the runs) by Student's t at n - 1 degrees of freedom, a smooth
-  function of independent means (a sum, the fixed-g interpolation; a ratio on its log) by the delta method
-  with Welch-Satterthwaite degrees of freedom; the ratio of two spreads over seeds (claim 7b) by the F
-  distribution of the variance ratio; what only a bootstrap gives (a pooled tail fit, a rank correlation,
-  a difference of pooled fits) by the central percentiles of the quantity recomputed on every bootstrap
-  replicate (resampled runs at every point it reads);
-- a bootstrap over n runs cannot resolve a tail smaller than the chance of a resample of one run
-  repeated, n**(1 - n) (``ensemble.bootstrap_resolves``): a bootstrap claim whose Holm level asks for a
-  smaller tail is ``unresolved``, and its p-value is never below 2 n**(1 - n);
-- the verdict: ``agrees`` if that interval lies inside the band, ``disagrees`` if it lies wholly outside,
-  ``unresolved`` otherwise, and always ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point the
-  claim reads, or for a bootstrap fewer than ``ensemble.MIN_RUNS_BOOTSTRAP`` (then the interval is NaN).
-  A replicate where the quantity is undefined counts against both verdicts.  Nothing agrees by default.
+  a tolerance around the paper's value, a trend the sign of a Spearman rank correlation over the sweep's
+  points, a size the sign of a difference or a ratio's side of 1;
+- its uncertainty comes from whole runs (``ensemble``), by a method the calibration study measured at the
+  claim's Holm level (hopperflow.studies.calibration): a mean over runs (<g>, the flux, the exit ratio, a
+  fitted exponent or likelihood ratio as the mean of each run's own fit; P_clog, the censored ratio over runs
+  of observables.p_clog, with its standard error from the runs) by Student's t at n - 1 degrees of freedom,
+  a smooth function of independent means (a sum, a difference, the fixed-g interpolation) by the delta
+  method with Welch-Satterthwaite degrees of freedom and a ratio on its log; the ratio of two spreads over
+  seeds (claim 7b) by the F distribution of the variance ratio; a trend by the exact permutation test of
+  the points' estimates (rank_trend.RankTrend: no interval);
+- the verdict: ``agrees`` if that interval lies inside the band (a trend: its sign decided), ``disagrees``
+  if it lies wholly outside (the opposite sign decided), ``unresolved`` otherwise, and always
+  ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point the claim reads or where its method
+  cannot apply (no bootstrap stands in).  Nothing agrees by default.
 
 A claim's p-value is the smallest error level at which its interval would be decisive: for agreement
 2 max(F(low), 1 - F(high)), for disagreement 2 min(F(high), 1 - F(low)), F the quantity's t or F
-distribution, or the replicates' distribution: with k of R replicates on the wrong side, the Monte Carlo
-p-value 2 (k + 1)/(R + 1), never below 2/(R + 1), so that R replicates cannot decide a level they do not
-resolve.
+distribution; for a trend twice the permutation tail on the wrong side (agreement) or the right side
+(disagreement).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numpy as np
 
-from . import ensemble, rank_trend
-from . import observables as obs
-
-CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together (Holm)
-MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
-AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
-COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level", "undefined", "ci_method")
+from .claim_rules import (  # noqa: F401  (the rules' names, read through this module by the ledger and tests)
+    AGREES,
+    COLUMNS,
+    CONFIDENCE,
+    DISAGREES,
+    MIN_SEEDS,
+    MISSING,
+    NEGATIVE,
+    NO_TREND,
+    POSITIVE,
+    UNRESOLVED,
+    Band,
+    Claim,
+    Measured,
+    combine,
+    holm,
+    mean_of,
+    p_clog_of,
+    pooled,
+    ratio,
+    spearman,
+    spread_ratio,
+)
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
 ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alpha over reasonable x_min
 POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (the paper, Fig. alpha text)
 EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
+OUTFLOW_TOLERANCE = 0.05  # "fluctuates around r a0": the mean over runs of a window's ratio within 5% of 1
 SIMILAR_RATIO = 1.25  # "similar": within this factor either way
 ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolated, or extrapolated below, _fixed_g_at)
 SAWTOOTH_RATIO = 2.0  # a sawtooth against "nearly steady": the relative spread of g at least twice as large
 NEARLY_CONSTANT_RATIO = 1.5  # the 10-90% spread "nearly constant": within this factor between the lowest rates
 HIGH_RATE = 1e-2  # the paper's "r > 1e-2", where fixing g or r gives the same result
+LOW_RATE = 1e-3  # the low-r side of Fig. gravity (a): a decade below HIGH_RATE and less
+POISSON_SKEWNESS = 10 ** -0.5  # the skewness of Poisson counts of mean 10 (a window's exits, observables)
+G_RANGE = (1e-4, 1e-1)  # "g ~ 1e-4 - 1e-1"
 MATCHED_FLUX_FACTOR = 2.0  # "at matched mean flux": the nearest fixed-g flux within this factor of the rate
 CROSSOVER_STIFFNESS = 1e-3  # the paper's "s >= 1e-3", crossing over to exponential
-
-
-@dataclass(frozen=True)
-class Band:
-    """Where the claim's quantity must lie for ``agrees``: [low, high], either end open if flagged."""
-
-    low: float = -math.inf
-    high: float = math.inf
-    open_low: bool = False
-    open_high: bool = False
-
-    def below(self, x: np.ndarray) -> np.ndarray:
-        return x <= self.low if self.open_low else x < self.low
-
-    def above(self, x: np.ndarray) -> np.ndarray:
-        return x >= self.high if self.open_high else x > self.high
-
-    def text(self) -> str:
-        lo = "(-∞" if self.low == -math.inf else f"{'(' if self.open_low else '['}{self.low:.3g}"
-        hi = "∞)" if self.high == math.inf else f"{self.high:.3g}{')' if self.open_high else ']'}"
-        return f"{lo}, {hi}"
-
-
-POSITIVE = Band(0.0, math.inf, open_low=True)  # a rank correlation > 0: the trend the paper states
-NEGATIVE = Band(-math.inf, 0.0, open_high=True)
-NO_TREND = Band(0.0, 0.0)  # rho = 0: only a permutation test's detected trend decides it (as disagreement)
-
-
-@dataclass(frozen=True)
-class Measured:
-    """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it,
-    and its distribution where one is known (``ensemble.StudentT``, ``ensemble.SdRatio``): then the interval
-    and the p-values come from it, not from the replicates."""
-
-    value: float
-    replicates: np.ndarray
-    n: int
-    dist: object = None
-    declared: str = ""  # the method the claim is defined with, whether or not the data let it apply
-
-    @property
-    def method(self) -> str:
-        return self.declared or (self.dist.method if self.dist is not None else "none")
-
-    def interval(self, confidence: float) -> tuple[float, float]:
-        if self.dist is not None:
-            return ensemble.dist_interval(self.dist, confidence)
-        return math.nan, math.nan
-
-    def resolves(self, confidence: float) -> bool:
-        """Whether the claim has a method whose coverage the calibration study measured (not a bootstrap)."""
-        return self.dist is not None
-
-
-def _nan_replicates() -> np.ndarray:
-    return np.full(ensemble.RUN_REPLICATES, math.nan)
-
-
-MISSING = Measured(math.nan, _nan_replicates(), 0)
-
-
-def combine(fn: Callable, *parts: Measured) -> Measured:
-    """fn of several quantities, estimate and replicates alike (fn works on numbers and on arrays); of means
-    (Student t) also by the delta method, which then gives the interval."""
-    if not parts:
-        return MISSING
-    with np.errstate(divide="ignore", invalid="ignore"):
-        value = float(fn(*(np.float64(p.value) for p in parts)))
-        reps = np.asarray(fn(*(p.replicates for p in parts)), float)
-    dist = None
-    if all(isinstance(p.dist, ensemble.StudentT) for p in parts):
-        dist = ensemble.delta_t(fn, [p.dist for p in parts])
-    declared = "Student t" if all(p.method == "Student t" for p in parts) else ""
-    return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None,
-                    declared)
-
-
-def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
-    """Spearman's rank correlation of the quantities' estimates against x, tested by permutation of the points
-    (rank_trend.RankTrend: exact over K <= 9 points).  Needs 3 points with an estimate each, not all equal."""
-    n = min((p.n for p in parts), default=0)
-    y = np.array([p.value for p in parts], float)
-    trend = rank_trend.rank_trend(x, y) if len(parts) >= 3 else None
-    if trend is None:
-        return Measured(math.nan, _nan_replicates(), n, declared=rank_trend.RankTrend.method)
-    return Measured(trend.rho, _nan_replicates(), n, trend, rank_trend.RankTrend.method)
-
-
-@dataclass(frozen=True)
-class Claim:
-    """One row of the ledger: what the paper says, what was measured, and the verdict."""
-
-    claim_id: str
-    figure: str
-    scene: str
-    quantity: str
-    paper_value: str
-    tolerance: str
-    test: str
-    band: Band
-    measured: Measured = field(default=MISSING, repr=False)
-    verdict: str = UNRESOLVED
-    ci_low: float = math.nan
-    ci_high: float = math.nan
-    ci_level: float = math.nan
-
-    def p_values(self) -> tuple[float, float]:
-        """(p for agreement, p for disagreement); NaN when the claim cannot be tested.
-
-        A replicate where the quantity is undefined (NaN: a fit that fails on
-        resampled runs, a flux outside the fixed-g curve, a rank correlation of
-        equal values) counts against both verdicts; with half of them undefined,
-        or an undefined estimate, the claim is not tested.
-        """
-        m = self.measured
-        if m.n < MIN_SEEDS or math.isnan(m.value) or m.dist is None:
-            return math.nan, math.nan
-        if hasattr(m.dist, "p_values"):  # a permutation test: its own p-values, no interval
-            return tuple(float(p) for p in m.dist.p_values(self.band.low, self.band.high))
-        below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
-        return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
-
-    @property
-    def undefined(self) -> float:
-        """The fraction of replicates where the quantity is undefined (they count against both verdicts); NaN
-        where the interval is not a bootstrap."""
-        if self.measured.dist is not None:
-            return math.nan
-        r = np.asarray(self.measured.replicates, float)
-        return float(np.isnan(r).mean()) if r.size else 1.0
-
-    def row(self) -> dict:
-        return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
-                "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
-                "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
-                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined,
-                "ci_method": self.measured.method}
-
-
-def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
-    """Verdicts of claims tested together, family-wise error 1 - confidence (Holm's step-down).
-
-    Claims are taken by increasing p; the k-th of m (from 0) is decided at
-    level a/(m - k) while every earlier one was; from the first that is not,
-    every later claim is unresolved.  A bootstrap claim whose level asks for
-    a tail its runs cannot resolve (``Measured.resolves``) is not decided
-    there either (its p-value's floor already says so).  Each claim's
-    interval is shown at the level it was judged at (the last level reached,
-    for those after the stop).
-    """
-    a = 1.0 - confidence
-    ps = [c.p_values() for c in claims]
-    tested = sorted((i for i, p in enumerate(ps) if math.isfinite(p[0])), key=lambda i: (min(ps[i]), i))
-    m = len(tested)
-    out = list(claims)
-    stopped = False
-    for k, i in enumerate(tested):
-        level = a / (m - k)
-        p_agree, p_dis = ps[i]
-        stopped = stopped or min(p_agree, p_dis) > level or not claims[i].measured.resolves(1.0 - level)
-        verdict = UNRESOLVED if stopped else (AGREES if p_agree <= p_dis else DISAGREES)
-        lo, hi = claims[i].measured.interval(1.0 - level)
-        out[i] = replace(claims[i], verdict=verdict, ci_low=lo, ci_high=hi, ci_level=1.0 - level)
-        if stopped:  # later claims are shown at the level where the procedure stopped
-            a_stop = level
-            for j in tested[k + 1:]:
-                lo, hi = claims[j].measured.interval(1.0 - a_stop)
-                out[j] = replace(claims[j], verdict=UNRESOLVED, ci_low=lo, ci_high=hi, ci_level=1.0 - a_stop)
-            break
-    return out
-
-
-# ---- reading the stored summaries --------------------------------------------------------
-def _n(ds, name: str, sel: dict) -> int:
-    n = float(ds[f"{name}_n_runs"].sel(sel)) if f"{name}_n_runs" in ds else math.nan
-    return int(n) if math.isfinite(n) else 0
-
-
-def pooled(ds, name: str, **sel) -> Measured:
-    """A pooled fit stored with its bootstrap replicates over runs (alpha, the broad likelihood ratio)."""
-    reps = ds[f"{name}_replicates"].sel(sel).values  # a KeyError: a summary made before the ensembles
-    return Measured(float(ds[name].sel(sel)), np.asarray(reps, float), _n(ds, name, sel))
-
-
-def _rng(ds, name: str, sel: dict):
-    """The replicates' stream of one stored quantity at one point: keyed by the summary, the quantity and the
-    point's coordinates, so adding or reordering claims changes no other claim's replicates."""
-    return ensemble.keyed_rng("claims", ds.attrs.get("figure", ""), name, {k: float(v) for k, v in sel.items()})
-
-
-def mean_of(ds, name: str, **sel) -> Measured:
-    """The mean over runs of a stored per-seed value: its t distribution, and replicates of resampled runs
-    (for a rank correlation over points)."""
-    e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=_rng(ds, name, sel))
-    return _t_measured(e)
-
-
-def _t_measured(e: ensemble.Ensemble) -> Measured:
-    t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
-    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None, ensemble.StudentT.method)
-
-
-def p_clog_of(ds, **sel) -> Measured:
-    """P_clog at one fixed-g point from the stored clogs and droplets of each run (observables.p_clog: the
-    censored ratio over runs, its standard error from the runs, t at n - 1)."""
-    counts = np.stack([ds[f"{v}_per_seed"].sel(sel).values for v in ("n_clogs", "n_droplets")], axis=-1)
-    e = obs.p_clog(counts, rng=_rng(ds, "p_clog", sel))
-    if e.estimate == 0 and e.n >= ensemble.MIN_RUNS_SE:
-        # no clog in any run: 0, with no spread to measure; in a sum over g (claim 6b) it adds 0 +- 0, its
-        # exact bound (-ln(0.05)/droplets) being small against the points that clog
-        return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)), ensemble.StudentT.method)
-    return _t_measured(e)
-
-
-def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
-    """The standard deviation over runs of a stored per-seed value at ``sel_a`` over that at ``sel_b``, with
-    its F interval (``ensemble.SdRatio``; no bootstrap: a resample of one run repeated has spread 0)."""
-    a, b = (ds[f"{name}_per_seed"].sel(sel).values for sel in (sel_a, sel_b))
-    n = int(min(np.isfinite(a).sum(), np.isfinite(b).sum()))
-    dist = ensemble.sd_ratio(a, b)
-    if dist is None:
-        return Measured(math.nan, _nan_replicates(), n, declared=ensemble.SdRatio.method)
-    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None, ensemble.SdRatio.method)
-
-
-def ratio(a: Measured, b: Measured) -> Measured:
-    """a / b; of means, its interval from the delta method on the log (``ensemble.log_ratio_t``)."""
-    m = combine(lambda x, y: x / y, a, b)
-    t = ensemble.log_ratio_t(a.dist, b.dist) if m.dist is not None else None
-    return replace(m, dist=t if t is not None and t.defined() else None, declared=ensemble.LogStudentT.method)
 
 
 def _scene(**params) -> str:
@@ -411,11 +195,12 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
     curve = ("<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation; "
              "below the lowest fixed-g flux, the line through the two lowest extended)")
     for r in rates:
-        if r != rates[0] and r <= HIGH_RATE:
+        low = r <= LOW_RATE  # the low-r side the paper speaks of, every rate of it (the lowest keeps its id)
+        if not low and r <= HIGH_RATE:
             continue
         on_curve = ratio(mean_of(gr, "mean_g", exit_width=w, rate=r), _fixed_g_at(r, gs, fluxes))
-        low = r == rates[0]
-        out.append(Claim(_id("4a", w) if low else _id("4b", w, r), "gravity (a)", _scene(w=w, r=r, s=s), curve,
+        cid = (_id("4a", w) if r == rates[0] else _id("4a", w, r)) if low else _id("4b", w, r)
+        out.append(Claim(cid, "gravity (a)", _scene(w=w, r=r, s=s), curve,
                          "above the fixed-g curve" if low else "on the fixed-g curve",
                          f"ratio > {ON_CURVE_RATIO:g}" if low else f"ratio within a factor {ON_CURVE_RATIO:g}",
                          MEAN, Band(ON_CURVE_RATIO, math.inf, open_low=True) if low
@@ -465,6 +250,30 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
                      "skewness falls towards 0 as the flow becomes smooth (< 0)", "sign",
                      _trend("rates") + " (the gravity sweep's compliance runs)", NEGATIVE,
                      spearman(rates, [mean_of(gr, "count_skewness", exit_width=w, rate=r) for r in rates])))
+    out.append(Claim(_id("10b", w), "ava (g-i)", _scene(w=w, r=rates[0], s=s),
+                     "skewness of exits per window at the lowest rate",
+                     "avalanche cases have positive skewness (beyond counting noise)",
+                     f"skewness > {POISSON_SKEWNESS:.3g} (Poisson counts of mean 10 per window)", MEAN,
+                     Band(POISSON_SKEWNESS, math.inf, open_low=True),
+                     mean_of(gr, "count_skewness", exit_width=w, rate=rates[0])))
+    out += _g_claims(gr, w, rates, scene)
+    return out
+
+
+def _g_claims(gr, w, rates, scene) -> list[Claim]:
+    """Claims 11 and 13: where g lies, and how its fluctuations grow as r falls (the model section's words)."""
+    out = []
+    for r, end in ((rates[0], "lowest"), (rates[-1], "highest")):
+        out.append(Claim(_id("11", w, r), "gravity (a)", _scene(w=w, r=r, s=gr.attrs["stiffness"]),
+                         f"<g> at the {end} rate", "g ~ 1e-4 - 1e-1", f"within [{G_RANGE[0]:g}, {G_RANGE[1]:g}]",
+                         MEAN, Band(*G_RANGE), mean_of(gr, "mean_g", exit_width=w, rate=r)))
+    if rates.size >= 2:
+        rel = [combine(lambda a, b: a / b, mean_of(gr, "g_spread", exit_width=w, rate=r),
+                       mean_of(gr, "mean_g", exit_width=w, rate=r)) for r in (rates[0], rates[-1])]
+        out.append(Claim(_id("13", w), "gravity (a)", f"{scene}, r = {rates[0]:g} / {rates[-1]:g}",
+                         "10-90% spread of g over <g> at the lowest rate over that at the highest",
+                         "the fluctuations are more significant when r is small (> 1)", "ratio > 1",
+                         MEAN, Band(1.0, math.inf, open_low=True), ratio(*rel)))
     return out
 
 
@@ -535,6 +344,14 @@ def alpha_claims(sums: Mapping) -> list[Claim]:
                                  Band(1.0, math.inf, open_low=True), sd))
         if rates.size >= 2:
             out.append(_rise("7c", w, al, "alpha_vs_rate", "rate", rates, _scene(w=w, s=s), "r"))
+        ratios = al.rate.values[np.isfinite(al["exit_ratio_alpha_vs_rate_per_seed"].sel(exit_width=w).values).any(-1)]
+        if ratios.size:
+            out.append(Claim(_id("12", w), "model (outflow)", _scene(w=w, r=ratios[0], s=s),
+                             "exits in 553/r after the transient over r times that window, at the lowest rate",
+                             "dA_out/dt fluctuates around r a0 (ratio ~ 1)", f"|ratio - 1| <= {OUTFLOW_TOLERANCE:g}",
+                             f"{MEAN} (the alpha scene's rate sweep)",
+                             Band(1 - OUTFLOW_TOLERANCE, 1 + OUTFLOW_TOLERANCE),
+                             mean_of(al, "exit_ratio_alpha_vs_rate", exit_width=w, rate=ratios[0])))
         out.append(Claim(_id("8a", w), "alpha (b)", _scene(w=w, r=r), "rho(s, alpha)", "alpha rises with s (> 0)",
                          "sign", _trend("stiffnesses"), POSITIVE,
                          spearman(stiffs, [pooled(al, "alpha_vs_stiffness", exit_width=w, stiffness=x)

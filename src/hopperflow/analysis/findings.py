@@ -77,8 +77,25 @@ FINDINGS: tuple[Finding, ...] = (
     Finding("F14", "gravity, simpdf, alpha", "it is the experimental compliance that allows for us to observe the "
             "flow rate dependent crossover from avalanche behavior to continuous flow", ("9a", "9b", "9c")),
     Finding("F15", "ava (g-i)", "avalanche cases have distributions with positive skewness and there is a trend "
-            "toward more symmetric distributions with skewness ≈ 0 as the mean flux rate r_expt increases", ("10",),
-            "a finding about the experiments; the claim is the model's prediction for it"),
+            "toward more symmetric distributions with skewness ≈ 0 as the mean flux rate r_expt increases",
+            ("10", "10b"), "a finding about the experiments; its claims are the model's prediction for it, the "
+            "positive skewness against Poisson counting noise (0.32 for 10 exits a window), not against 0"),
+    Finding("F18", "model", "in practice this equation will lead to values of g in the range g ~ 10^-4 - 10^-1",
+            ("11",), "read at the gravity sweep's lowest and highest rates, at each width"),
+    Finding("F19", "model", "the initial transient is discarded, such that for the remaining data dA_out/dt indeed "
+            "fluctuates around r a0", ("12",), "read at the alpha sweep's lowest rate, where clogs make it hardest"),
+    Finding("F20", "gravity (a)", "The thin vertical lines in Fig. gravity (a) show the variability of g, "
+            "highlighting that the fluctuations are more significant when the desired flux rate r is small",
+            ("13",), "read as the relative spread of g, lowest rate over highest"),
+    Finding("F21", "gravity (a)", "Due to the logarithm in Eqn. gravity, the mean value of g is higher than "
+            "\"expected\"", (), "untested: the test is Jensen's bound <g> <= ln(1 + s <A_excess>), which needs "
+            "each run's mean A_excess; the summaries do not store it yet (the runs do)"),
+    Finding("F22", "gravtime", "Thus g rises until the clog breaks, although at that point g is larger than needed",
+            (), "untested: that the unclogging g varies from clog to clog needs g at each clog's end, which the "
+            "summaries do not store yet (the runs do)"),
+    Finding("F23", "conclusions", "For fast flow rates, the driving pressure is such that the sample never clogs, "
+            "so the flow rate is steadier.", (),
+            "untested: a count of clogs in the compliance runs is not in the summaries yet (the runs hold it)"),
     Finding("F16", "alpha (b), conclusions", "even for a quite stiff system there is still some hypothetical quite "
             "slow flux rate that would lead to avalanches", (), "untested: the stiffness sweep runs at r = 1e-3 "
             "only, so no stiff system is run at a slower rate"),

@@ -1,0 +1,251 @@
+"""The ledger's rules, apart from its claims (claims.py): a claim's band, its measured quantity and the
+distribution its verdict is read from, Holm's procedure, and the readers of the stored summaries.  The rules
+themselves are stated in claims.py's docstring; every method here is one the calibration study measured
+(hopperflow.studies.calibration): no verdict comes from a bootstrap."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import ensemble, rank_trend
+from . import observables as obs
+
+CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together (Holm)
+MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
+AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
+COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
+           "tolerance", "test", "verdict", "ci_level", "undefined", "ci_method")
+
+
+@dataclass(frozen=True)
+class Band:
+    """Where the claim's quantity must lie for ``agrees``: [low, high], either end open if flagged."""
+
+    low: float = -math.inf
+    high: float = math.inf
+    open_low: bool = False
+    open_high: bool = False
+
+    def below(self, x: np.ndarray) -> np.ndarray:
+        return x <= self.low if self.open_low else x < self.low
+
+    def above(self, x: np.ndarray) -> np.ndarray:
+        return x >= self.high if self.open_high else x > self.high
+
+    def text(self) -> str:
+        lo = "(-∞" if self.low == -math.inf else f"{'(' if self.open_low else '['}{self.low:.3g}"
+        hi = "∞)" if self.high == math.inf else f"{self.high:.3g}{')' if self.open_high else ']'}"
+        return f"{lo}, {hi}"
+
+
+POSITIVE = Band(0.0, math.inf, open_low=True)  # a rank correlation > 0: the trend the paper states
+NEGATIVE = Band(-math.inf, 0.0, open_high=True)
+NO_TREND = Band(0.0, 0.0)  # rho = 0: only a permutation test's detected trend decides it (as disagreement)
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it,
+    and its distribution where one is known (``ensemble.StudentT``, ``ensemble.SdRatio``): then the interval
+    and the p-values come from it, not from the replicates."""
+
+    value: float
+    replicates: np.ndarray
+    n: int
+    dist: object = None
+    declared: str = ""  # the method the claim is defined with, whether or not the data let it apply
+
+    @property
+    def method(self) -> str:
+        return self.declared or (self.dist.method if self.dist is not None else "none")
+
+    def interval(self, confidence: float) -> tuple[float, float]:
+        if self.dist is not None:
+            return ensemble.dist_interval(self.dist, confidence)
+        return math.nan, math.nan
+
+    def resolves(self, confidence: float) -> bool:
+        """Whether the claim has a method whose coverage the calibration study measured (not a bootstrap)."""
+        return self.dist is not None
+
+
+def _nan_replicates() -> np.ndarray:
+    return np.full(ensemble.RUN_REPLICATES, math.nan)
+
+
+MISSING = Measured(math.nan, _nan_replicates(), 0)
+
+
+def combine(fn: Callable, *parts: Measured) -> Measured:
+    """fn of several quantities, estimate and replicates alike (fn works on numbers and on arrays); of means
+    (Student t) also by the delta method, which then gives the interval."""
+    if not parts:
+        return MISSING
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = float(fn(*(np.float64(p.value) for p in parts)))
+        reps = np.asarray(fn(*(p.replicates for p in parts)), float)
+    dist = None
+    if all(isinstance(p.dist, ensemble.StudentT) for p in parts):
+        dist = ensemble.delta_t(fn, [p.dist for p in parts])
+    declared = "Student t" if all(p.method == "Student t" for p in parts) else ""
+    return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None,
+                    declared)
+
+
+def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
+    """Spearman's rank correlation of the quantities' estimates against x, tested by permutation of the points
+    (rank_trend.RankTrend: exact over K <= 9 points).  Needs 3 points with an estimate each, not all equal."""
+    n = min((p.n for p in parts), default=0)
+    y = np.array([p.value for p in parts], float)
+    trend = rank_trend.rank_trend(x, y) if len(parts) >= 3 else None
+    if trend is None:
+        return Measured(math.nan, _nan_replicates(), n, declared=rank_trend.RankTrend.method)
+    return Measured(trend.rho, _nan_replicates(), n, trend, rank_trend.RankTrend.method)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the ledger: what the paper says, what was measured, and the verdict."""
+
+    claim_id: str
+    figure: str
+    scene: str
+    quantity: str
+    paper_value: str
+    tolerance: str
+    test: str
+    band: Band
+    measured: Measured = field(default=MISSING, repr=False)
+    verdict: str = UNRESOLVED
+    ci_low: float = math.nan
+    ci_high: float = math.nan
+    ci_level: float = math.nan
+
+    def p_values(self) -> tuple[float, float]:
+        """(p for agreement, p for disagreement); NaN when the claim cannot be tested.
+
+        A replicate where the quantity is undefined (NaN: a fit that fails on
+        resampled runs, a flux outside the fixed-g curve, a rank correlation of
+        equal values) counts against both verdicts; with half of them undefined,
+        or an undefined estimate, the claim is not tested.
+        """
+        m = self.measured
+        if m.n < MIN_SEEDS or math.isnan(m.value) or m.dist is None:
+            return math.nan, math.nan
+        if hasattr(m.dist, "p_values"):  # a permutation test: its own p-values, no interval
+            return tuple(float(p) for p in m.dist.p_values(self.band.low, self.band.high))
+        below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
+        return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
+
+    @property
+    def undefined(self) -> float:
+        """The fraction of replicates where the quantity is undefined (they count against both verdicts); NaN
+        where the interval is not a bootstrap."""
+        if self.measured.dist is not None:
+            return math.nan
+        r = np.asarray(self.measured.replicates, float)
+        return float(np.isnan(r).mean()) if r.size else 1.0
+
+    def row(self) -> dict:
+        return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
+                "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
+                "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
+                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined,
+                "ci_method": self.measured.method}
+
+
+def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
+    """Verdicts of claims tested together, family-wise error 1 - confidence (Holm's step-down).
+
+    Claims are taken by increasing p; the k-th of m (from 0) is decided at
+    level a/(m - k) while every earlier one was; from the first that is not,
+    every later claim is unresolved.  A bootstrap claim whose level asks for
+    a tail its runs cannot resolve (``Measured.resolves``) is not decided
+    there either (its p-value's floor already says so).  Each claim's
+    interval is shown at the level it was judged at (the last level reached,
+    for those after the stop).
+    """
+    a = 1.0 - confidence
+    ps = [c.p_values() for c in claims]
+    tested = sorted((i for i, p in enumerate(ps) if math.isfinite(p[0])), key=lambda i: (min(ps[i]), i))
+    m = len(tested)
+    out = list(claims)
+    stopped = False
+    for k, i in enumerate(tested):
+        level = a / (m - k)
+        p_agree, p_dis = ps[i]
+        stopped = stopped or min(p_agree, p_dis) > level or not claims[i].measured.resolves(1.0 - level)
+        verdict = UNRESOLVED if stopped else (AGREES if p_agree <= p_dis else DISAGREES)
+        lo, hi = claims[i].measured.interval(1.0 - level)
+        out[i] = replace(claims[i], verdict=verdict, ci_low=lo, ci_high=hi, ci_level=1.0 - level)
+        if stopped:  # later claims are shown at the level where the procedure stopped
+            a_stop = level
+            for j in tested[k + 1:]:
+                lo, hi = claims[j].measured.interval(1.0 - a_stop)
+                out[j] = replace(claims[j], verdict=UNRESOLVED, ci_low=lo, ci_high=hi, ci_level=1.0 - a_stop)
+            break
+    return out
+
+
+# ---- reading the stored summaries --------------------------------------------------------
+def _n(ds, name: str, sel: dict) -> int:
+    n = float(ds[f"{name}_n_runs"].sel(sel)) if f"{name}_n_runs" in ds else math.nan
+    return int(n) if math.isfinite(n) else 0
+
+
+def pooled(ds, name: str, **sel) -> Measured:
+    """A pooled fit stored with its bootstrap replicates over runs (alpha, the broad likelihood ratio)."""
+    reps = ds[f"{name}_replicates"].sel(sel).values  # a KeyError: a summary made before the ensembles
+    return Measured(float(ds[name].sel(sel)), np.asarray(reps, float), _n(ds, name, sel))
+
+
+def _rng(ds, name: str, sel: dict):
+    """The replicates' stream of one stored quantity at one point: keyed by the summary, the quantity and the
+    point's coordinates, so adding or reordering claims changes no other claim's replicates."""
+    return ensemble.keyed_rng("claims", ds.attrs.get("figure", ""), name, {k: float(v) for k, v in sel.items()})
+
+
+def mean_of(ds, name: str, **sel) -> Measured:
+    """The mean over runs of a stored per-seed value: its t distribution, and replicates of resampled runs
+    (for a rank correlation over points)."""
+    e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=_rng(ds, name, sel))
+    return _t_measured(e)
+
+
+def _t_measured(e: ensemble.Ensemble) -> Measured:
+    t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
+    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None, ensemble.StudentT.method)
+
+
+def p_clog_of(ds, **sel) -> Measured:
+    """P_clog at one fixed-g point from the stored clogs and droplets of each run (observables.p_clog: the
+    censored ratio over runs, its standard error from the runs, t at n - 1)."""
+    counts = np.stack([ds[f"{v}_per_seed"].sel(sel).values for v in ("n_clogs", "n_droplets")], axis=-1)
+    e = obs.p_clog(counts, rng=_rng(ds, "p_clog", sel))
+    if e.estimate == 0 and e.n >= ensemble.MIN_RUNS_SE:
+        # no clog in any run: 0, with no spread to measure; in a sum over g (claim 6b) it adds 0 +- 0, its
+        # exact bound (-ln(0.05)/droplets) being small against the points that clog
+        return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)), ensemble.StudentT.method)
+    return _t_measured(e)
+
+
+def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
+    """The standard deviation over runs of a stored per-seed value at ``sel_a`` over that at ``sel_b``, with
+    its F interval (``ensemble.SdRatio``; no bootstrap: a resample of one run repeated has spread 0)."""
+    a, b = (ds[f"{name}_per_seed"].sel(sel).values for sel in (sel_a, sel_b))
+    n = int(min(np.isfinite(a).sum(), np.isfinite(b).sum()))
+    dist = ensemble.sd_ratio(a, b)
+    if dist is None:
+        return Measured(math.nan, _nan_replicates(), n, declared=ensemble.SdRatio.method)
+    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None, ensemble.SdRatio.method)
+
+
+def ratio(a: Measured, b: Measured) -> Measured:
+    """a / b; of means, its interval from the delta method on the log (``ensemble.log_ratio_t``)."""
+    m = combine(lambda x, y: x / y, a, b)
+    t = ensemble.log_ratio_t(a.dist, b.dist) if m.dist is not None else None
+    return replace(m, dist=t if t is not None and t.defined() else None, declared=ensemble.LogStudentT.method)
