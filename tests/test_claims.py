@@ -34,7 +34,8 @@ def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None) ->
     rng = np.random.default_rng(seed)
     data = {}
     for name, axis, means, noises in (("alpha_vs_rate", "rate", rate_means, rate_noise),
-                                      ("alpha_vs_stiffness", "stiffness", [1.7, 2.0, 2.2, 4.0, 4.5], None)):
+                                      ("alpha_vs_stiffness", "stiffness", [1.7, 2.0, 2.2, 4.0, 4.5], None),
+                                      ("exit_ratio_alpha_vs_rate", "rate", [1.0] * RATES.size, None)):
         per, est, reps, n = [], [], [], []
         for m, sd in zip(means, [noise] * len(means) if noises is None else noises, strict=True):
             p, e = _ensemble_of(rng, m, sd, n_runs)
@@ -308,7 +309,7 @@ def _gravity_summary(fixed_fluxes, lr_compliance=0.3, lr_fixed=-0.3, n_runs=8, s
             data[f"{name}_replicates"] = (dims + ("replicate",), [reps])
 
     put("mean_g", "rate", 10 * RATES, 1e-6)
-    for name in ("g_spread", "count_skewness"):
+    for name in ("g_spread", "g_log_spread", "count_skewness"):
         put(name, "rate", np.full(RATES.size, 0.5), 0.01)
     put("lr_broad_compliance", "rate", np.full(RATES.size, lr_compliance), 0.01, replicates=True)
     put("fixed_flux", "g", fixed_fluxes, 1e-7)

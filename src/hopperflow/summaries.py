@@ -340,13 +340,14 @@ def _gravity_compliance(cg, widths, rates, width):
     """Per (exit width, rate): pooled percentiles of g, and the ensembles of <g>, spread, flux, skewness, LR."""
     shape = (len(widths), len(rates))
     p10, p90 = np.full(shape, np.nan), np.full(shape, np.nan)
-    names = ("mean_g", "g_spread", "compliance_flux", "count_skewness", "lr_broad_compliance")
+    names = ("mean_g", "g_spread", "g_log_spread", "compliance_flux", "count_skewness", "lr_broad_compliance")
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
     for (w, r), runs in cg.items():
         ij = (widths.index(w), rates.index(r))
         p10[ij], p90[ij] = obs.percentiles_pooled([obs.steady_g(ds) for ds, _, _ in runs])
         st = [obs.g_stats(ds) for ds, _, _ in runs]
         for name, values in (("mean_g", [s["mean"] for s in st]), ("g_spread", [s["spread"] for s in st]),
+                             ("g_log_spread", [s["log_spread"] for s in st]),
                              ("compliance_flux", [obs.compliance_flux(ds) for ds, _, _ in runs]),
                              ("count_skewness", [obs.count_skewness(ds) for ds, _, _ in runs])):
             grids[name][ij] = ensemble.mean_over_runs(values, rng=_rng("gravity", name, w=w, rate=r))
@@ -363,6 +364,8 @@ def _gravity_compliance(cg, widths, rates, width):
                          estimate="time-averaged g in steady state, mean over runs"),
         **_ensemble_vars("g_spread", dims, grids["g_spread"], width, "90th minus 10th percentile of g", scale=G,
                          positive=True),
+        **_ensemble_vars("g_log_spread", dims, grids["g_log_spread"], width, "ln of the 90th over the 10th "
+                         "percentile of g", positive=True),
         **_ensemble_vars("compliance_flux", dims, grids["compliance_flux"], width, "steady outflow rate",
                          scale=RATE, positive=True, estimate="measured steady outflow rate, mean over runs"),
         **_ensemble_vars("count_skewness", dims, grids["count_skewness"], width, "skewness of exits per window",

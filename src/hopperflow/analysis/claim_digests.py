@@ -49,6 +49,8 @@ DEVIATIONS: dict[str, str] = {
     "3c": ("the likelihood ratio as the mean over runs of each run's own, Student t, not the pooled ratio with a "
            "percentile bootstrap (the verdicts issue)"),
     "6a": f"{_CENSORED}; {_PERMUTATION}",
+    "5": ("the spread of g on the log axis the paper's figure draws it on, ln(p90/p10), not p90 - p10 (the "
+          "verdicts issue)"),
     "6b": "the same censored P_clog in both sums (the observables issue)",
     "7a": _PERMUTATION,
     "7c": ("new: the rise of alpha from the sweep's smallest to its largest value, Welch t on per-run fits, so that "

@@ -206,10 +206,11 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
                          MEAN, Band(ON_CURVE_RATIO, math.inf, open_low=True) if low
                          else Band(1 / ON_CURVE_RATIO, ON_CURVE_RATIO), on_curve))
     if rates.size >= 2:
-        spread = ratio(mean_of(gr, "g_spread", exit_width=w, rate=rates[0]),
-                        mean_of(gr, "g_spread", exit_width=w, rate=rates[1]))
+        spread = ratio(mean_of(gr, "g_log_spread", exit_width=w, rate=rates[0]),
+                        mean_of(gr, "g_log_spread", exit_width=w, rate=rates[1]))
         out.append(Claim(_id("5", w), "gravity (a)", f"{scene}, r = {rates[0]:g} / {rates[1]:g}",
-                         "10-90% spread of g at the lowest rate over that at the next", "nearly constant (~ 1)",
+                         "10-90% spread of g on a log axis, ln(p90/p10), at the lowest rate over that at the next",
+                         "nearly constant (~ 1)",
                          f"ratio within a factor {NEARLY_CONSTANT_RATIO:g}", MEAN,
                          Band(1 / NEARLY_CONSTANT_RATIO, NEARLY_CONSTANT_RATIO), spread))
     lr_c = [pooled(gr, "lr_broad_compliance", exit_width=w, rate=r) for r in rates]

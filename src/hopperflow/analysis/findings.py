@@ -88,8 +88,9 @@ FINDINGS: tuple[Finding, ...] = (
             "highlighting that the fluctuations are more significant when the desired flux rate r is small",
             ("13",), "read as the relative spread of g, lowest rate over highest"),
     Finding("F21", "gravity (a)", "Due to the logarithm in Eqn. gravity, the mean value of g is higher than "
-            "\"expected\"", (), "untested: the test is Jensen's bound <g> <= ln(1 + s <A_excess>), which needs "
-            "each run's mean A_excess; the summaries do not store it yet (the runs do)"),
+            "\"expected\"", (), "untested: Jensen's bound <g> <= ln(1 + s <A_excess>) holds in every run by "
+            "construction (g is ln(1 + s A_excess) sample by sample), so it cannot fail; what the paper's words "
+            "add, <g> above the fixed-g curve at low r, is claim 4a (F6)"),
     Finding("F22", "gravtime", "Thus g rises until the clog breaks, although at that point g is larger than needed",
             (), "untested: that the unclogging g varies from clog to clog needs g at each clog's end, which the "
             "summaries do not store yet (the runs do)"),

@@ -136,13 +136,15 @@ def steady_phi(ds) -> float:
 
 
 def g_stats(ds) -> dict:
-    """Steady-state g of one run: mean, 10th/90th percentiles, their spread, maximum, relative spread sd/mean."""
+    """Steady-state g of one run: mean, 10th/90th percentiles, their spread (and on a log axis, ln(p90/p10),
+    as Fig. gravity (a) draws it), maximum, relative spread sd/mean."""
     g = steady_g(ds)
     if not g.size:
-        return dict.fromkeys(("mean", "p10", "p90", "spread", "max", "cv"), math.nan)
+        return dict.fromkeys(("mean", "p10", "p90", "spread", "log_spread", "max", "cv"), math.nan)
     p10, p90 = np.percentile(g, [10, 90])
     m = float(g.mean())
-    return {"mean": m, "p10": float(p10), "p90": float(p90), "spread": float(p90 - p10), "max": float(g.max()),
+    return {"mean": m, "p10": float(p10), "p90": float(p90), "spread": float(p90 - p10),
+            "log_spread": float(math.log(p90 / p10)) if p10 > 0 else math.nan, "max": float(g.max()),
             "cv": float(g.std() / m) if m > 0 else math.nan}
 
 
@@ -439,7 +441,10 @@ CATALOGUE = (
                "10th and 90th percentiles of every run's steady g samples pooled", "NaN without steady samples",
                "pooled (the figure's bars describe the distribution of g, not one run's)", "gravity; scenes study"),
     Observable("g spread", "g_stats()['spread']", "compliance", "F0 / R²", "p90 − p10 of one run's steady g",
-               "NaN without steady samples", _MEAN, "claim 5"),
+               "NaN without steady samples", _MEAN, "claim 13"),
+    Observable("g log spread", "g_stats()['log_spread']", "compliance", "1", "ln(p90 / p10) of one run's steady g "
+               "(the height of Fig. gravity (a)'s bars on its log axis)", "NaN without steady samples or at p10 = 0",
+               _MEAN, "claim 5"),
     Observable("g_max, sd(g)/⟨g⟩", "g_stats()['max'], ['cv']", "compliance", "F0 / R², 1",
                "largest steady g; relative spread of steady g", "NaN without steady samples; cv NaN at ⟨g⟩ = 0",
                _MEAN, "gravtime; claim 2; scenes study"),
