@@ -28,14 +28,16 @@ def _ensemble_of(rng, mean, noise, n_runs):
     return per, ensemble.mean_over_runs(per, rng=rng)
 
 
-def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None) -> xr.Dataset:
+def _alpha_summary(rate_means, noise=0.05, n_runs=8, seed=0, rate_noise=None, fit_err=None) -> xr.Dataset:
     """A synthetic alpha summary (one exit width): alpha against r as given (spread over seeds ``rate_noise``
-    per rate, else ``noise``), against s rising to 4."""
+    per rate, else ``noise``), against s rising to 4; one-run fit errors against r as given (else 0.1)."""
     rng = np.random.default_rng(seed)
     data = {}
     for name, axis, means, noises in (("alpha_vs_rate", "rate", rate_means, rate_noise),
                                       ("alpha_vs_stiffness", "stiffness", [1.7, 2.0, 2.2, 4.0, 4.5], None),
-                                      ("exit_ratio_alpha_vs_rate", "rate", [1.0] * RATES.size, None)):
+                                      ("exit_ratio_alpha_vs_rate", "rate", [1.0] * RATES.size, None),
+                                      ("alpha_vs_rate_fit_err", "rate",
+                                       [0.1] * RATES.size if fit_err is None else fit_err, None)):
         per, est, reps, n = [], [], [], []
         for m, sd in zip(means, [noise] * len(means) if noises is None else noises, strict=True):
             p, e = _ensemble_of(rng, m, sd, n_runs)
@@ -214,15 +216,17 @@ def _spread_claim(ds):
     return next(c for c in claims.alpha_claims({"alpha": ds}) if c.claim_id == "7b-w1.4")
 
 
-def test_the_spread_near_1e_2_has_an_f_interval_that_can_resolve_at_four_runs():
-    wide_near = [0.05, 0.05, 0.05, 0.05, 1.0]  # the seeds spread 20 times more at r = 1e-2
-    c = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=4, rate_noise=wide_near))])[0]
-    assert c.measured.method == "F" and c.measured.n == 4 and c.verdict == AGREES
-    assert 1.0 < c.ci_low < c.measured.value < c.ci_high < math.inf  # never [0, inf] as the bootstrap was
-    same = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=4))])[0]
-    assert same.verdict == UNRESOLVED and 0 < same.ci_low < 1 < same.ci_high < math.inf
-    one = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=1, rate_noise=wide_near))])[0]
-    assert one.verdict == UNRESOLVED and one.measured.n == 1 and math.isnan(one.ci_low)
+def test_the_uncertainty_near_1e_2_is_the_fits_error_bar():
+    """7b: a one-run fit's error bar near r = 1e-2 (the last rate here) over the lowest rate's, Student t on
+    the log: four times larger agrees; the same does not; one run decides nothing."""
+    larger = [0.1, 0.1, 0.1, 0.1, 0.4]
+    c = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), fit_err=larger))])[0]
+    assert c.measured.method == "Student t on the log" and c.verdict == AGREES
+    assert 1.0 < c.ci_low < c.measured.value < c.ci_high and c.measured.value == pytest.approx(4.0, rel=0.25)
+    same = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=4, noise=0.05))])[0]
+    assert same.verdict == UNRESOLVED and same.ci_low < 1 < same.ci_high
+    one = claims.holm([_spread_claim(_alpha_summary(np.full(RATES.size, 2.0), n_runs=1, fit_err=larger))])[0]
+    assert one.verdict == UNRESOLVED and one.measured.n == 1
 
 
 def test_the_fixed_g_curve_is_interpolated_and_extended_below_its_lowest_flux_only():

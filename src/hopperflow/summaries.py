@@ -467,7 +467,7 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
     """The variables of alpha against one axis (rate or stiffness), every exit width."""
     shape = (len(widths), len(axis_vals))
     a, e, sd, n, bs = (np.full(shape, np.nan) for _ in range(5))
-    grids = {k: np.full(shape, None, object) for k in ("alpha", "ratio", "runs")}
+    grids = {k: np.full(shape, None, object) for k in ("alpha", "ratio", "fit_err", "runs")}
     for i, w in enumerate(widths):
         for j, v in enumerate(axis_vals):
             got = fits.get(key_of(w, v))
@@ -481,6 +481,8 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
                 ratios = [obs.exit_ratio(ds, p.driving.rate) for ds, p, _ in runs]
                 point = dict(zip(("w", "rate", "stiffness"), key_of(w, v), strict=True))  # as _interval_fits keys
                 grids["ratio"][i, j] = ensemble.mean_over_runs(ratios, rng=_rng("alpha", "exit_ratio", **point))
+                errs = [obs.run_alpha_fit(ds)[1] for ds, _, _ in runs]
+                grids["fit_err"][i, j] = ensemble.mean_over_runs(errs, rng=_rng("alpha", "fit_err", **point))
     dims = ("exit_width", axis)
     return {name: var(dims, a, "1", "power-law exponent of P(Delta t), pooled seeds"),
             f"{name}_err": var(dims, e, "1", "standard error of the pooled fit"),
@@ -490,7 +492,9 @@ def _alpha_axis(name, axis, fits, widths, axis_vals, key_of, width) -> dict:
             **_seed_var(f"{name}_seed", dims, grids["runs"], width),
             **_ensemble_vars(name, dims, grids["alpha"], width, "power-law exponent of P(Delta t)", replicates=True),
             **_ensemble_vars(f"exit_ratio_{name}", dims, grids["ratio"], width,
-                             f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window")}
+                             f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window"),
+            **_ensemble_vars(f"{name}_fit_err", dims, grids["fit_err"], width,
+                             "standard error of one run's own alpha fit, (alpha - 1)/sqrt(n_tail)", positive=True)}
 
 
 def summarize_alpha(run_paths, rate: float, stiffness: float, bootstrap: int = 0) -> xr.Dataset:

@@ -53,6 +53,8 @@ DEVIATIONS: dict[str, str] = {
           "verdicts issue)"),
     "6b": "the same censored P_clog in both sums (the observables issue)",
     "7a": _PERMUTATION,
+    "7b": ("a one-run fit's error bar on alpha, (alpha - 1)/sqrt(n_tail), mean over runs, as the paper's error bars "
+           "are its fits', not the spread of alpha over seeds with its F interval (the verdicts issue)"),
     "7c": ("new: the rise of alpha from the sweep's smallest to its largest value, Welch t on per-run fits, so that "
            "a fall between two points is not hidden by the rank correlation's sign (the verdicts issue)"),
     "8a": _PERMUTATION,

@@ -50,7 +50,8 @@ NO_TREND = Band(0.0, 0.0)  # rho = 0: only a permutation test's detected trend d
 @dataclass(frozen=True)
 class Measured:
     """A claim's quantity: its estimate from all runs, its bootstrap replicates, the fewest seeds behind it,
-    and its distribution where one is known (``ensemble.StudentT``, ``ensemble.SdRatio``): then the interval
+    and its distribution where one is known (``ensemble.StudentT``,
+    ``ensemble.LogStudentT``, ``rank_trend.RankTrend``): then the interval
     and the p-values come from it, not from the replicates."""
 
     value: float
@@ -231,17 +232,6 @@ def p_clog_of(ds, **sel) -> Measured:
         # exact bound (-ln(0.05)/droplets) being small against the points that clog
         return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)), ensemble.StudentT.method)
     return _t_measured(e)
-
-
-def spread_ratio(ds, name: str, sel_a: dict, sel_b: dict) -> Measured:
-    """The standard deviation over runs of a stored per-seed value at ``sel_a`` over that at ``sel_b``, with
-    its F interval (``ensemble.SdRatio``; no bootstrap: a resample of one run repeated has spread 0)."""
-    a, b = (ds[f"{name}_per_seed"].sel(sel).values for sel in (sel_a, sel_b))
-    n = int(min(np.isfinite(a).sum(), np.isfinite(b).sum()))
-    dist = ensemble.sd_ratio(a, b)
-    if dist is None:
-        return Measured(math.nan, _nan_replicates(), n, declared=ensemble.SdRatio.method)
-    return Measured(dist.ratio, _nan_replicates(), n, dist if dist.defined() else None, ensemble.SdRatio.method)
 
 
 def ratio(a: Measured, b: Measured) -> Measured:

@@ -15,9 +15,8 @@ the model's prediction), read from the stored figure summaries (summaries.py) an
   fitted exponent or likelihood ratio as the mean of each run's own fit; P_clog, the censored ratio over runs
   of observables.p_clog, with its standard error from the runs) by Student's t at n - 1 degrees of freedom,
   a smooth function of independent means (a sum, a difference, the fixed-g interpolation) by the delta
-  method with Welch-Satterthwaite degrees of freedom and a ratio on its log; the ratio of two spreads over
-  seeds (claim 7b) by the F distribution of the variance ratio; a trend by the exact permutation test of
-  the points' estimates (rank_trend.RankTrend: no interval);
+  method with Welch-Satterthwaite degrees of freedom and a ratio on its log (claim 7b: a one-run fit's error
+  bar); a trend by the exact permutation test of the points' estimates (rank_trend.RankTrend: no interval);
 - the verdict: ``agrees`` if that interval lies inside the band (a trend: its sign decided), ``disagrees``
   if it lies wholly outside (the opposite sign decided), ``unresolved`` otherwise, and always
   ``unresolved`` with fewer than ``MIN_SEEDS`` seeds at any point the claim reads or where its method
@@ -58,7 +57,6 @@ from .claim_rules import (  # noqa: F401  (the rules' names, read through this m
     pooled,
     ratio,
     spearman,
-    spread_ratio,
 )
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
@@ -335,14 +333,12 @@ def alpha_claims(sums: Mapping) -> list[Claim]:
         if rates.size >= 2:
             near = rates[np.argmin(np.abs(np.log(rates / HIGH_RATE)))]
             if near != rates[0]:
-                sd = spread_ratio(al, "alpha_vs_rate", {"exit_width": w, "rate": near},
-                                  {"exit_width": w, "rate": rates[0]})
+                err = ratio(mean_of(al, "alpha_vs_rate_fit_err", exit_width=w, rate=near),
+                            mean_of(al, "alpha_vs_rate_fit_err", exit_width=w, rate=rates[0]))
                 out.append(Claim(_id("7b", w), "alpha (a)", _scene(w=w, s=s) + f", r = {near:g} / {rates[0]:g}",
-                                 "spread of alpha over seeds near r = 1e-2 over that at the lowest rate",
-                                 "larger uncertainty near r ~ 1e-2 (> 1)", "ratio > 1",
-                                 "standard deviations over runs (of each run's own alpha); interval: F "
-                                 "distribution of the variance ratio (normal per-run alpha)",
-                                 Band(1.0, math.inf, open_low=True), sd))
+                                 "a one-run fit's error bar on alpha, (alpha - 1)/sqrt(n_tail), near r = 1e-2 over "
+                                 "that at the lowest rate", "larger uncertainty near r ~ 1e-2 (> 1)", "ratio > 1",
+                                 f"{MEAN} (each run's own fit error)", Band(1.0, math.inf, open_low=True), err))
         if rates.size >= 2:
             out.append(_rise("7c", w, al, "alpha_vs_rate", "rate", rates, _scene(w=w, s=s), "r"))
         ratios = al.rate.values[np.isfinite(al["exit_ratio_alpha_vs_rate_per_seed"].sel(exit_width=w).values).any(-1)]

@@ -24,7 +24,6 @@ CALIBRATION = {
                  "4.5x at 0.95; on per-run alpha fits delivers at 0.99 (0.6-0.9% misses)",
     "Student t on the log": "delivers at 0.998 (ratios of means of 6 or 8 lognormal runs, log-spread to 0.6); "
                             "up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
-    "F": "not measured (normal per-run values assumed)",
     "permutation test": "exact for exchangeable points; measured within Monte Carlo error of nominal over 6 to 9 "
                         "points with no trend",
 }

@@ -259,10 +259,19 @@ def p_clog_uncensored(ds) -> float:
 
 
 def run_alpha(ds) -> float:
-    """One run's own alpha (fit of its exit intervals; NaN below MIN_RUN_ALPHA_INTERVALS): the spread over
-    seeds, never the published alpha, which is pooled."""
+    """One run's own alpha (fit of its exit intervals; NaN below MIN_RUN_ALPHA_INTERVALS): the claims' alpha is
+    the mean of these over runs (Student t); the figures draw the pooled fit."""
+    return run_alpha_fit(ds)[0]
+
+
+def run_alpha_fit(ds) -> tuple[float, float]:
+    """One run's own alpha and its fit's standard error, (alpha - 1)/sqrt(n_tail) (the error bar of a one-run
+    fit, as the paper's Fig. alpha draws them); NaN below MIN_RUN_ALPHA_INTERVALS intervals."""
     iv = exit_intervals(ds)
-    return float(fit_power_law(iv)["alpha"]) if iv.size >= MIN_RUN_ALPHA_INTERVALS else math.nan
+    if iv.size < MIN_RUN_ALPHA_INTERVALS:
+        return math.nan, math.nan
+    fit = fit_power_law(iv)
+    return float(fit["alpha"]), float(fit["alpha_err"])
 
 
 # ---- over the runs of one point ------------------------------------------------------------------
@@ -442,6 +451,9 @@ CATALOGUE = (
                "pooled (the figure's bars describe the distribution of g, not one run's)", "gravity; scenes study"),
     Observable("g spread", "g_stats()['spread']", "compliance", "F0 / R²", "p90 − p10 of one run's steady g",
                "NaN without steady samples", _MEAN, "claim 13"),
+    Observable("alpha fit error, one run", "run_alpha_fit()[1]", "compliance", "1",
+               "(alpha - 1)/sqrt(n_tail) of one run's own fit", f"NaN below {MIN_RUN_ALPHA_INTERVALS} intervals",
+               _MEAN, "claim 7b"),
     Observable("g log spread", "g_stats()['log_spread']", "compliance", "1", "ln(p90 / p10) of one run's steady g "
                "(the height of Fig. gravity (a)'s bars on its log axis)", "NaN without steady samples or at p10 = 0",
                _MEAN, "claim 5"),
