@@ -364,3 +364,23 @@ def test_fixed_g_runs_without_a_likelihood_ratio_leave_the_class_trend_to_the_ot
     ds["lr_broad_fixed_replicates"][0, 0] = np.nan
     c = _claim(ds, "9c-w1.4")
     assert "g = 0.01 to 1 (those with a ratio)" in c.scene and np.isfinite(c.measured.value)
+
+
+def test_an_alpha_claims_band_is_the_fit_systematic_measured_over_the_cuts():
+    """1a: the paper's 1.7 within sys, the largest move of the runs' mean alpha between KS and the fixed cuts;
+    its definition (digest) names the rule, not the numbers, which the scene shows."""
+    rng = np.random.default_rng(5)
+    data = {"pooled_alpha_per_seed": (("run",), rng.normal(1.8, 0.02, 8))}
+    for q, shift in zip((50, 70, 90), (0.1, -0.25, 0.05), strict=True):
+        data[f"pooled_alpha_cut{q}_per_seed"] = (("run",), data["pooled_alpha_per_seed"][1] + shift)
+    ds = xr.Dataset(data, attrs={"exit_width_d": 1.4, "rate": 1e-3, "stiffness": 3e-5})
+    c = claims._alpha_claim("1a", "simpic", "w/d = 1.4", "alpha", 1.7, "1.7", "per run", ds, "pooled_alpha")
+    assert c.band.low == pytest.approx(1.7 - 0.25) and c.band.high == pytest.approx(1.7 + 0.25)
+    assert "sys = 0.25" in c.scene and c.band.text() == "[1.7 - sys, 1.7 + sys]"
+    assert claims.holm([c])[0].verdict == AGREES  # 1.8 +- 0.007 inside [1.45, 1.95]
+    ds2 = ds.assign(**{f"pooled_alpha_cut{q}_per_seed": ds.pooled_alpha_per_seed + 0.05 for q in (50, 70, 90)})
+    c2 = claims._alpha_claim("1a", "simpic", "w/d = 1.4", "alpha", 1.7, "1.7", "per run", ds2, "pooled_alpha")
+    assert claims.holm([c2])[0].verdict == DISAGREES  # a systematic of 0.05: 1.8 is outside [1.65, 1.75]
+    from hopperflow.analysis import claim_digests
+
+    assert claim_digests.definition(c) == claim_digests.definition(c2)  # the numbers are not the definition

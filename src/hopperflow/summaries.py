@@ -128,6 +128,7 @@ def summarize_simpic(run_paths) -> xr.Dataset:
     return cf_dataset(xr.Dataset(
         {**_ensemble_vars("pooled_alpha", (), _one(alpha), len(runs), "power-law exponent of P(Delta t)",
                           replicates=True, estimate="power-law exponent of every seed's intervals pooled"),
+         **_alpha_cut_vars("pooled_alpha", (), [({}, [r[0] for r in runs])], "simpic", len(runs)),
          **_ensemble_vars("exit_ratio", (), _one(ratio), len(runs),
                           f"exits in {SIMPIC_WINDOW_EXITS}/r after the transient over r times that window",
                           estimate="that ratio, the mean over runs"),
@@ -230,6 +231,20 @@ def _ensemble_vars(name, dims, grid, width: int, long_name: str, units: str = "1
     return out
 
 
+def _alpha_cut_vars(name, dims, points, figure, width: int) -> dict:
+    """Each run's alpha at the fixed cuts observables.ALPHA_CUTS, as ``<name>_cut<q>`` ensembles: the fit
+    systematic the alpha claims measure.  ``points``: (its parameters, its run datasets) per grid point, in
+    grid order; with ``dims`` () exactly one."""
+    out = {}
+    for k, q in enumerate(obs.ALPHA_CUTS):
+        es = [ensemble.mean_over_runs([obs.run_alpha_cuts(ds)[k] for ds in runs],
+                                      rng=_rng(figure, f"{name}_cut{q:g}", **key)) for key, runs in points]
+        out.update(_ensemble_vars(f"{name}_cut{q:g}", dims, _one(es[0]) if not dims else _objects(es), width,
+                                  f"power-law exponent, one run's fit with x_min at its intervals' {q:g}th "
+                                  "percentile"))
+    return out
+
+
 def _estimates_of(grid) -> np.ndarray:
     return np.array([np.nan if e is None else e.estimate for e in grid.flat], float).reshape(grid.shape)
 
@@ -329,7 +344,9 @@ def summarize_simpdf(run_paths, bootstrap: int = 0) -> xr.Dataset:
          "lr_broad": var("rate", np.array([e.estimate for e in lr_grid]), "1", LR_BROAD),
          **_seed_var("seed", ("rate",), runs, width),
          **_ensemble_vars("alpha", ("rate",), alpha_grid, width, "power-law tail exponent", replicates=True),
-         **_ensemble_vars("lr_broad", ("rate",), lr_grid, width, LR_BROAD, replicates=True)},
+         **_ensemble_vars("lr_broad", ("rate",), lr_grid, width, LR_BROAD, replicates=True),
+         **_alpha_cut_vars("alpha", ("rate",), [({"rate": f[0]}, [ds for ds, _, _ in f[5]]) for f in fitted],
+                           "simpdf", width)},
         coords={"rate": ("rate", rates, RATE_COORD)},
         attrs={**summary_attrs("simpdf", run_paths), "stiffness": p0.driving.stiffness,
                "exit_width_d": p0.hopper.exit_width},

@@ -40,12 +40,13 @@ _PER_RUN = ("alpha as the mean over runs of each run's own fit with a Student t 
             "percentile bootstrap over runs, which the calibration study shows missing 3.2-3.9 times as often as "
             "nominal at 0.99 (the verdicts issue)")
 DEVIATIONS: dict[str, str] = {
-    "1a": _PER_RUN,
+    "1a": f"{_PER_RUN}; its band the fit systematic measured over the cuts a reader could choose, not 0.3 asserted",
     "2a": ("the lowest rate's relative spread of g over the highest rate's (> 2, Student t on the log), not the "
            "sign of a rank correlation over the scene's 4 rates, which no calibrated test can decide at 95% (the "
            "permutation test's smallest p-value over 4 points is 2/24) (the verdicts issue)"),
-    "3a": _PER_RUN,
-    "3b": _PER_RUN,
+    "3a": f"{_PER_RUN}; its band the fit systematic measured over the cuts a reader could choose, not 0.3 asserted",
+    "3b": (f"{_PER_RUN}; the paper's 6.5 within the fit systematic measured over the cuts a reader could choose, not "
+           "alpha > 3, which read 'a bit hard to characterize' as a crossover sign"),
     "3c": ("the likelihood ratio as the mean over runs of each run's own, Student t, not the pooled ratio with a "
            "percentile bootstrap (the verdicts issue)"),
     "6a": f"{_CENSORED}; {_PERMUTATION}",

@@ -36,7 +36,11 @@ class Band:
     def above(self, x: np.ndarray) -> np.ndarray:
         return x >= self.high if self.open_high else x > self.high
 
+    rule: str = ""  # a band measured from the data: its rule, the text fixed before the data (not its numbers)
+
     def text(self) -> str:
+        if self.rule:
+            return self.rule
         lo = "(-∞" if self.low == -math.inf else f"{'(' if self.open_low else '['}{self.low:.3g}"
         hi = "∞)" if self.high == math.inf else f"{self.high:.3g}{')' if self.open_high else ']'}"
         return f"{lo}, {hi}"

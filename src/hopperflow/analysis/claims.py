@@ -36,6 +36,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from . import observables as obs
 from .claim_rules import (  # noqa: F401  (the rules' names, read through this module by the ledger and tests)
     AGREES,
     COLUMNS,
@@ -60,7 +61,6 @@ from .claim_rules import (  # noqa: F401  (the rules' names, read through this m
 )
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
-ALPHA_TOLERANCE = 0.3  # |alpha - paper| for "alpha ~ value": the spread of alpha over reasonable x_min
 POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (the paper, Fig. alpha text)
 EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
 OUTFLOW_TOLERANCE = 0.05  # "fluctuates around r a0": the mean over runs of a window's ratio within 5% of 1
@@ -86,11 +86,21 @@ def _id(base: str, w=None, r=None) -> str:
     return base + (f"-w{float(w):g}" if w is not None else "") + (f"-r{float(r):g}" if r is not None else "")
 
 
-def _alpha_band(value: float) -> Band:
-    return Band(value - ALPHA_TOLERANCE, value + ALPHA_TOLERANCE)
+def _alpha_claim(cid, figure, scene, quantity, paper: float, words: str, test: str, ds, name, **sel) -> Claim:
+    """A quantitative alpha claim: the runs' mean alpha within the fit systematic of the paper's value, the
+    systematic measured, not asserted: the largest move of the runs' mean alpha between x_min by KS and x_min
+    fixed at each cut a reader could choose (observables.ALPHA_CUTS), at this point (shown with the scene; the
+    band's rule, not its numbers, is the claim's definition)."""
+    alpha = mean_of(ds, name, **sel)
+    moves = np.array([mean_of(ds, f"{name}_cut{q:g}", **sel).value - alpha.value for q in obs.ALPHA_CUTS])
+    sys = float(np.nanmax(np.abs(moves))) if np.isfinite(moves).any() else math.nan
+    band = Band(paper - sys, paper + sys, rule=f"[{paper:g} - sys, {paper:g} + sys]")
+    return Claim(cid, figure, f"{scene}; fit systematic sys = {sys:.2g}", quantity, words, ALPHA_SYSTEMATIC_TEXT,
+                 test, band, alpha)
 
 
-ALPHA_TOL_TEXT = f"|alpha - paper| <= {ALPHA_TOLERANCE:g}"
+ALPHA_SYSTEMATIC_TEXT = ("|alpha - paper| <= sys, the fit systematic: the largest move of the runs' mean alpha "
+                         "between x_min by KS and x_min at the 50th, 70th or 90th percentile of each run's intervals")
 PER_RUN = ("mean over runs of each run's own fit (x_min by KS in each run); interval: Student t over runs (a pooled "
            "fit's bootstrap over runs misses 3-4 times too often: docs/generated/calibration.md)")
 MEAN = "mean over runs; interval: Student t over runs (delta method for a function of means)"
@@ -108,10 +118,10 @@ def simpic_claims(sums: Mapping) -> list[Claim]:
     """Claim 1: the simpic scene's runs (every seed; its figure draws the first), with the scene's own model."""
     sp = sums["simpic"]
     w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
-    alpha, ratio, source = mean_of(sp, "pooled_alpha"), mean_of(sp, "exit_ratio"), "the simpic scene's runs"
+    ratio, source = mean_of(sp, "exit_ratio"), "the simpic scene's runs"
     scene = _scene(w=w, r=r, s=s)
     return [
-        Claim("1a", "simpic", scene, "alpha", "1.7", ALPHA_TOL_TEXT, f"{PER_RUN} ({source})", _alpha_band(1.7), alpha),
+        _alpha_claim("1a", "simpic", scene, "alpha", 1.7, "1.7", f"{PER_RUN} ({source})", sp, "pooled_alpha"),
         Claim("1b", "simpic", scene, "exits in 553/r after the transient over 553 (window cut to the run)",
               "500/553 = 0.90", f"|ratio - 0.90| <= {EXIT_RATIO_TOLERANCE:g}", f"{MEAN} ({source})",
               Band(0.90 - EXIT_RATIO_TOLERANCE, 0.90 + EXIT_RATIO_TOLERANCE), ratio),
@@ -143,13 +153,12 @@ def simpdf_claims(sums: Mapping) -> list[Claim]:
     sd = sums["simpdf"]
     rates = np.sort(sd.rate.values)
     w, s = sd.attrs["exit_width_d"], sd.attrs["stiffness"]
-    out = [Claim("3a", "simpdf (c)", _scene(w=w, r=rates[0], s=s), "alpha at the lowest rate", "2.1", ALPHA_TOL_TEXT,
-                 PER_RUN, _alpha_band(2.1), mean_of(sd, "alpha", rate=rates[0]))]
+    out = [_alpha_claim("3a", "simpdf (c)", _scene(w=w, r=rates[0], s=s), "alpha at the lowest rate", 2.1, "2.1",
+                        PER_RUN, sd, "alpha", rate=rates[0])]
     if rates.size >= 3:
         mid = rates[rates.size // 2]
-        out.append(Claim("3b", "simpdf (b)", _scene(w=w, r=mid, s=s), "alpha at the middle rate",
-                         "6.5 (hard to classify)", f"alpha > {POWER_LAW_MAX:g} (the paper's crossover sign)", PER_RUN,
-                         Band(POWER_LAW_MAX, math.inf, open_low=True), mean_of(sd, "alpha", rate=mid)))
+        out.append(_alpha_claim("3b", "simpdf (b)", _scene(w=w, r=mid, s=s), "alpha at the middle rate", 6.5,
+                                "6.5 (a bit hard to characterize)", PER_RUN, sd, "alpha", rate=mid))
     if rates.size >= 2:
         out.append(Claim("3c", "simpdf (a)", _scene(w=w, r=rates[-1], s=s),
                          "log-likelihood ratio per interval, power law / exponential (broad sample)",

@@ -264,6 +264,20 @@ def run_alpha(ds) -> float:
     return run_alpha_fit(ds)[0]
 
 
+# fixed x_min a reader could choose instead of KS: these percentiles of a run's intervals; the fit systematic
+# of the alpha claims is the largest move of alpha between them and KS
+ALPHA_CUTS = (50.0, 70.0, 90.0)
+
+
+def run_alpha_cuts(ds) -> list[float]:
+    """One run's alpha with x_min fixed at each ALPHA_CUTS percentile of its own intervals (NaN below
+    MIN_RUN_ALPHA_INTERVALS intervals)."""
+    iv = exit_intervals(ds)
+    if iv.size < MIN_RUN_ALPHA_INTERVALS:
+        return [math.nan] * len(ALPHA_CUTS)
+    return [float(fit_power_law(iv, xmin=float(np.percentile(iv, q)))["alpha"]) for q in ALPHA_CUTS]
+
+
 def run_alpha_fit(ds) -> tuple[float, float]:
     """One run's own alpha and its fit's standard error, (alpha - 1)/sqrt(n_tail) (the error bar of a one-run
     fit, as the paper's Fig. alpha draws them); NaN below MIN_RUN_ALPHA_INTERVALS intervals."""
@@ -451,6 +465,9 @@ CATALOGUE = (
                "pooled (the figure's bars describe the distribution of g, not one run's)", "gravity; scenes study"),
     Observable("g spread", "g_stats()['spread']", "compliance", "F0 / R²", "p90 − p10 of one run's steady g",
                "NaN without steady samples", _MEAN, "claim 13"),
+    Observable("alpha at fixed cuts, one run", "run_alpha_cuts", "compliance", "1",
+               "one run's alpha with x_min at the 50th, 70th and 90th percentile of its intervals",
+               f"NaN below {MIN_RUN_ALPHA_INTERVALS} intervals", _MEAN, "claims 1a, 3a, 3b (their fit systematic)"),
     Observable("alpha fit error, one run", "run_alpha_fit()[1]", "compliance", "1",
                "(alpha - 1)/sqrt(n_tail) of one run's own fit", f"NaN below {MIN_RUN_ALPHA_INTERVALS} intervals",
                _MEAN, "claim 7b"),
