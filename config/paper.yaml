@@ -171,6 +171,7 @@ calibration:
   ledger: {claims: 52, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
            ensembles: 4000, replicates: 4000}
   ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998], ensembles: 10000}
+  sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998], ensembles: 10000}   # claim 1b
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)
     seeds: [8]
     level: 0.99

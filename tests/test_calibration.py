@@ -90,3 +90,18 @@ def test_a_ratio_of_means_by_student_t_on_its_log_delivers_for_mildly_skewed_run
     (row,) = calibration.ratio_rows(spec, np.random.default_rng(1))
     assert row.method == "Student t on the log" and "skewness 0.30" in row.shape
     assert row.delivers and abs(row.rate - 0.05) < 0.02
+
+
+def test_a_standard_deviations_chi_square_interval_delivers_for_normal_runs_and_claim_1b_uses_it():
+    import xarray as xr
+
+    from hopperflow.analysis import claims
+
+    spec = {"seeds": [8], "skewness": [0.0], "levels": [0.95], "ensembles": 3000}
+    (row,) = calibration.sd_rows(spec, np.random.default_rng(2))
+    assert row.method == "chi-square" and row.delivers and abs(row.rate - 0.05) < 0.015
+    ds = xr.Dataset({"exit_ratio_per_seed": (("run",), [1.0, 0.9, 1.1, 0.95, 1.05, 1.0, 0.92, 1.08])})
+    m = claims.spread_of(ds, "exit_ratio")
+    assert m.method == "chi-square" and m.value == pytest.approx(np.std(ds.exit_ratio_per_seed.values, ddof=1))
+    lo, hi = m.interval(0.95)
+    assert lo < m.value < hi

@@ -167,6 +167,15 @@ properties:
           sigmas: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
+      sd:
+        type: object
+        additionalProperties: false
+        required: [seeds, skewness, levels, ensembles]
+        properties:
+          seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1}
+          skewness: {type: array, items: {type: number, minimum: 0, exclusiveMaximum: 0.995}, minItems: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
       ledger:
         type: object
         additionalProperties: false

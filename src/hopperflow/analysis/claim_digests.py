@@ -41,6 +41,8 @@ _PER_RUN = ("alpha as the mean over runs of each run's own fit with a Student t 
             "nominal at 0.99 (the verdicts issue)")
 DEVIATIONS: dict[str, str] = {
     "1a": f"{_PER_RUN}; its band the fit systematic measured over the cuts a reader could choose, not 0.3 asserted",
+    "1b": ("the spread of the model's window ratio over runs against the paper's one window 0.096 short, not the "
+           "mean ratio against 0.90 +- 0.1, whose edge compliance holds the mean at (the verdicts issue)"),
     "2a": ("the lowest rate's relative spread of g over the highest rate's (> 2, Student t on the log), not the "
            "sign of a rank correlation over the scene's 4 rates, which no calibrated test can decide at 95% (the "
            "permutation test's smallest p-value over 4 points is 2/24) (the verdicts issue)"),

@@ -238,6 +238,17 @@ def p_clog_of(ds, **sel) -> Measured:
     return _t_measured(e)
 
 
+def spread_of(ds, name: str, **sel) -> Measured:
+    """The standard deviation over runs of a stored per-seed value, with its chi-square interval
+    (``ensemble.SdChi2``, exact for normal per-run values; the calibration study measures it)."""
+    v = np.asarray(ds[f"{name}_per_seed"].sel(sel).values, float)
+    v = v[np.isfinite(v)]
+    if v.size < ensemble.MIN_RUNS_SE:
+        return Measured(math.nan, _nan_replicates(), int(v.size), declared=ensemble.SdChi2.method)
+    dist = ensemble.SdChi2(float(v.std(ddof=1)), int(v.size - 1))
+    return Measured(dist.sd, _nan_replicates(), int(v.size), dist, ensemble.SdChi2.method)
+
+
 def ratio(a: Measured, b: Measured) -> Measured:
     """a / b; of means, its interval from the delta method on the log (``ensemble.log_ratio_t``)."""
     m = combine(lambda x, y: x / y, a, b)

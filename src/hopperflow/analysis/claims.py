@@ -58,11 +58,13 @@ from .claim_rules import (  # noqa: F401  (the rules' names, read through this m
     pooled,
     ratio,
     spearman,
+    spread_of,
 )
 
 # tolerances, stated in advance (the fit method's systematic, or what the paper's words allow)
 POWER_LAW_MAX = 3.0  # alpha above this signals the crossover to exponential (the paper, Fig. alpha text)
-EXIT_RATIO_TOLERANCE = 0.10  # exits over expected in the simpic window: 500/553 = 0.90 +- this
+PAPER_WINDOW_RATIO = 500 / 553  # the paper's simpic window: 500 exits where 553 were expected
+WINDOW_Z = 1.96  # "a fluctuation": within the central 95% of the model's windows
 OUTFLOW_TOLERANCE = 0.05  # "fluctuates around r a0": the mean over runs of a window's ratio within 5% of 1
 SIMILAR_RATIO = 1.25  # "similar": within this factor either way
 ON_CURVE_RATIO = 1.2  # <g> on the fixed-g curve: within this factor (interpolated, or extrapolated below, _fixed_g_at)
@@ -118,13 +120,18 @@ def simpic_claims(sums: Mapping) -> list[Claim]:
     """Claim 1: the simpic scene's runs (every seed; its figure draws the first), with the scene's own model."""
     sp = sums["simpic"]
     w, r, s = sp.attrs["exit_width_d"], sp.attrs["rate"], sp.attrs["stiffness"]
-    ratio, source = mean_of(sp, "exit_ratio"), "the simpic scene's runs"
+    source = "the simpic scene's runs"
     scene = _scene(w=w, r=r, s=s)
+    # the paper's 500 of 553 is one window of one run: a fluctuation, while compliance holds the long-run
+    # ratio at 1; the claim is that the model's windows spread that far, not that their mean is 0.90
+    need = (1.0 - PAPER_WINDOW_RATIO) / WINDOW_Z
     return [
         _alpha_claim("1a", "simpic", scene, "alpha", 1.7, "1.7", f"{PER_RUN} ({source})", sp, "pooled_alpha"),
-        Claim("1b", "simpic", scene, "exits in 553/r after the transient over 553 (window cut to the run)",
-              "500/553 = 0.90", f"|ratio - 0.90| <= {EXIT_RATIO_TOLERANCE:g}", f"{MEAN} ({source})",
-              Band(0.90 - EXIT_RATIO_TOLERANCE, 0.90 + EXIT_RATIO_TOLERANCE), ratio),
+        Claim("1b", "simpic", scene, "standard deviation over runs of exits in 553/r after the transient over 553 "
+              "(window cut to the run)", "only 500 of 553 for this particular time interval (a window 0.096 short)",
+              f"sd >= (1 - 500/553)/{WINDOW_Z:g}: 500/553 inside the central 95% of the model's windows",
+              f"standard deviation over runs; interval: chi-square at n - 1 (normal per-run ratios) ({source})",
+              Band(need, math.inf), spread_of(sp, "exit_ratio")),
     ]
 
 

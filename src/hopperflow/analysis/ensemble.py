@@ -161,6 +161,28 @@ class SdRatio:
         return math.isfinite(self.ratio) and self.dof_a > 0 and self.dof_b > 0
 
 
+@dataclass(frozen=True)
+class SdChi2:
+    """sigma from the standard deviation ``sd`` of n runs: dof sd^2 / sigma^2 is chi-square at dof = n - 1 for
+    normal values; cdf(x) is the confidence that sigma <= x."""
+
+    sd: float
+    dof: int
+    method = "chi-square"
+
+    def cdf(self, x):
+        x = np.asarray(x, float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(x > 0, stats.chi2.sf(self.dof * self.sd**2 / x**2, self.dof), 0.0)
+
+    def ppf(self, q: float) -> float:
+        with np.errstate(divide="ignore"):
+            return float(self.sd * math.sqrt(self.dof / stats.chi2.isf(q, self.dof)))
+
+    def defined(self) -> bool:
+        return math.isfinite(self.sd) and self.sd >= 0 and self.dof > 0
+
+
 def dist_interval(dist, confidence: float = CONFIDENCE) -> tuple[float, float]:
     """The central ``confidence`` interval of a StudentT or SdRatio."""
     a = (1.0 - confidence) / 2.0

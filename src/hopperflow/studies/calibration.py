@@ -218,6 +218,24 @@ def ratio_rows(spec: dict, rng) -> list[Row]:
     return out
 
 
+def sd_rows(spec: dict, rng) -> list[Row]:
+    """A standard deviation over n runs (claim 1b) by its chi-square interval (ensemble.SdChi2): skew-normal
+    per-run values of true sd 1, two-sided misses."""
+    out = []
+    for n in spec["seeds"]:
+        for skew in spec["skewness"]:
+            x = coverage.skew_normal(0.0, 1.0, skew)(rng, spec["ensembles"], n)
+            sd = x.std(1, ddof=1)
+            for level in spec["levels"]:
+                a = (1.0 - level) / 2.0
+                lo = sd * np.sqrt((n - 1) / stats.chi2.isf(a, n - 1))
+                hi = sd * np.sqrt((n - 1) / stats.chi2.ppf(a, n - 1))
+                misses = int(np.count_nonzero((lo > 1.0) | (hi < 1.0)))
+                out.append(Row("chi-square", n, level, spec["ensembles"], misses, statistic="sd",
+                               shape=f"skew-normal, skewness {skew:g}, true sd 1"))
+    return out
+
+
 def run_study(spec: dict) -> list[Row]:
     """Every row of the calibration table for a config's ``calibration`` section."""
     rng = np.random.default_rng(spec.get("seed", 0))
@@ -228,6 +246,8 @@ def run_study(spec: dict) -> list[Row]:
         rows += alpha_rows(spec["alpha"], rng)
     if spec.get("ratio"):  # after alpha: adding it left every earlier row as it was
         rows += ratio_rows(spec["ratio"], rng)
+    if spec.get("sd"):  # last, for the same reason
+        rows += sd_rows(spec["sd"], rng)
     return rows
 
 
