@@ -53,6 +53,14 @@ def test_a_changed_claim_is_a_deviation_and_an_undeclared_one_is_shown_so():
     assert rows["9x"]["kind"] == "changed" and rows["9x"]["reason"] is None  # nothing declared for 9x
     assert rows["new1"]["kind"] == "new" and rows["gone"]["kind"] == "removed"
     assert cd.reason("6a-w1.4", cd.EARLIER) is None and "6a-w1.4" not in rows  # unchanged, nothing earlier
+    # a claim whose definition stayed but whose verdict moved is listed apart, with both verdicts
+    same = {c.claim_id: {"definition": cd.definition(c), "verdict": "unresolved",
+                         "digest": cd.digest(cd.definition(c))} for c in claims}
+    now = cd.current_from_claims(claims)
+    assert cd.verdict_moves(now, same) == []  # every claim unresolved then and now
+    same[claims[0].claim_id]["verdict"] = "agrees"
+    assert cd.verdict_moves(now, same) == [{"claim_id": claims[0].claim_id, "published_verdict": "agrees",
+                                            "verdict": now[claims[0].claim_id]["verdict"]}]
     assert cd.reason("9c-w2", cd.DEVIATIONS) == cd.DEVIATIONS["9c"] and cd.reason("1b", cd.EARLIER) == cd.EARLIER["1"]
 
 

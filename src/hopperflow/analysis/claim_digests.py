@@ -185,6 +185,15 @@ def deviations(current: Mapping[str, dict], first: Mapping[str, dict] | None = N
     return out
 
 
+def verdict_moves(current: Mapping[str, dict], first: Mapping[str, dict] | None = None) -> list[dict]:
+    """Claims whose definition is the published one but whose verdict moved: their interval's level moves
+    with the family (Holm), and their data with the runs."""
+    first = published() if first is None else first
+    return [{"claim_id": cid, "published_verdict": first[cid]["verdict"], "verdict": now["verdict"]}
+            for cid, now in sorted(current.items()) if cid in first
+            and digest(now["definition"]) == first[cid]["digest"] and now["verdict"] != first[cid]["verdict"]]
+
+
 def write_published(md: str, path: Path = PUBLISHED_FILE) -> None:
     """Freeze a ledger page as the published claims (done once, from ``git show f544938:docs/generated/claims.md``)."""
     claims = {cid: dict(c, digest=digest(c["definition"])) for cid, c in parse_ledger(md).items()}

@@ -130,4 +130,11 @@ def deviations_section(claims: Sequence[Claim]) -> list[str]:
         cells = [d["claim_id"], d["kind"], d["reason"] or "**undeclared**", d["published_verdict"], d["verdict"],
                  d["published_digest"], d["digest"]]
         lines.append("| " + " | ".join(str(x).replace("|", "\\|") for x in cells) + " |")
+    current = claim_digests.current_from_claims(claims)
+    moved = claim_digests.verdict_moves(current)
+    kept = len(current) - sum(d["kind"] in ("changed", "new") for d in rows)
+    lines += ["", f"Claims whose definition did not change: {kept}; of them, those whose verdict moved (the "
+              "family's Holm levels move with its other claims, and the runs behind them may differ): "
+              + ("; ".join(f"{m['claim_id']} {m['published_verdict']} → {m['verdict']}" for m in moved) or "none")
+              + "."]
     return lines + ([""] + general if general else [])
