@@ -118,8 +118,8 @@ calibration:
   mean: {seeds: [2, 8], skewness: [0.0, 0.95], levels: [0.95, 0.998],
          methods: [Student t, percentile bootstrap, bootstrap-t], ensembles: 4000, replicates: 500}
   rank: {points: [4, 7], seeds: [2, 8], levels: [0.95, 0.998], ensembles: 2000, replicates: 300}
-  ledger: {claims: 52, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
-           ensembles: 300, replicates: 4000}
+  ledger: {claims: 50, skewness: [0.0, 0.5], trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19,
+           seeds: 8, level: 0.95, ensembles: 300, replicates: 4000}
   ratio: {seeds: [8], sigmas: [0.3], levels: [0.95, 0.998], ensembles: 1000}
   sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998], ensembles: 2000}   # claim 1b
   alpha: {seeds: [8], level: 0.99, ensembles: 20, replicates: 50, shapes: [{alpha: 2.0, size: 150}]}

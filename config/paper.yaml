@@ -160,18 +160,19 @@ scenes_study:
 # Calibration of the interval methods (snakemake study_calibration; docs/analysis.md, "Measured coverage";
 # docs/generated/calibration.md): synthetic ensembles with a known truth shaped like this config's data (its
 # seed counts, per-run skewness up to the 90th percentile of the gravity scene's, its sweeps' point counts,
-# 300 intervals a run), each interval method's miss rate at the levels the ledger judges at (Holm: 0.95 to 0.9984).
+# 300 intervals a run), each interval method's miss rate at the levels the ledger judges at (Holm over its 50
+# tested claims: 0.95 to 0.999).
 calibration:
   seed: 1
-  mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998],
+  mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999],
          methods: [Student t, percentile bootstrap, bootstrap-t, BCa], ensembles: 10000, replicates: 1000}
-  rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998], ensembles: 10000, replicates: 4000}
-  # the ledger's claims, its trend claims' points (the permutation tests), and as it was: 19 claims by the
-  # percentile bootstrap (4000 replicates)
-  ledger: {claims: 52, trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19, seeds: 8, level: 0.95,
-           ensembles: 4000, replicates: 4000}
-  ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998], ensembles: 10000}
-  sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998], ensembles: 10000}   # claim 1b
+  rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000, replicates: 4000}
+  # the ledger's tested claims (Holm's m), its trend claims' points (the permutation tests), the runs' skewness,
+  # and as it was: 19 claims by the percentile bootstrap (4000 replicates)
+  ledger: {claims: 50, skewness: [0.0, 0.5], trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19,
+           seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000}
+  ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}
+  sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}   # claim 1b
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)
     seeds: [8]
     level: 0.99

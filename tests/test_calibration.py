@@ -32,13 +32,13 @@ def test_the_exact_null_of_spearman_over_k_points():
 def test_the_surrogate_ledger_erred_far_beyond_five_percent_with_its_bootstrap_and_delivers_as_it_is():
     """The small calibration CI runs: the ledger as it was (19 claims by the percentile bootstrap over 8 runs)
     fails its 95% family-wise; as it is (Student t, and permutation tests for its trends) it delivers."""
-    spec = {"claims": 36, "bootstrap": 19, "trends": [9, 9, 6, 6, 6, 6, 7, 7, 6, 8, 7, 7], "seeds": 8,
+    spec = {"claims": 50, "bootstrap": 19, "trends": [9, 9, 6, 6, 6, 6, 7, 7, 6, 8, 7, 7], "seeds": 8,
             "level": 0.95, "ensembles": 300, "replicates": 4000}
     rows = {r.method: r for r in calibration.ledger_rows(spec, np.random.default_rng(3))}
     assert rows["as the ledger was"].nominal == pytest.approx(0.05)
     assert rows["as the ledger was"].exact_interval()[0] > 0.2  # measured 0.43 over 1000 surrogate ledgers
-    assert rows["as the ledger is"].delivers and rows["Student t for every claim"].delivers
-    assert "12 trends by permutation" in rows["as the ledger is"].shape
+    assert rows["as the ledger is, skewness 0"].delivers and rows["Student t for every claim"].delivers
+    assert "12 trends by permutation" in rows["as the ledger is, skewness 0"].shape
 
 
 def test_alpha_rows_refit_every_resample_and_know_their_truth():

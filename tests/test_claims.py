@@ -113,8 +113,10 @@ def test_alpha_rising_with_stiffness_to_exponential_agrees():
     assert rise.verdict == AGREES and rise.measured.value == pytest.approx(4.5 - 1.7, abs=0.1)
 
 
-def test_a_fall_inside_the_sweep_is_not_hidden_by_the_rise_it_is_judged_on():
-    """7c judges the size of the rise end to end; a rate sweep that rises overall agrees on both."""
+def test_the_rise_end_to_end_is_judged_by_its_size_not_by_the_order_of_the_points():
+    """7c: alpha at the largest r minus at the smallest, Welch t; it agrees for a sweep that rises overall
+    even with a fall inside (which 7a's rank correlation weighs instead), and not for one that ends where it
+    starts."""
     ds = _alpha_summary(np.array([2.0, 1.6, 2.4, 2.8, 3.5]))
     assert _verdict(ds, "7c-w1.4").verdict == AGREES and _verdict(ds, "7c-w1.4").measured.method == "Student t"
     flat = _alpha_summary(np.array([2.0, 1.6, 2.4, 2.8, 2.0]))
@@ -162,7 +164,7 @@ def test_a_claim_without_a_calibrated_method_is_never_tested():
     measured the percentile bootstrap over 8 runs missing several times its level."""
     c = Claim("b", "", "", "", "", "", "", Band(0.0, 1.0), Measured(0.5, np.full(R, 0.5), 8))
     assert math.isnan(c.p_values()[0]) and claims.holm([c])[0].verdict == UNRESOLVED
-    assert c.measured.method == "none" and not c.measured.resolves(0.95)
+    assert c.measured.method == "none"
 
 
 def _with_p(claim_id, p, n=8):

@@ -98,16 +98,17 @@ def test_the_delta_method_of_a_ratio_and_a_sum_of_means():
     assert ensemble.delta_t(lambda x, y: math.nan * x, [a, b]) is None
 
 
-def test_the_f_interval_of_a_ratio_of_spreads_covers_at_its_nominal_level():
+def test_the_chi_square_interval_of_a_spread_covers_at_its_nominal_level():
     rng = np.random.default_rng(8)
     miss, trials = 0, 2000
     for _ in range(trials):
-        lo, hi = ensemble.dist_interval(ensemble.sd_ratio(rng.normal(0, 3.0, 4), rng.normal(0, 1.0, 5)), 0.95)
+        x = rng.normal(0, 3.0, 5)
+        lo, hi = ensemble.dist_interval(ensemble.SdChi2(float(x.std(ddof=1)), 4), 0.95)
         miss += not lo <= 3.0 <= hi
     assert abs(miss / trials - 0.05) < 3.5 * math.sqrt(0.05 * 0.95 / trials)
-    assert ensemble.sd_ratio([1.0, 2.0], [3.0]) is None
-    d = ensemble.sd_ratio([1.0, 3.0], [1.0, 2.0])  # ratio 2
-    assert d.ratio == pytest.approx(2.0) and d.cdf(-math.inf) == d.cdf(0.0) == 0.0 and d.cdf(math.inf) == 1.0
+    d = ensemble.SdChi2(2.0, 7)
+    assert d.cdf(-1.0) == d.cdf(0.0) == 0.0 and d.cdf(math.inf) == pytest.approx(1.0)
+    assert d.ppf(0.025) < 2.0 < d.ppf(0.975)
 
 
 def _runs(rng, alpha, n_runs, size):

@@ -27,7 +27,8 @@ def test_every_claim_of_the_ledger_sits_under_exactly_one_finding_and_the_page_l
     ids = list(claim_digests.parse_ledger(page))
     # the calibration study's surrogate ledger is this ledger's shape: its claims and its permutation trends
     surrogate = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["calibration"]["ledger"]
-    assert len(ids) == len(set(ids)) == surrogate["claims"]
+    assert len(ids) == len(set(ids)) and "could be tested" in page
+    assert f"; {surrogate['claims']} could be tested" in page  # Holm's m
     assert page.count("| permutation test |") == len(surrogate["trends"])
     for cid in ids:
         holders = [f.finding_id for f in findings.FINDINGS if f.members([cid])]

@@ -58,8 +58,9 @@ DEVIATIONS: dict[str, str] = {
     "7a": _PERMUTATION,
     "7b": ("a one-run fit's error bar on alpha, (alpha - 1)/sqrt(n_tail), mean over runs, as the paper's error bars "
            "are its fits', not the spread of alpha over seeds with its F interval (the verdicts issue)"),
-    "7c": ("new: the rise of alpha from the sweep's smallest to its largest value, Welch t on per-run fits, so that "
-           "a fall between two points is not hidden by the rank correlation's sign (the verdicts issue)"),
+    "7c": ("new: the size of the rise of alpha from the sweep's smallest to its largest rate, Welch t on per-run "
+           "fits, beside the rank correlation's sign, which orders the points but says nothing of how far alpha "
+           "rises (the verdicts issue)"),
     "8a": _PERMUTATION,
     "8b": _PER_RUN,
     "8c": ("new: the rise of alpha from the sweep's smallest to its largest stiffness, Welch t on per-run fits "

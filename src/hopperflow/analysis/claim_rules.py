@@ -18,7 +18,7 @@ CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together
 MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level", "undefined", "ci_method")
+           "tolerance", "test", "verdict", "ci_level", "ci_method")
 
 
 @dataclass(frozen=True)
@@ -72,10 +72,6 @@ class Measured:
         if self.dist is not None:
             return ensemble.dist_interval(self.dist, confidence)
         return math.nan, math.nan
-
-    def resolves(self, confidence: float) -> bool:
-        """Whether the claim has a method whose coverage the calibration study measured (not a bootstrap)."""
-        return self.dist is not None
 
 
 def _nan_replicates() -> np.ndarray:
@@ -131,13 +127,9 @@ class Claim:
     ci_level: float = math.nan
 
     def p_values(self) -> tuple[float, float]:
-        """(p for agreement, p for disagreement); NaN when the claim cannot be tested.
-
-        A replicate where the quantity is undefined (NaN: a fit that fails on
-        resampled runs, a flux outside the fixed-g curve, a rank correlation of
-        equal values) counts against both verdicts; with half of them undefined,
-        or an undefined estimate, the claim is not tested.
-        """
+        """(p for agreement, p for disagreement); NaN when the claim cannot be tested: fewer than MIN_SEEDS
+        runs, an undefined estimate (a fit that failed, a flux outside the fixed-g curve, a rank correlation of
+        equal values), or no distribution of a calibrated method (t, t on the log, chi-square, permutation)."""
         m = self.measured
         if m.n < MIN_SEEDS or math.isnan(m.value) or m.dist is None:
             return math.nan, math.nan
@@ -146,20 +138,11 @@ class Claim:
         below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
         return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
 
-    @property
-    def undefined(self) -> float:
-        """The fraction of replicates where the quantity is undefined (they count against both verdicts); NaN
-        where the interval is not a bootstrap."""
-        if self.measured.dist is not None:
-            return math.nan
-        r = np.asarray(self.measured.replicates, float)
-        return float(np.isnan(r).mean()) if r.size else 1.0
-
     def row(self) -> dict:
         return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
                 "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
                 "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
-                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level, "undefined": self.undefined,
+                "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level,
                 "ci_method": self.measured.method}
 
 
@@ -168,9 +151,7 @@ def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]
 
     Claims are taken by increasing p; the k-th of m (from 0) is decided at
     level a/(m - k) while every earlier one was; from the first that is not,
-    every later claim is unresolved.  A bootstrap claim whose level asks for
-    a tail its runs cannot resolve (``Measured.resolves``) is not decided
-    there either (its p-value's floor already says so).  Each claim's
+    every later claim is unresolved.  Each claim's
     interval is shown at the level it was judged at (the last level reached,
     for those after the stop).
     """
@@ -183,7 +164,7 @@ def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]
     for k, i in enumerate(tested):
         level = a / (m - k)
         p_agree, p_dis = ps[i]
-        stopped = stopped or min(p_agree, p_dis) > level or not claims[i].measured.resolves(1.0 - level)
+        stopped = stopped or min(p_agree, p_dis) > level
         verdict = UNRESOLVED if stopped else (AGREES if p_agree <= p_dis else DISAGREES)
         lo, hi = claims[i].measured.interval(1.0 - level)
         out[i] = replace(claims[i], verdict=verdict, ci_low=lo, ci_high=hi, ci_level=1.0 - level)

@@ -23,8 +23,8 @@ the model's prediction), read from the stored figure summaries (summaries.py) an
   cannot apply (no bootstrap stands in).  Nothing agrees by default.
 
 A claim's p-value is the smallest error level at which its interval would be decisive: for agreement
-2 max(F(low), 1 - F(high)), for disagreement 2 min(F(high), 1 - F(low)), F the quantity's t or F
-distribution; for a trend twice the permutation tail on the wrong side (agreement) or the right side
+2 max(F(low), 1 - F(high)), for disagreement 2 min(F(high), 1 - F(low)), F the quantity's t, log-t or
+chi-square distribution; for a trend twice the permutation tail on the wrong side (agreement) or the right side
 (disagreement).
 """
 

@@ -19,10 +19,9 @@ ratio of sums over runs there, its standard error from the runs too):
   replacement, pool their intervals, refit (x_min re-chosen), ``replicates``
   times; the central percentiles of the refits.  Each run's own fit is kept
   as the spread over seeds.
-- the ratio of the spreads (standard deviations) over runs at two points:
-  the F distribution of the variance ratio (``SdRatio``), exact for normal
-  per-run values; a bootstrap cannot give it (a resample of one run
-  repeated has spread 0, the ratio 0 or inf).
+- the spread (standard deviation) over runs at one point: its chi-square
+  interval (``SdChi2``), exact for normal per-run values; a bootstrap
+  cannot give it (a resample of one run repeated has spread 0).
 
 A bootstrap over n runs can only be as good as the n runs.  A resample made
 of one run repeated has probability n * n**-n = n**(1 - n)
@@ -139,29 +138,6 @@ def log_ratio_t(a: StudentT, b: StudentT) -> LogStudentT | None:
 
 
 @dataclass(frozen=True)
-class SdRatio:
-    """sigma_a / sigma_b from the standard deviations of two independent sets of runs, s_a / s_b = ``ratio``:
-    (s_a/s_b)^2 / (sigma_a/sigma_b)^2 is F(dof_a, dof_b) for normal values (dof = runs - 1)."""
-
-    ratio: float
-    dof_a: int
-    dof_b: int
-    method = "F"
-
-    def cdf(self, x):
-        x = np.asarray(x, float)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(x > 0, stats.f.sf(self.ratio**2 / x**2, self.dof_a, self.dof_b), 0.0)
-
-    def ppf(self, q: float) -> float:
-        with np.errstate(divide="ignore"):
-            return float(self.ratio / math.sqrt(stats.f.isf(q, self.dof_a, self.dof_b)))
-
-    def defined(self) -> bool:
-        return math.isfinite(self.ratio) and self.dof_a > 0 and self.dof_b > 0
-
-
-@dataclass(frozen=True)
 class SdChi2:
     """sigma from the standard deviation ``sd`` of n runs: dof sd^2 / sigma^2 is chi-square at dof = n - 1 for
     normal values; cdf(x) is the confidence that sigma <= x."""
@@ -184,20 +160,9 @@ class SdChi2:
 
 
 def dist_interval(dist, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The central ``confidence`` interval of a StudentT or SdRatio."""
+    """The central ``confidence`` interval of a StudentT, LogStudentT or SdChi2."""
     a = (1.0 - confidence) / 2.0
     return dist.ppf(a), dist.ppf(1.0 - a)
-
-
-def sd_ratio(a, b) -> SdRatio | None:
-    """The SdRatio of the spreads of the values ``a`` over those of ``b`` (NaN values dropped); None if
-    either has fewer than MIN_RUNS_SE values."""
-    a, b = (np.asarray(v, float) for v in (a, b))
-    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
-    if min(a.size, b.size) < MIN_RUNS_SE:
-        return None
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return SdRatio(float(np.float64(a.std(ddof=1)) / b.std(ddof=1)), a.size - 1, b.size - 1)
 
 
 def delta_t(fn: Callable, parts: Sequence[StudentT]) -> StudentT | None:

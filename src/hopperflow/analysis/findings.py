@@ -71,7 +71,8 @@ FINDINGS: tuple[Finding, ...] = (
             "stiffness s", ("7a", "7c"),
             "read as: α rises with r (the crossover to exponential as the flow speeds up)"),
     Finding("F12", "alpha (a)", "The larger uncertainties at r ~ 10^-2 [...] indicate that the power law fits become "
-            "dubious", ("7b",)),
+            "dubious", ("7b",), "read as a one-run fit's error bar, (alpha - 1)/sqrt(n_tail): it grows with alpha, "
+            "so it follows 7c in part"),
     Finding("F13", "alpha (b)", "and how α varies with s at fixed r [...] The larger uncertainties at [...] "
             "s ≥ 10^-3 indicate that the power law fits become dubious, signalling the crossover to exponential "
             "distributions.", ("8a", "8c", "8b")),
@@ -84,7 +85,9 @@ FINDINGS: tuple[Finding, ...] = (
     Finding("F18", "model", "in practice this equation will lead to values of g in the range g ~ 10^-4 - 10^-1",
             ("11",), "read at the gravity sweep's lowest and highest rates, at each width"),
     Finding("F19", "model", "the initial transient is discarded, such that for the remaining data dA_out/dt indeed "
-            "fluctuates around r a0", ("12",), "read at the alpha sweep's lowest rate, where clogs make it hardest"),
+            "fluctuates around r a0", ("12",), "read at the alpha sweep's lowest rate, where clogs make it hardest; "
+            "largely by construction (A_out = r a0 t - A_excess, so a bounded A_excess gives it): a check of the "
+            "runs' windows more than a test of the model"),
     Finding("F20", "gravity (a)", "The thin vertical lines in Fig. gravity (a) show the variability of g, "
             "highlighting that the fluctuations are more significant when the desired flux rate r is small",
             ("13",), "read as the relative spread of g, lowest rate over highest"),

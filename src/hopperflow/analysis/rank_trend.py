@@ -62,6 +62,7 @@ class RankTrend:
 
     rho: float
     null: np.ndarray = field(repr=False)
+    exact: bool = True  # every ordering enumerated (else MONTE_CARLO random ones)
     method = "permutation test"
 
     def defined(self) -> bool:
@@ -73,7 +74,9 @@ class RankTrend:
         eps = 1e-12  # rho of equal rank sums computed in different orders
         k = np.count_nonzero(self.null >= self.rho - eps) if side == "+" else np.count_nonzero(
             self.null <= self.rho + eps)
-        return float(k / self.null.size)
+        if self.exact:
+            return float(k / self.null.size)
+        return float((k + 1) / (self.null.size + 1))  # Monte Carlo orderings: never 0
 
     def p_values(self, low: float, high: float) -> tuple[float, float]:
         """(p for agreement, p for disagreement) with the band [low, high], two-sided as the ledger's others."""
@@ -97,4 +100,4 @@ def rank_trend(x, y, rng=None) -> RankTrend | None:
     rho = spearman_rho(x, y)
     if not math.isfinite(rho):
         return None
-    return RankTrend(rho, null_rhos(x, y, rng))
+    return RankTrend(rho, null_rhos(x, y, rng), exact=len(y) <= EXACT_POINTS)

@@ -75,28 +75,29 @@ def rank_rows(spec: dict, rng) -> list[Row]:
     for k in spec["points"]:
         null = np.sort(rank_trend.null_rhos(np.arange(k), np.arange(k)))  # every ordering of k untied points
         for n in spec["seeds"]:
-            for level in spec["levels"]:
-                a = (1.0 - level) / 2.0
-                m_total, replicates = spec["ensembles"], spec["replicates"]
-                miss = dict.fromkeys(RANK_METHODS, 0)
-                done = 0
-                while done < m_total:
-                    m_ = min(40, m_total - done)
-                    x = rng.standard_normal((m_, k, n))  # no trend: every point the same population
-                    rho = _spearman_rows(x.mean(-1))
-                    idx = rng.integers(0, n, (m_, replicates, k, n))
-                    xs = np.take_along_axis(x[:, None, :, :].repeat(replicates, 1), idx, axis=3)
-                    reps = _spearman_rows(xs.mean(-1))
-                    # "rho < 0" decided as the ledger decides it (claims.Claim.p_values): the Monte Carlo p-value
-                    # of the replicates on the wrong side, 2 (k + 1) / (R + 1), floored, at most 1 - level
-                    p_boot = ensemble.monte_carlo_p((reps >= 0.0).sum(1), replicates, n)
-                    miss["percentile bootstrap"] += int(np.count_nonzero(p_boot <= 1.0 - level))
-                    # exact one-sided p-value of rho this low under exchangeability
-                    p = np.searchsorted(null, rho + 1e-12, side="right") / null.size
-                    miss["permutation"] += int(np.count_nonzero(p <= a))
-                    done += m_
+            levels = [float(v) for v in spec["levels"]]
+            m_total, replicates = spec["ensembles"], spec["replicates"]
+            miss = {(m, v): 0 for m in RANK_METHODS for v in levels}
+            done = 0
+            while done < m_total:  # one set of ensembles and replicates judged at every level
+                m_ = min(40, m_total - done)
+                x = rng.standard_normal((m_, k, n))  # no trend: every point the same population
+                rho = _spearman_rows(x.mean(-1))
+                idx = rng.integers(0, n, (m_, replicates, k, n))
+                xs = np.take_along_axis(x[:, None, :, :].repeat(replicates, 1), idx, axis=3)
+                reps = _spearman_rows(xs.mean(-1))
+                # "rho < 0" decided as the ledger decided it with its bootstrap: the Monte Carlo p-value of the
+                # replicates on the wrong side, 2 (k + 1) / (R + 1), floored
+                p_boot = ensemble.monte_carlo_p((reps >= 0.0).sum(1), replicates, n)
+                # exact one-sided p-value of rho this low under exchangeability
+                p = np.searchsorted(null, rho + 1e-12, side="right") / null.size
+                for v in levels:
+                    miss["percentile bootstrap", v] += int(np.count_nonzero(p_boot <= 1.0 - v))
+                    miss["permutation", v] += int(np.count_nonzero(p <= (1.0 - v) / 2.0))
+                done += m_
+            for v in levels:
                 for method in RANK_METHODS:
-                    out.append(Row(method, n, level, m_total, miss[method], sided=True, statistic="rank",
+                    out.append(Row(method, n, v, m_total, miss[method, v], sided=True, statistic="rank",
                                    shape=f"{k} points, no trend"))
     return out
 
@@ -147,35 +148,48 @@ def alpha_rows(spec: dict, rng) -> list[Row]:
 
 
 def ledger_rows(spec: dict, rng) -> list[Row]:
-    """The surrogate ledger's family-wise error rate: ``claims`` claims, every one at its band's edge (the truth
-    on the boundary, so any verdict but unresolved is an error), Holm's procedure at ``level`` over the family.
-    Each claim's statistic is drawn, not refitted: the mean of ``seeds`` normal runs for a claim judged by
-    Student t; for a trend claim (one per entry of ``trends``, its number of points) the means of ``seeds``
-    normal runs at each point with no trend, judged by the exact permutation test (rank_trend.RankTrend).
+    """The surrogate ledger's family-wise error rate: ``claims`` tested claims (Holm's m), every one at its
+    band's edge (the truth on the boundary, so any verdict but unresolved is an error), Holm's procedure at
+    ``level`` over the family.  Each claim's statistic is drawn, not refitted: the mean of ``seeds`` runs for
+    a claim judged by Student t; for a trend claim (one per entry of ``trends``, its number of points) the
+    means of ``seeds`` runs at each point with no trend, judged by the exact permutation test
+    (rank_trend.RankTrend).  The runs are skew-normal at each of ``skewness`` (default 0: normal), a row each.
     Rows: the ledger as it is (those two methods); as it was (``bootstrap`` of the claims by the percentile
-    bootstrap over runs with its Monte Carlo p-value, the rest Student t), where ``bootstrap`` is given; and
-    Student t for every claim."""
+    bootstrap over runs with its Monte Carlo p-value, the rest Student t; normal runs), where ``bootstrap``
+    is given; and Student t for every claim (normal runs)."""
     m_total, n, k = spec["ensembles"], spec["seeds"], spec["claims"]
     trends, boot = [int(t) for t in spec.get("trends", [])], int(spec.get("bootstrap", 0))
     level, replicates = spec["level"], spec.get("replicates", 0)
     alpha = 1.0 - level
     nulls = {kp: np.sort(rank_trend.null_rhos(np.arange(kp), np.arange(kp))) for kp in set(trends)}
-    names = ["as the ledger is", *(["as the ledger was"] if boot else []), "Student t for every claim"]
+    skews = [float(g) for g in spec.get("skewness", [0.0])]
+    names = [f"as the ledger is, skewness {g:g}" for g in skews] + (["as the ledger was"] if boot else []) + [
+        "Student t for every claim"]
     errors = dict.fromkeys(names, 0)
+
+    def p_of(x, xs_trend):  # the ledger's p-values: Student t, then the trends by permutation
+        mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
+        p = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
+        for j, (kp, xt) in enumerate(zip(trends, xs_trend, strict=True)):
+            rho, null = _spearman_rows(xt.mean(-1)), nulls[kp]
+            up = (null.size - np.searchsorted(null, rho - 1e-12, side="left")) / null.size
+            down = np.searchsorted(null, rho + 1e-12, side="right") / null.size
+            p[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down))
+        return p
+
     done = 0
     while done < m_total:
         m_ = min(20, m_total - done)
+        ps = {}
+        for g in skews:
+            draw = coverage.skew_normal(0.0, 1.0, g)
+            x = draw(rng, m_ * k, n).reshape(m_, k, n)
+            xt = [draw(rng, m_ * kp, n).reshape(m_, kp, n) for kp in trends]
+            ps[f"as the ledger is, skewness {g:g}"] = p_of(x, xt)
         x = rng.standard_normal((m_, k, n))
         mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
         p_t = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
-        p_now = p_t.copy()
-        for j, kp in enumerate(trends):  # the trend claims: fresh points, no trend
-            rho = _spearman_rows(rng.standard_normal((m_, kp, n)).mean(-1))
-            null = nulls[kp]
-            up = (null.size - np.searchsorted(null, rho - 1e-12, side="left")) / null.size
-            down = np.searchsorted(null, rho + 1e-12, side="right") / null.size
-            p_now[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down))
-        ps = {"as the ledger is": p_now, "Student t for every claim": p_t}
+        ps["Student t for every claim"] = p_t
         if boot:
             xb = x[:, :boot]
             idx = rng.integers(0, n, (m_, boot, replicates, n))
@@ -187,13 +201,14 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
             # Holm decides anything only if its smallest p-value passes the first step
             errors[name] += int(np.count_nonzero(p.min(1) <= alpha / k))
         done += m_
-    words = {"as the ledger is": f"{k} claims at their band's edge, {len(trends)} trends by permutation over "
-                                 f"{'/'.join(str(t) for t in sorted(set(trends)))} points, the rest Student t",
+    points = "/".join(str(t) for t in sorted(set(trends)))
+    words = {**{f"as the ledger is, skewness {g:g}": f"{k} claims at their band's edge, {len(trends)} trends by "
+                f"permutation over {points} points, the rest Student t, runs skew-normal (skewness {g:g})"
+                for g in skews},
              "as the ledger was": f"{k} claims at their band's edge, {boot} by percentile bootstrap, the rest "
-                                  "Student t",
-             "Student t for every claim": f"{k} claims at their band's edge, all Student t"}
-    return [Row(name, n, level, m_total, e, statistic="ledger", shape=words[name] + ", runs normal")
-            for name, e in errors.items()]
+                                  "Student t, runs normal",
+             "Student t for every claim": f"{k} claims at their band's edge, all Student t, runs normal"}
+    return [Row(name, n, level, m_total, e, statistic="ledger", shape=words[name]) for name, e in errors.items()]
 
 
 def ratio_rows(spec: dict, rng) -> list[Row]:
