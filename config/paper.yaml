@@ -7,8 +7,7 @@
 # were sized on the ledger (docs/performance.md, "The paper config's ensemble").
 # The engine below is the top level's (RK4 dt = 0.1, the lagged viscous solve, fast-forward; intervala and the
 # packings run it); each scene the fidelity study measured runs its chosen model over it (scenes: ... engine,
-# below): the full model for gravity and gravtime, the exact solve at adaptive steps with the outlet for alpha
-# and simpdf, adaptive steps for simpic.
+# below).
 # Before the ensembles became its default it ran one seed, 1000 exits per run (git log config/paper.yaml): the
 # studies in docs/ that name an earlier commit ran that config.
 engine:
@@ -27,12 +26,12 @@ resources: {simulate_runtime_min: 120, pack_runtime_min: 30, mem_mb: 2000}   # l
 scenes:
   chamber: {exit_width: 1.4}
   # Each studied scene runs the model the per-scene fidelity study chose for it (docs/generated/scenes.md,
-  # snakemake study_scenes, rerun with the observables module's estimators): the exact solve at the adaptive
-  # step with the original code's outlet for alpha and simpdf; the adaptive step without the outlet for simpic;
-  # the full model (exact solve, outlet, fixed steps) for gravity's chamber runs and gravtime, which no cheaper
-  # model matched (gravity: the pooled 90th percentile of g at w/d 2, r = 1e-3; gravtime: the 10th at
-  # s = 3e-5); adaptive steps with the outlet for gravity's fixed-g runs, judged apart. The engines are those
-  # models' overrides of the engine above.
+  # snakemake study_scenes, with 24 seeds at its two deciding probes): the exact solve at the adaptive step with
+  # the original code's outlet for gravity's chamber runs; the adaptive step with the outlet (lagged solve) for
+  # gravity's fixed-g runs, judged apart, and for simpdf; the adaptive step without the outlet for simpic; the
+  # full model (exact solve, outlet, fixed steps) for alpha and gravtime, which no cheaper model matched (alpha
+  # at w/d 2, r = 1e-3; gravtime: the 10th percentile of g at s = 3e-5). The engines are those models'
+  # overrides of the engine above.
   simpic:
     exit_width: 1.4
     rate: 1.0e-3
@@ -50,28 +49,29 @@ scenes:
     exit_width: 1.4
     stiffness: 1.0e-4
     rates: [1.0e-3, 1.0e-2, 3.0e-2]
-    engine: &exact_adaptive_outlet
+    engine:   # adaptive_outlet
       fastforward: {preconditioner: ilu, reuse_list: true}
       hopper: {outlet_length: 5.0, outlet_walls: true}
-      integrator: {step: adaptive, viscous: exact}
+      integrator: {step: adaptive}
   gravity:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
     g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
-    engine: *full
-    # its fixed-g runs, judged apart (scene gravity.fixed): adaptive steps with the outlet, over the full model
+    engine: &exact_adaptive_outlet
+      fastforward: {preconditioner: ilu, reuse_list: true}
+      hopper: {outlet_length: 5.0, outlet_walls: true}
+      integrator: {step: adaptive, viscous: exact}
+    # its fixed-g runs, judged apart (scene gravity.fixed): adaptive_outlet, the lagged solve over the above
     fixed:
-      engine:
-        fastforward: {preconditioner: ilu, reuse_list: true}
-        integrator: {step: adaptive, viscous: lagged}
+      engine: {integrator: {viscous: lagged}}
   alpha:
     exit_widths: [1.4, 2.0]
     stiffness: 1.0e-4
     rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
     rate: 1.0e-3
     stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]
-    engine: *exact_adaptive_outlet
+    engine: *full
 # Speed versus accuracy at the paper's size (snakemake study_accuracy --configfile config/paper.yaml):
 # the issue's reference scene, 500 droplets, tighter reference and longer statistical runs than config.yaml.
 accuracy:
