@@ -209,7 +209,7 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
     curve = ("<g> under compliance over the g fixed-g runs need for the same flux (log-log interpolation; "
              "below the lowest fixed-g flux, the line through the two lowest extended)")
     for r in rates:
-        low = r <= LOW_RATE  # the low-r side the paper speaks of, every rate of it (the lowest keeps its id)
+        low = r == rates[0] or r <= LOW_RATE  # the low-r side the paper speaks of: the lowest and all up to 1e-3
         if not low and r <= HIGH_RATE:
             continue
         on_curve = ratio(mean_of(gr, "mean_g", exit_width=w, rate=r), _fixed_g_at(r, gs, fluxes))

@@ -20,14 +20,14 @@ UNTESTED = "untested"
 # What the calibration study (hopperflow.studies.calibration, docs/generated/calibration.md) measured of each
 # interval method the ledger uses, at the ledger's levels: whether its verdicts can be read at their level.
 CALIBRATION = {
-    "Student t": "delivers for symmetric runs (means of 6 or 8); misses up to 1.5x nominal at skewness 0.5 and "
-                 "4.5x at 0.95; on per-run alpha fits delivers at 0.99 (0.6-0.9% misses)",
-    "chi-square": "delivers for normal runs (8 of them, to 0.998); misses 1.2-1.7x nominal at skewness 0.5 and "
-                  "1.7-3.5x at 0.95",
-    "Student t on the log": "delivers at 0.998 (ratios of means of 6 or 8 lognormal runs, log-spread to 0.6); "
-                            "up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
+    "Student t": "delivers for symmetric runs (means of 6 or 8, to 0.999); misses up to 1.5x nominal at skewness "
+                 "0.5 and 4.5x at 0.95; on per-run alpha fits delivers at 0.99 (0.3-0.5% misses)",
+    "chi-square": "delivers for normal runs (8 of them, to 0.999); misses 1.3-2.4x nominal at skewness 0.5 and "
+                  "1.6-4x at 0.95",
+    "Student t on the log": "delivers at 0.998 and 0.999 (ratios of means of 6 or 8 lognormal runs, log-spread to "
+                            "0.6); up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
     "permutation test": "exact for exchangeable points; measured within Monte Carlo error of nominal over 6 to 9 "
-                        "points with no trend",
+                        "points with no trend, to 0.999",
 }
 
 
