@@ -65,7 +65,8 @@ def test_scenes_probing_one_point_share_its_runs_and_models_share_packings():
     points = {scenes.probe_label(p) for p in st["probes"]}
     assert set(runs) == points and len(runs) < len(st["probes"])  # gravity, alpha and simpdf share r = 1e-3
     n_seeds = sum(len(sweeps.study_model_seeds(cfg, m)) for m in scenes.models(cfg))
-    assert len(scenes.run_stems(cfg)) == len(runs) * n_seeds
+    extra = sum(len(s) for p in st["probes"] for s in (p.get("seeds") or {}).values())  # the probes' own seeds
+    assert len(scenes.run_stems(cfg)) == len(runs) * n_seeds + extra
     # the study's own stop rules, the same for every model
     run = load_params(scenes.run_config(cfg, "quick", "r0.001_s3e-05_w1.4", 2))
     assert (run.run.exits, run.run.transient_exits, run.run.seed) == (300, 100, 2)
@@ -179,7 +180,8 @@ def test_models_may_have_seeds_of_their_own():
     n_runs = len(scenes.study_runs(cfg))
     per_model = {m: len(sweeps.study_model_seeds(cfg, m)) for m in scenes.models(cfg)}
     assert per_model["full"] == 8 and per_model["quick"] == len(st["seeds"])
-    assert len(scenes.run_stems(cfg)) == n_runs * sum(per_model.values())
+    extra = sum(len(s) for p in st["probes"] for s in (p.get("seeds") or {}).values())  # the probes' own seeds
+    assert len(scenes.run_stems(cfg)) == n_runs * sum(per_model.values()) + extra
     bad = copy.deepcopy(cfg)
     bad["scenes_study"]["models"][1]["seeds"] = [1]
     pooled = r"scenes_study.models\[1\].seeds: at least 4 \(alpha, g_p10, g_p90 are pooled"
