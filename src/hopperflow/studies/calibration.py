@@ -1,23 +1,25 @@
 """The calibration study: each interval method's measured miss rate at the levels the ledger judges at, on
 synthetic ensembles with a known truth shaped like the real data (snakemake study_calibration; config key
-``calibration``; docs/analysis.md, "Measured coverage").
+``calibration``; docs/analysis.md, "The calibration study").
 
-Three kinds of statistic, as the ledger has them:
+The statistics, as the ledger has them (and as its first version had them, for comparison):
 - ``mean``: the mean over n runs of per-run values with a given spread and skewness (skew-normal), n the
-  ledger's seed counts; each method of ``analysis.coverage`` (Student t, the percentile bootstrap the ledger
-  uses for bootstrap claims, bootstrap-t, BCa; the jackknife of a mean is Student t); two-sided misses.
+  ledger's seed counts; each method of ``analysis.coverage`` (Student t, which the ledger uses; the
+  percentile bootstrap its first version used, bootstrap-t, BCa; the jackknife of a mean is Student t);
+  two-sided misses.
 - ``rank``: Spearman's rho over K sweep points of per-point means of n runs each, with no trend (every point
   the same population): how often a sign claim would be decided ("rho < 0"), against its nominal
-  (1 - level)/2. Methods: the ledger's bootstrap over the runs at every point, deciding as the ledger does
-  (its Monte Carlo p-value 2 (k + 1)/(R + 1) of the k replicates on the wrong side, floored at 2 n^(1 - n),
-  at most 1 - level; give it the ledger's 4000 replicates), and the exact permutation distribution of rho
-  over K points (the point means exchangeable without a trend).
-- ``alpha``: the pooled power-law exponent of n runs' exit intervals (each run a sample of the real size from a
-  power law above x_min, optionally mixed with an exponential body), refitted with x_min by KS on every
-  bootstrap resample of the runs; the truth is the generating exponent. Refits are dear, so fewer ensembles
-  at a looser level (0.99 by default): a method that misses too often there does so at the ledger's stricter
-  levels too (its tails only get thinner relative to nominal), one that delivers at 0.99 is not thereby shown
-  to deliver at 0.998.
+  (1 - level)/2. Methods: the exact permutation distribution of rho over K points (the point means
+  exchangeable without a trend), which the ledger uses, and the bootstrap over the runs at every point,
+  deciding as the first ledger did (its Monte Carlo p-value 2 (k + 1)/(R + 1), floored at 2 n^(1 - n)).
+- ``alpha``: the power-law exponent of n runs' exit intervals (each run a sample of the real size from a
+  power law above x_min, optionally mixed with an exponential body), x_min by KS; the truth is the generating
+  exponent. Student t on the runs' own fits (the ledger's), and the pooled fit refitted on every bootstrap
+  resample of the runs. Refits are dear, so fewer ensembles at a looser level (0.99 by default): a method
+  that misses too often there does so at the ledger's stricter levels too (its tails only get thinner
+  relative to nominal), one that delivers at 0.99 is not thereby shown to deliver at 0.999.
+- ``ratio`` (Student t on the log of a ratio of means), ``sd`` (the chi-square interval of one spread) and
+  ``ledger`` (the surrogate ledger's family-wise error): see their functions.
 
 A method "delivers" at a level when the exact (Clopper-Pearson) 95% interval of its true miss rate reaches down
 to the nominal rate (coverage.Coverage.delivers).  Everything is drawn from one seed, so the table is
