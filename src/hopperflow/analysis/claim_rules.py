@@ -29,13 +29,6 @@ class Band:
     high: float = math.inf
     open_low: bool = False
     open_high: bool = False
-
-    def below(self, x: np.ndarray) -> np.ndarray:
-        return x <= self.low if self.open_low else x < self.low
-
-    def above(self, x: np.ndarray) -> np.ndarray:
-        return x >= self.high if self.open_high else x > self.high
-
     rule: str = ""  # a band measured from the data: its rule, the text fixed before the data (not its numbers)
 
     def text(self) -> str:

@@ -41,6 +41,22 @@ def _rho_rows(rx: np.ndarray, ry: np.ndarray) -> np.ndarray:
     return (dy * dx).sum(-1) / math.sqrt((dx**2).sum()) / np.sqrt((dy**2).sum(-1))
 
 
+EPS = 1e-12  # rho of equal rank sums computed in different orders
+
+
+def tail_counts(null, rho):
+    """How many of the ``null`` rhos (sorted) lie at or above ``rho`` and at or below it, within EPS: the two
+    one-sided tails of a permutation test; ``rho`` may be an array (the calibration study's ensembles)."""
+    up = null.size - np.searchsorted(null, np.asarray(rho) - EPS, side="left")
+    down = np.searchsorted(null, np.asarray(rho) + EPS, side="right")
+    return up, down
+
+
+def untied_null(k: int) -> np.ndarray:
+    """The sorted rho of every ordering of k untied points."""
+    return np.sort(null_rhos(np.arange(k), np.arange(k)))
+
+
 def null_rhos(x, y, rng=None) -> np.ndarray:
     """rho of every ordering of y's values against x (all K! for K <= EXACT_POINTS, else MONTE_CARLO random
     orderings from ``rng``)."""
@@ -61,7 +77,7 @@ class RankTrend:
     It has no interval for rho (``ppf`` is NaN): the ledger shows none."""
 
     rho: float
-    null: np.ndarray = field(repr=False)
+    null: np.ndarray = field(repr=False)  # sorted
     exact: bool = True  # every ordering enumerated (else MONTE_CARLO random ones)
     method = "permutation test"
 
@@ -71,9 +87,8 @@ class RankTrend:
     def tail(self, side: str) -> float:
         """One-sided p-value: the fraction of orderings with rho at least as far to ``side`` ("+" or "-") as
         observed (ties count, so it is never below the chance of the observed ordering)."""
-        eps = 1e-12  # rho of equal rank sums computed in different orders
-        k = np.count_nonzero(self.null >= self.rho - eps) if side == "+" else np.count_nonzero(
-            self.null <= self.rho + eps)
+        up, down = tail_counts(self.null, self.rho)
+        k = int(up if side == "+" else down)
         if self.exact:
             return float(k / self.null.size)
         return float((k + 1) / (self.null.size + 1))  # Monte Carlo orderings: never 0
@@ -100,4 +115,4 @@ def rank_trend(x, y, rng=None) -> RankTrend | None:
     rho = spearman_rho(x, y)
     if not math.isfinite(rho):
         return None
-    return RankTrend(rho, null_rhos(x, y, rng), exact=len(y) <= EXACT_POINTS)
+    return RankTrend(rho, np.sort(null_rhos(x, y, rng)), exact=len(y) <= EXACT_POINTS)

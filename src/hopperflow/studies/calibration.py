@@ -75,7 +75,7 @@ def _spearman_rows(y: np.ndarray) -> np.ndarray:
 def rank_rows(spec: dict, rng) -> list[Row]:
     out = []
     for k in spec["points"]:
-        null = np.sort(rank_trend.null_rhos(np.arange(k), np.arange(k)))  # every ordering of k untied points
+        null = rank_trend.untied_null(k)
         for n in spec["seeds"]:
             levels = [float(v) for v in spec["levels"]]
             m_total, replicates = spec["ensembles"], spec["replicates"]
@@ -92,7 +92,7 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                 # replicates on the wrong side, 2 (k + 1) / (R + 1), floored
                 p_boot = ensemble.monte_carlo_p((reps >= 0.0).sum(1), replicates, n)
                 # exact one-sided p-value of rho this low under exchangeability
-                p = np.searchsorted(null, rho + 1e-12, side="right") / null.size
+                p = rank_trend.tail_counts(null, rho)[1] / null.size
                 for v in levels:
                     miss["percentile bootstrap", v] += int(np.count_nonzero(p_boot <= 1.0 - v))
                     miss["permutation", v] += int(np.count_nonzero(p <= (1.0 - v) / 2.0))
@@ -163,7 +163,7 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
     trends, boot = [int(t) for t in spec.get("trends", [])], int(spec.get("bootstrap", 0))
     level, replicates = spec["level"], spec.get("replicates", 0)
     alpha = 1.0 - level
-    nulls = {kp: np.sort(rank_trend.null_rhos(np.arange(kp), np.arange(kp))) for kp in set(trends)}
+    nulls = {kp: rank_trend.untied_null(kp) for kp in set(trends)}
     skews = [float(g) for g in spec.get("skewness", [0.0])]
     names = [f"as the ledger is, skewness {g:g}" for g in skews] + (["as the ledger was"] if boot else []) + [
         "Student t for every claim"]
@@ -173,10 +173,9 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
         mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
         p = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
         for j, (kp, xt) in enumerate(zip(trends, xs_trend, strict=True)):
-            rho, null = _spearman_rows(xt.mean(-1)), nulls[kp]
-            up = (null.size - np.searchsorted(null, rho - 1e-12, side="left")) / null.size
-            down = np.searchsorted(null, rho + 1e-12, side="right") / null.size
-            p[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down))
+            null = nulls[kp]
+            up, down = rank_trend.tail_counts(null, _spearman_rows(xt.mean(-1)))
+            p[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down) / null.size)
         return p
 
     done = 0
