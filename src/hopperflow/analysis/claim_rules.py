@@ -189,8 +189,8 @@ def _rng(ds, name: str, sel: dict):
 
 
 def mean_of(ds, name: str, **sel) -> Measured:
-    """The mean over runs of a stored per-seed value: its t distribution, and replicates of resampled runs
-    (for a rank correlation over points)."""
+    """The mean over runs of a stored per-seed value, with its t distribution (the bootstrap replicates of
+    resampled runs ride along in ``Measured.replicates``; no verdict reads them)."""
     e = ensemble.mean_over_runs(ds[f"{name}_per_seed"].sel(sel).values, rng=_rng(ds, name, sel))
     return _t_measured(e)
 
