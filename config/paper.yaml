@@ -169,8 +169,9 @@ calibration:
   rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000, replicates: 4000}
   # the ledger's tested claims (Holm's m), its trend claims' points (the permutation tests), the runs' skewness,
   # and as it was: 19 claims by the percentile bootstrap (4000 replicates)
+  # observed: one more row with each claim's runs as skewed as its real runs (reads this config's claims.csv)
   ledger: {claims: 50, skewness: [0.0, 0.5], trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19,
-           seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000}
+           seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000, observed: true}
   ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}
   sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}   # claim 1b
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)

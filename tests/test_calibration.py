@@ -105,3 +105,42 @@ def test_a_standard_deviations_chi_square_interval_delivers_for_normal_runs_and_
     assert m.method == "chi-square" and m.value == pytest.approx(np.std(ds.exit_ratio_per_seed.values, ddof=1))
     lo, hi = m.interval(0.95)
     assert lo < m.value < hi
+
+
+def test_the_surrogate_ledger_at_the_observed_skewness_reads_each_claims_runs_from_the_real_ledger(tmp_path):
+    """Each claim's run_skewness comes from the ledger's CSV (tested claims, trends apart); the row draws each
+    claim at its own skewness; symmetric runs deliver the family's 95%, and a study asking for it without the
+    CSV is refused before any work."""
+    from hopperflow import cli
+    from hopperflow.analysis import claim_rules
+
+    text = ("claim_id,ci_level,ci_method,run_skewness\n1a,0.999,Student t,0.4\n2a,0.99,Student t on the log,-0.2\n"
+            "4a,0.99,permutation test,0.9\n5,nan,Student t,0.8\n6,0.99,Student t,nan\n")
+    assert calibration.claims_skewness(text) == pytest.approx([0.4, -0.2, np.nan], nan_ok=True)
+    with pytest.raises(ValueError, match="run_skewness"):
+        calibration.claims_skewness("claim_id,ci_level,ci_method\n1a,0.99,Student t\n")
+    spec = {"claims": 2, "trends": [7, 6], "seeds": 8, "level": 0.95, "ensembles": 400}
+    row = calibration.observed_ledger_row(spec, [0.0] * 38)
+    assert row.delivers and row.nominal == pytest.approx(0.05) and "40 claims" in row.shape
+    assert row == calibration.observed_ledger_row(spec, [0.0] * 38)  # its own stream: the same row
+    skewed = calibration.observed_ledger_row(spec, [0.9] * 38)
+    assert "median 0.90" in skewed.shape and skewed.misses != row.misses
+    # the bias-corrected sample skewness the ledger records, as scipy's
+    from scipy import stats
+
+    x = np.random.default_rng(0).gamma(2.0, size=8)
+    assert claim_rules.run_skewness(x) == pytest.approx(stats.skew(x, bias=False))
+    assert np.isnan(claim_rules.run_skewness([1.0, 1.0, 1.0])) and np.isnan(claim_rules.run_skewness([1.0, 2.0]))
+    assert claim_rules.most_skewed([0.2, np.nan, -0.5]) == -0.5
+    cfg = {"calibration": {"mean": {"seeds": [8], "skewness": [0.0], "levels": [0.95], "methods": ["Student t"],
+                                    "ensembles": 20, "replicates": 20},
+                           "rank": {"points": [4], "seeds": [3], "levels": [0.9], "ensembles": 20, "replicates": 20},
+                           "ledger": dict(spec, observed=True, ensembles=20)}}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "cal.csv"
+    assert cli.main(["study", "calibration", "--config", str(tmp_path / "c.yaml"), "-o", str(out)]) == 2
+    assert not out.exists()
+    (tmp_path / "claims.csv").write_text(text)
+    assert cli.main(["study", "calibration", "--config", str(tmp_path / "c.yaml"), "-o", str(out),
+                     "--claims", str(tmp_path / "claims.csv")]) == 0
+    assert "skewness as observed" in out.read_text().splitlines()[-1]

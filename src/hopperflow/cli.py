@@ -323,7 +323,16 @@ def _run_calibration(args) -> int:
     cfg = yamlio.load_file(args.config, "workflow config")
     if not isinstance(cfg, dict) or not isinstance(cfg.get("calibration"), dict):
         return _fail(f"{args.config}: no calibration: section (config/paper.yaml has one)")
-    rows = calibration.run_study(cfg["calibration"])
+    skews = None
+    if args.claims:
+        try:
+            skews = calibration.claims_skewness(preflight.existing_file(args.claims, "claims CSV").read_text())
+        except ValueError as exc:
+            return _fail(f"{args.claims}: {exc}")
+    elif cfg["calibration"].get("ledger", {}).get("observed"):
+        return _fail(f"{args.config}: calibration.ledger.observed needs --claims (the real ledger's CSV, "
+                     "results/<config>/claims.csv)")
+    rows = calibration.run_study(cfg["calibration"], skews)
     write_text_atomic(calibration.to_csv(rows), args.output)
     if args.markdown:
         write_text_atomic(calibration.to_markdown(rows, args.command), args.markdown)
@@ -342,6 +351,8 @@ def _add_study(sub):
     s.add_argument("--scene", help="accuracy: r<rate> or g<g>")
     s.add_argument("--seed", type=int)
     s.add_argument("--candidate", help="accuracy-config: candidate name")
+    s.add_argument("--claims", help="calibration: the real ledger's CSV, for the surrogate ledger at the observed "
+                                    "skewness (calibration.ledger.observed)")
     s.add_argument("--packing", help="accuracy-window: the packing to start from")
     s.add_argument("--windows", nargs="*", default=[], help="accuracy-table: the window files")
     s.add_argument("--results", help="accuracy-table: the results directory")

@@ -223,9 +223,13 @@ if config.get("calibration"):
         script:
             "../scripts/write_config.py"
 
+    # the surrogate ledger at the observed skewness reads the real ledger: then the study follows the runs
+    CAL_CLAIMS = [f"{RESULTS}/claims.csv"] if config["calibration"].get("ledger", {}).get("observed") else []
+
     rule study_calibration:
         input:
-            f"{CAL_DIR}/config.yaml",
+            cfg=f"{CAL_DIR}/config.yaml",
+            claims=CAL_CLAIMS,
         output:
             csv=f"{CAL_DIR}/calibration.csv",
             md=f"{CAL_DIR}/calibration.md",
@@ -239,5 +243,6 @@ if config.get("calibration"):
         conda:
             "../envs/hopperflow.yaml"
         shell:
-            "hopperflow study calibration --config {input} -o {output.csv} --markdown {output.md} "
-            "--command {params.command:q} > {log} 2>&1"
+            "hopperflow study calibration --config {input.cfg} -o {output.csv} --markdown {output.md} "
+            + ("--claims {input.claims} " if CAL_CLAIMS else "")
+            + "--command {params.command:q} > {log} 2>&1"

@@ -185,6 +185,7 @@ properties:
           trends: {type: array, items: {type: integer, minimum: 3, maximum: 9}}   # each trend claim's points
           skewness: {type: array, items: {type: number, minimum: 0, exclusiveMaximum: 0.995}, minItems: 1}
           bootstrap: {type: integer, minimum: 0}   # the ledger as it was: its claims by the percentile bootstrap
+          observed: {type: boolean}   # also at each claim's observed skewness: reads the config's claims.csv
           seeds: {type: integer, minimum: 2}
           level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           ensembles: {type: integer, minimum: 10}

@@ -18,7 +18,7 @@ CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together
 MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level", "ci_method")
+           "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness")
 
 
 @dataclass(frozen=True)
@@ -56,6 +56,9 @@ class Measured:
     n: int
     dist: object = None
     declared: str = ""  # the method the claim is defined with, whether or not the data let it apply
+    # the sample skewness of the per-run values behind it (of the most skewed part, for a function of several):
+    # the surrogate ledger of the calibration study draws each claim's runs with it (studies.calibration)
+    skewness: float = math.nan
 
     @property
     def method(self) -> str:
@@ -87,7 +90,25 @@ def combine(fn: Callable, *parts: Measured) -> Measured:
         dist = ensemble.delta_t(fn, [p.dist for p in parts])
     declared = "Student t" if all(p.method == "Student t" for p in parts) else ""
     return Measured(value, reps, min(p.n for p in parts), dist if dist is not None and dist.defined() else None,
-                    declared)
+                    declared, most_skewed(p.skewness for p in parts))
+
+
+def run_skewness(values) -> float:
+    """The sample skewness of per-run values, bias-corrected (G1; NaN below 3 finite values or with no spread)."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    if v.size < 3 or not np.ptp(v) > 0:
+        return math.nan
+    d = v - v.mean()
+    g1 = float((d**3).mean() / (d**2).mean() ** 1.5)
+    return g1 * math.sqrt(v.size * (v.size - 1)) / (v.size - 2)
+
+
+def most_skewed(skews) -> float:
+    """The skewness of largest magnitude (NaN if none is known): a function of several means is taken to be as
+    skewed as its most skewed part."""
+    known = [g for g in skews if math.isfinite(g)]
+    return max(known, key=abs) if known else math.nan
 
 
 def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
@@ -136,7 +157,7 @@ class Claim:
                 "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
                 "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
                 "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level,
-                "ci_method": self.measured.method}
+                "ci_method": self.measured.method, "run_skewness": self.measured.skewness}
 
 
 def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:
@@ -197,7 +218,8 @@ def mean_of(ds, name: str, **sel) -> Measured:
 
 def _t_measured(e: ensemble.Ensemble) -> Measured:
     t = ensemble.StudentT(e.estimate, e.se, e.t_dof)
-    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None, ensemble.StudentT.method)
+    return Measured(e.estimate, e.replicates, e.n, t if t.defined() else None, ensemble.StudentT.method,
+                    run_skewness(e.per_run))
 
 
 def p_clog_of(ds, **sel) -> Measured:
@@ -220,7 +242,7 @@ def spread_of(ds, name: str, **sel) -> Measured:
     if v.size < ensemble.MIN_RUNS_SE:
         return Measured(math.nan, _nan_replicates(), int(v.size), declared=ensemble.SdChi2.method)
     dist = ensemble.SdChi2(float(v.std(ddof=1)), int(v.size - 1))
-    return Measured(dist.sd, _nan_replicates(), int(v.size), dist, ensemble.SdChi2.method)
+    return Measured(dist.sd, _nan_replicates(), int(v.size), dist, ensemble.SdChi2.method, run_skewness(v))
 
 
 def ratio(a: Measured, b: Measured) -> Measured:

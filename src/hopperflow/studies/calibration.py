@@ -212,6 +212,40 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
     return [Row(name, n, level, m_total, e, statistic="ledger", shape=words[name]) for name, e in errors.items()]
 
 
+def observed_ledger_row(spec: dict, claim_skewness) -> Row:
+    """The surrogate ledger with each claim's runs as skewed as the real ones: the claims read from the real
+    ledger (``claim_skewness``, the ``run_skewness`` of each claim its Student t, t on the log or chi-square
+    decides; NaN counted as 0), each at its band's edge with the mean of ``seeds`` skew-normal runs at that
+    skewness (clipped to the family's +-0.99), judged by Student t; the trend claims of ``trends`` by the
+    permutation test, whose runs may be drawn normal: the test is exact whatever their shape, the points being
+    exchangeable with no trend.  Holm at ``level`` over all of them.  Its own stream (seed and "observed"), so
+    adding it leaves every other row as it was."""
+    m_total, n = spec["ensembles"], spec["seeds"]
+    trends = [int(t) for t in spec.get("trends", [])]
+    skews = np.nan_to_num(np.asarray(list(claim_skewness), float), nan=0.0)
+    k = skews.size + len(trends)
+    alpha = 1.0 - spec["level"]
+    nulls = {kp: rank_trend.untied_null(kp) for kp in set(trends)}
+    draws = [coverage.skew_normal(0.0, 1.0, g) for g in skews]
+    rng = ensemble.keyed_rng("calibration", "observed ledger", spec.get("seed", 0))
+    errors = done = 0
+    while done < m_total:
+        m_ = min(20, m_total - done)
+        x = np.stack([d(rng, m_, n) for d in draws], axis=1)  # (ensembles, claims, runs)
+        p = 2.0 * stats.t.sf(np.abs(x.mean(-1) / (x.std(-1, ddof=1) / math.sqrt(n))), n - 1)
+        for kp in trends:
+            up, down = rank_trend.tail_counts(nulls[kp], _spearman_rows(rng.standard_normal((m_, kp, n)).mean(-1)))
+            p = np.concatenate([p, np.minimum(1.0, 2.0 * np.minimum(up, down) / nulls[kp].size)[:, None]], axis=1)
+        errors += int(np.count_nonzero(p.min(1) <= alpha / k))
+        done += m_
+    a = np.abs(skews)
+    shape = (f"{k} claims at their band's edge, {len(trends)} trends by permutation, the rest Student t, each "
+             f"claim's runs skew-normal at the skewness of its real runs (|skewness| median {np.median(a):.2f}, "
+             f"90th percentile {np.percentile(a, 90):.2f}, largest {a.max():.2f})")
+    return Row("as the ledger is, skewness as observed", n, spec["level"], m_total, errors, statistic="ledger",
+               shape=shape)
+
+
 def ratio_rows(spec: dict, rng) -> list[Row]:
     """A ratio of two means over runs (claims 2b, 4, 5, 6b), by Student t on its log (the delta method,
     ensemble.log_ratio_t): per-run values lognormal with log-spread ``sigma`` at both points, the same mean, so
@@ -252,8 +286,14 @@ def sd_rows(spec: dict, rng) -> list[Row]:
     return out
 
 
-def run_study(spec: dict) -> list[Row]:
-    """Every row of the calibration table for a config's ``calibration`` section."""
+def run_study(spec: dict, claim_skewness=None) -> list[Row]:
+    """Every row of the calibration table for a config's ``calibration`` section; with ``claim_skewness``
+    (claims_skewness of a real ledger's CSV) and ``ledger: {observed: true}``, the surrogate ledger at the
+    observed skewness as the last row."""
+    observed = bool(spec.get("ledger", {}).get("observed"))
+    if observed and claim_skewness is None:  # before any work
+        raise ValueError("calibration.ledger.observed needs the real ledger's CSV (hopperflow study "
+                         "calibration --claims results/<config>/claims.csv)")
     rng = np.random.default_rng(spec.get("seed", 0))
     rows = mean_rows(spec["mean"], rng) + rank_rows(spec["rank"], rng)
     if spec.get("ledger"):
@@ -264,7 +304,23 @@ def run_study(spec: dict) -> list[Row]:
         rows += ratio_rows(spec["ratio"], rng)
     if spec.get("sd"):  # last, for the same reason
         rows += sd_rows(spec["sd"], rng)
+    if observed:
+        rows.append(observed_ledger_row({"seed": spec.get("seed", 0), **spec["ledger"]}, claim_skewness))
     return rows
+
+
+def claims_skewness(csv_text: str) -> list[float]:
+    """From a ledger's CSV: the run_skewness of each claim that was tested (a finite ci_level) and is not a
+    trend by permutation (those are drawn by the surrogate's ``trends``)."""
+    import csv
+    import io
+
+    rows = list(csv.DictReader(io.StringIO(csv_text)))
+    if rows and "run_skewness" not in rows[0]:
+        raise ValueError("the claims CSV has no run_skewness column: it was written before the calibration "
+                         "study read it; rerun hopperflow claims")
+    return [float(r["run_skewness"]) for r in rows
+            if math.isfinite(float(r["ci_level"])) and r["ci_method"] != rank_trend.RankTrend.method]
 
 
 def to_csv(rows: list[Row]) -> str:
