@@ -144,3 +144,14 @@ def test_the_surrogate_ledger_at_the_observed_skewness_reads_each_claims_runs_fr
     assert cli.main(["study", "calibration", "--config", str(tmp_path / "c.yaml"), "-o", str(out),
                      "--claims", str(tmp_path / "claims.csv")]) == 0
     assert "skewness as observed" in out.read_text().splitlines()[-1]
+
+
+def test_the_permutation_test_with_points_of_unequal_spread_delivers_at_3_fold_and_not_at_100_fold():
+    """No trend in the means, the runs' spread rising across the points: the ranks are no longer exchangeable.
+    At 3-fold the one-sided miss rate is within Monte Carlo error of nominal; at 100-fold, over 9 points at
+    0.95, it is about twice nominal (0.054 against 0.025 in 10,000 ensembles), far outside that error."""
+    spec = {"seed": 3, "points": [9], "seeds": [8], "levels": [0.95], "ensembles": 6000, "spread": [3, 100]}
+    even, wide = calibration.rank_spread_rows(spec)
+    assert "3-fold" in even.shape and even.delivers and even.nominal == pytest.approx(0.025)
+    assert "100-fold" in wide.shape and not wide.delivers and wide.rate > 1.5 * wide.nominal
+    assert calibration.rank_spread_rows(spec) == [even, wide]  # its own stream

@@ -14,7 +14,7 @@ from conftest import snakemake
 from scipy import stats
 
 from hopperflow import cli
-from hopperflow.analysis import claims, ensemble, rank_trend
+from hopperflow.analysis import claim_rules, claims, ensemble, rank_trend
 from hopperflow.analysis import ledger as ledger_file
 from hopperflow.analysis.claims import AGREES, DISAGREES, UNRESOLVED, Band, Claim, Measured
 
@@ -76,6 +76,30 @@ def test_a_reversed_trend_disagrees():
 def test_pure_noise_is_unresolved():
     c = _verdict(_alpha_summary(np.full(RATES.size, 2.0), noise=0.5), "7a-w1.4")
     assert c.verdict == UNRESOLVED and min(c.p_values()) > 0.05
+
+
+def test_a_trend_whose_points_errors_differ_beyond_the_calibrated_spread_is_not_decided():
+    """The permutation test is exact for exchangeable points; the calibration study measured it delivering with
+    errors rising 3-fold across the points, not 10-fold: beyond TREND_SPREAD_LIMIT rho is shown, undecided."""
+    def part(value, se):
+        return Measured(value, np.full(R, np.nan), 8, ensemble.StudentT(value, se, 7.0))
+
+    x = np.arange(6.0)
+    even = [part(v, 0.1) for v in np.linspace(1.0, 2.0, 6)]
+    assert claim_rules.point_spread(even) == pytest.approx(1.0)
+    proportional = [part(v, 0.05 * v) for v in (1.0, 3.0, 10.0, 30.0, 100.0, 300.0)]  # even on the log scale
+    assert claim_rules.point_spread(proportional) == pytest.approx(1.0)
+    loose = [part(v, se) for v, se in zip(np.linspace(-1.0, 1.0, 6), (0.1, 0.2, 0.3, 0.5, 0.8, 1.0), strict=True)]
+    assert claim_rules.point_spread(loose) == pytest.approx(10.0)
+    # a point with no spread (P_clog 0 with no clog) ties with its like and sets no ratio
+    assert claim_rules.point_spread([part(0.0, 0.0), part(1.0, 0.1), part(2.0, 0.2)]) == pytest.approx(1.0)
+    decided, undecided = claims.spearman(x, even), claims.spearman(x, loose)
+    assert decided.dist is not None and decided.point_spread == pytest.approx(1.0)
+    assert undecided.value == 1.0 and undecided.dist is None and undecided.method == "permutation test"
+    c = Claim("t", "", "", "", "", "", "", claims.POSITIVE, undecided)
+    assert claims.holm([c])[0].verdict == UNRESOLVED
+    assert claims.holm([replace(c, measured=decided)])[0].verdict == AGREES
+    assert c.row()["point_spread"] == pytest.approx(10.0)
 
 
 def test_a_trend_over_four_points_can_never_be_decided():

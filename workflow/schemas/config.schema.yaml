@@ -158,6 +158,7 @@ properties:
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
           replicates: {type: integer, minimum: 10}
+          spread: {type: array, items: {type: number, minimum: 1}}   # also with the points' spreads rising so many-fold
       ratio:
         type: object
         additionalProperties: false

@@ -18,7 +18,12 @@ CONFIDENCE = ensemble.CONFIDENCE  # family-wise, over the claims tested together
 MIN_SEEDS = 2  # a claim resting on fewer seeds (at any point it reads) is unresolved
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
-           "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness")
+           "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness", "point_spread")
+# The permutation test of a trend is exact only for exchangeable points.  With the same mean everywhere but
+# standard errors rising 3-fold across the sweep the calibration study measured it delivering at every level
+# and point count the ledger uses; at 10-fold it decides "rho < 0" up to 1.8 times as often as allowed
+# (docs/generated/calibration.md).  A trend whose points' errors differ more is not decided.
+TREND_SPREAD_LIMIT = 3.0
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,8 @@ class Measured:
     # the sample skewness of the per-run values behind it (of the most skewed part, for a function of several):
     # the surrogate ledger of the calibration study draws each claim's runs with it (studies.calibration)
     skewness: float = math.nan
+    # for a trend: how many-fold its points' standard errors differ (point_spread); NaN for other claims
+    point_spread: float = math.nan
 
     @property
     def method(self) -> str:
@@ -119,7 +126,40 @@ def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
     trend = rank_trend.rank_trend(x, y) if len(parts) >= 3 else None
     if trend is None:
         return Measured(math.nan, _nan_replicates(), n, declared=rank_trend.RankTrend.method)
-    return Measured(trend.rho, _nan_replicates(), n, trend, rank_trend.RankTrend.method)
+    spread = point_spread(parts)
+    # beyond the spread the test was calibrated at, rho is shown but decides nothing (no distribution)
+    return Measured(trend.rho, _nan_replicates(), n, trend if not spread > TREND_SPREAD_LIMIT else None,
+                    rank_trend.RankTrend.method, point_spread=spread)
+
+
+def _standard_error(m: Measured) -> float:
+    """A point's standard error: its t distribution's scale, else the spread of its bootstrap replicates (a
+    pooled fit: only to compare points, never for a verdict)."""
+    if isinstance(m.dist, ensemble.StudentT):
+        return float(m.dist.scale)
+    reps = np.asarray(m.replicates, float)
+    reps = reps[np.isfinite(reps)]
+    return float(reps.std(ddof=1)) if reps.size >= 2 else math.nan
+
+
+def point_spread(parts: Sequence[Measured]) -> float:
+    """How many-fold the standard errors of a trend's points differ: the largest over the smallest, over the
+    points with a spread (an exact 0, a P_clog with no clog, has none and ties with its like); for positive
+    estimates the smaller of that and the same ratio of relative errors, since a rank correlation is the same
+    on the log scale, where noise proportional to the value is even.  1 below two points with a spread; NaN
+    when a point's error is unknown."""
+    se = np.array([_standard_error(p) for p in parts], float)
+    v = np.array([p.value for p in parts], float)
+    if not np.isfinite(se).all():
+        return math.nan
+    ok = se > 0
+    if ok.sum() < 2:
+        return 1.0
+    spread = float(se[ok].max() / se[ok].min())
+    if (v[ok] > 0).all():
+        rel = se[ok] / v[ok]
+        spread = min(spread, float(rel.max() / rel.min()))
+    return spread
 
 
 @dataclass(frozen=True)
@@ -157,7 +197,8 @@ class Claim:
                 "estimate": self.measured.value, "ci_low": self.ci_low, "ci_high": self.ci_high,
                 "n_seeds": self.measured.n, "paper_value": self.paper_value, "tolerance": self.tolerance,
                 "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level,
-                "ci_method": self.measured.method, "run_skewness": self.measured.skewness}
+                "ci_method": self.measured.method, "run_skewness": self.measured.skewness,
+                "point_spread": self.measured.point_spread}
 
 
 def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:

@@ -47,6 +47,7 @@ from .claim_rules import (  # noqa: F401  (the rules' names, read through this m
     NEGATIVE,
     NO_TREND,
     POSITIVE,
+    TREND_SPREAD_LIMIT,
     UNRESOLVED,
     Band,
     Claim,
@@ -112,7 +113,8 @@ P_CLOG = ("P_clog per point: clogs over droplets passed, summed over runs (censo
 
 def _trend(kind: str) -> str:
     return (f"sign of Spearman rho over the points' estimates ({kind}); exact permutation test of the points "
-            "(no interval)")
+            f"(no interval), decided only where their standard errors differ at most {TREND_SPREAD_LIMIT:g}-fold "
+            "(linear or log scale)")
 
 
 # ---- the claims, figure by figure ---------------------------------------------------------

@@ -18,6 +18,7 @@ The statistics, as the ledger has them (and as its first version had them, for c
   resample of the runs. Refits are dear, so fewer ensembles at a looser level (0.99 by default): a method
   that misses too often there does so at the ledger's stricter levels too (its tails only get thinner
   relative to nominal), one that delivers at 0.99 is not thereby shown to deliver at 0.999.
+  With ``spread``, the same test when the points' runs spread differently (rank_spread_rows).
 - ``ratio`` (Student t on the log of a ratio of means), ``sd`` (the chi-square interval of one spread) and
   ``ledger`` (the surrogate ledger's family-wise error): see their functions.
 
@@ -101,6 +102,37 @@ def rank_rows(spec: dict, rng) -> list[Row]:
                 for method in RANK_METHODS:
                     out.append(Row(method, n, v, m_total, miss[method, v], sided=True, statistic="rank",
                                    shape=f"{k} points, no trend"))
+    return out
+
+
+def rank_spread_rows(spec: dict) -> list[Row]:
+    """The permutation test of a trend when the points are not exchangeable: the same means at every point
+    but spreads that rise across the sweep (the runs' standard deviation ``spread``-fold from the first point
+    to the last, geometrically), as a sweep's points differ in how well their runs pin them down (P_clog from
+    a few clogs at one end, many at the other).  The ranks of the point means are then not uniform over the
+    permutations (the loose points reach the extremes more often), so exactness is lost and the miss rate is
+    measured.  Permutation only (the bootstrap is not used); its own stream (seed and "rank spread"), so these
+    rows leave every other row as it was."""
+    out = []
+    rng = ensemble.keyed_rng("calibration", "rank spread", spec.get("seed", 0))
+    levels = [float(v) for v in spec["levels"]]
+    for f in spec["spread"]:
+        for k in spec["points"]:
+            null = rank_trend.untied_null(k)
+            scale = float(f) ** (np.arange(k) / (k - 1))
+            for n in spec["seeds"]:
+                m_total, done = spec["ensembles"], 0
+                miss = dict.fromkeys(levels, 0)
+                while done < m_total:
+                    m_ = min(2000, m_total - done)
+                    rho = _spearman_rows((rng.standard_normal((m_, k, n)) * scale[:, None]).mean(-1))
+                    p = rank_trend.tail_counts(null, rho)[1] / null.size
+                    for v in levels:
+                        miss[v] += int(np.count_nonzero(p <= (1.0 - v) / 2.0))
+                    done += m_
+                out += [Row("permutation", n, v, m_total, miss[v], sided=True, statistic="rank",
+                            shape=f"{k} points, no trend, spread rising {float(f):g}-fold across them")
+                        for v in levels]
     return out
 
 
@@ -304,6 +336,8 @@ def run_study(spec: dict, claim_skewness=None) -> list[Row]:
         rows += ratio_rows(spec["ratio"], rng)
     if spec.get("sd"):  # last, for the same reason
         rows += sd_rows(spec["sd"], rng)
+    if spec["rank"].get("spread"):
+        rows += rank_spread_rows({"seed": spec.get("seed", 0), **spec["rank"]})
     if observed:
         rows.append(observed_ledger_row({"seed": spec.get("seed", 0), **spec["ledger"]}, claim_skewness))
     return rows
