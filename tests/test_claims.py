@@ -392,6 +392,51 @@ def test_fixed_g_runs_without_a_likelihood_ratio_leave_the_class_trend_to_the_ot
     assert "g = 0.01 to 1 (those with a ratio)" in c.scene and np.isfinite(c.measured.value)
 
 
+def _with_clogs(ds, unclog_factor=3.0, cv=0.4, fast_clogs=0, n_runs=8):
+    """The compliance runs' clogs added to a _gravity_summary: g at each break ``unclog_factor`` times the
+    fixed-g need (10 r), its spread over a run's clogs ``cv``, and ``fast_clogs`` clogs in each fastest run's
+    300 steady exits."""
+    rng = np.random.default_rng(1)
+    per = (("exit_width", "rate", "run"))
+    ds["g_unclog_per_seed"] = per, (unclog_factor * 10 * RATES)[None, :, None] * rng.normal(1, 0.01, (1, RATES.size,
+                                                                                                     n_runs))
+    ds["g_unclog_cv_per_seed"] = per, cv * rng.normal(1, 0.05, (1, RATES.size, n_runs))
+    clogs = np.zeros((1, RATES.size, n_runs))
+    clogs[0, -1] = fast_clogs
+    ds["compliance_clogs_per_seed"], ds["compliance_exits_per_seed"] = (per, clogs), (per, np.full_like(clogs, 300))
+    return ds
+
+
+def test_the_clogs_break_above_the_need_with_a_varying_yield_point_and_none_clog_at_the_fastest_rate():
+    """Claims 14, 14b, 15: read from the compliance runs' clogs; 15 by the exact Poisson test, which decides
+    with no clog seen (where a t interval over runs has no spread)."""
+    base = [5e-5, 1e-3, 1e-1]
+    ok = _gravity_summary(base)
+    _with_clogs(ok)
+    for cid in ("14-w1.4", "14b-w1.4", "15-w1.4"):
+        assert _claim(ok, cid).verdict == AGREES, cid
+    assert _claim(ok, "14-w1.4").measured.value == pytest.approx(3.0, rel=0.02)
+    c = _claim(ok, "15-w1.4")
+    assert c.measured.value == 0 and c.measured.method == "exact Poisson" and c.ci_low == 0
+    assert c.p_values()[0] == pytest.approx(2 * math.exp(-0.01 * 2400))  # P(no clog | 24 expected), two-sided
+    bad = _with_clogs(_gravity_summary(base), unclog_factor=1.0, cv=0.02, fast_clogs=30)
+    for cid in ("14-w1.4", "14b-w1.4", "15-w1.4"):
+        assert _claim(bad, cid).verdict == DISAGREES, cid
+    older = _claim(_gravity_summary(base), "15-w1.4")  # a summary without the clogs: there, unresolved
+    assert older.verdict == UNRESOLVED and older.measured.method == "exact Poisson"
+
+
+def test_the_exact_poisson_rate_matches_the_garwood_interval():
+    from hopperflow.analysis import observables
+
+    for k, t in ((0, 2400), (3, 2400), (40, 1000)):
+        d = ensemble.PoissonRate(k, t)
+        assert ensemble.dist_interval(d, 0.99) == pytest.approx(observables.poisson_interval(k, t, 0.99)) \
+            if k else d.ppf(0.005) == 0 and d.ppf(0.995) == pytest.approx(stats.chi2.ppf(0.995, 2) / (2 * t))
+    p_agree, p_dis = ensemble.PoissonRate(40, 1000).p_values(0.0, 0.01)
+    assert p_agree == 1.0 and p_dis == pytest.approx(2 * stats.poisson.sf(39, 10.0))
+
+
 def test_an_alpha_claims_band_is_the_fit_systematic_measured_over_the_cuts():
     """1a: the paper's 1.7 within sys, the largest move of the runs' mean alpha between KS and the fixed cuts;
     its definition (digest) names the rule, not the numbers, which the scene shows."""

@@ -357,16 +357,21 @@ def _gravity_compliance(cg, widths, rates, width):
     """Per (exit width, rate): pooled percentiles of g, and the ensembles of <g>, spread, flux, skewness, LR."""
     shape = (len(widths), len(rates))
     p10, p90 = np.full(shape, np.nan), np.full(shape, np.nan)
-    names = ("mean_g", "g_spread", "g_log_spread", "compliance_flux", "count_skewness", "lr_broad_compliance")
+    names = ("mean_g", "g_spread", "g_log_spread", "compliance_flux", "count_skewness", "lr_broad_compliance",
+             "g_unclog", "g_unclog_cv")
     grids = {k: np.full(shape, None, object) for k in names + ("runs",)}
+    clogs_per = np.full(shape + (width, 2), np.nan)
     for (w, r), runs in cg.items():
         ij = (widths.index(w), rates.index(r))
         p10[ij], p90[ij] = obs.percentiles_pooled([obs.steady_g(ds) for ds, _, _ in runs])
         st = [obs.g_stats(ds) for ds, _, _ in runs]
+        un = [obs.unclog_stats(ds) for ds, _, _ in runs]
+        clogs_per[ij][: len(runs)] = [obs.compliance_clog_counts(ds) for ds, _, _ in runs]
         for name, values in (("mean_g", [s["mean"] for s in st]), ("g_spread", [s["spread"] for s in st]),
                              ("g_log_spread", [s["log_spread"] for s in st]),
                              ("compliance_flux", [obs.compliance_flux(ds) for ds, _, _ in runs]),
-                             ("count_skewness", [obs.count_skewness(ds) for ds, _, _ in runs])):
+                             ("count_skewness", [obs.count_skewness(ds) for ds, _, _ in runs]),
+                             ("g_unclog", [u["mean"] for u in un]), ("g_unclog_cv", [u["cv"] for u in un])):
             grids[name][ij] = ensemble.mean_over_runs(values, rng=_rng("gravity", name, w=w, rate=r))
         grids["lr_broad_compliance"][ij] = ensemble.pooled_broad_lr(
             [exit_intervals(ds) * r for ds, _, _ in runs], rng=_rng("gravity", "lr_broad_compliance", w=w, rate=r))
@@ -389,6 +394,12 @@ def _gravity_compliance(cg, widths, rates, width):
                          estimate="skewness of exits per window (10 on average), mean over runs"),
         **_ensemble_vars("lr_broad_compliance", dims, grids["lr_broad_compliance"], width, LR_BROAD,
                          replicates=True, estimate=LR_BROAD),
+        **_ensemble_vars("g_unclog", dims, grids["g_unclog"], width, "g where a clog breaks, mean over the run's "
+                         "clogs", scale=G, positive=True),
+        **_ensemble_vars("g_unclog_cv", dims, grids["g_unclog_cv"], width, "sd/mean of g where a clog breaks, "
+                         "over the run's clogs", positive=True),
+        "compliance_clogs_per_seed": var(dims + (RUN_DIM,), clogs_per[..., 0], "1", "clog cycles, each run"),
+        "compliance_exits_per_seed": var(dims + (RUN_DIM,), clogs_per[..., 1], "1", "steady exits, each run"),
     }
 
 

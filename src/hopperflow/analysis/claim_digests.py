@@ -80,6 +80,12 @@ DEVIATIONS: dict[str, str] = {
     "11": "new: a simulation finding of the paper the first ledger did not test, g ~ 1e-4 - 1e-1 (the verdicts issue)",
     "12": ("new: a simulation finding of the paper the first ledger did not test, the outflow around r a0 after the "
            "transient (the verdicts issue)"),
+    "14": ("new: a simulation finding of the paper the first ledger did not test, g at a clog's break larger than "
+           "the flux needs (the verdicts issue)"),
+    "14b": ("new: a simulation finding of the paper the first ledger did not test, the unclogging g varying from "
+            "clog to clog (the verdicts issue)"),
+    "15": ("new: a simulation finding of the paper the first ledger did not test, no clogs at fast rates (the "
+           "verdicts issue)"),
     "13": ("new: a simulation finding of the paper the first ledger did not test, fluctuations of g larger at small "
            "r (the verdicts issue)"),
 }

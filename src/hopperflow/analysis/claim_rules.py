@@ -1,7 +1,7 @@
 """The ledger's rules, apart from its claims (claims.py): a claim's band, its measured quantity and the
 distribution its verdict is read from, Holm's procedure, and the readers of the stored summaries.  The rules
 themselves are stated in claims.py's docstring; every method here is one the calibration study measured
-(hopperflow.studies.calibration): no verdict comes from a bootstrap."""
+(hopperflow.studies.calibration), or exact (a Poisson count's): no verdict comes from a bootstrap."""
 
 from __future__ import annotations
 
@@ -273,6 +273,16 @@ def p_clog_of(ds, **sel) -> Measured:
         # exact bound (-ln(0.05)/droplets) being small against the points that clog
         return Measured(0.0, e.replicates, e.n, ensemble.StudentT(0.0, 0.0, float(e.n - 1)), ensemble.StudentT.method)
     return _t_measured(e)
+
+
+def poisson_rate_of(ds, events: str, trials: str, **sel) -> Measured:
+    """Events per trial at one point, the stored per-run counts ``<events>_per_seed`` and ``<trials>_per_seed``
+    pooled over runs, with its exact Poisson distribution (ensemble.PoissonRate): decidable with no event."""
+    k = np.asarray(ds[f"{events}_per_seed"].sel(sel).values, float)
+    t = np.asarray(ds[f"{trials}_per_seed"].sel(sel).values, float)
+    ok = np.isfinite(k) & np.isfinite(t) & (t > 0)
+    dist = ensemble.PoissonRate(int(k[ok].sum()), int(t[ok].sum()))
+    return Measured(dist.rate, _nan_replicates(), int(ok.sum()), dist if dist.defined() else None, dist.method)
 
 
 def spread_of(ds, name: str, **sel) -> Measured:

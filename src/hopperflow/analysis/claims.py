@@ -56,6 +56,7 @@ from .claim_rules import (  # noqa: F401  (the rules' names, read through this m
     holm,
     mean_of,
     p_clog_of,
+    poisson_rate_of,
     pooled,
     ratio,
     spearman,
@@ -77,6 +78,9 @@ POISSON_SKEWNESS = 10 ** -0.5  # the skewness of Poisson counts of mean 10 (a wi
 G_RANGE = (1e-4, 1e-1)  # "g ~ 1e-4 - 1e-1"
 MATCHED_FLUX_FACTOR = 2.0  # "at matched mean flux": the nearest fixed-g flux within this factor of the rate
 CROSSOVER_STIFFNESS = 1e-3  # the paper's "s >= 1e-3", crossing over to exponential
+UNCLOG_VARIES = 0.1  # "varies from clog to clog": a run's unclogging g spreads over 10% of its mean (a single
+# yield point, the yield-stress fluid the paper contrasts, would give 0)
+NEVER_CLOGS = 0.01  # "never clogs": fewer than one clog per 100 droplets at the fastest rate
 
 
 def _scene(**params) -> str:
@@ -274,7 +278,37 @@ def _gravity_width_claims(gr, w) -> list[Claim]:
                      Band(POISSON_SKEWNESS, math.inf, open_low=True),
                      mean_of(gr, "count_skewness", exit_width=w, rate=rates[0])))
     out += _g_claims(gr, w, rates, scene)
+    out += _unclog_claims(gr, w, rates, _fixed_g_at(rates[0], gs, fluxes))
     return out
+
+
+def _unclog_claims(gr, w, rates, g_needed: Measured) -> list[Claim]:
+    """Claims 14, 14b, 15: where and how variably the clogs break at the lowest rate, none at the fastest (the
+    compliance runs' clogs: observables.unclog_stats, compliance_clog_counts)."""
+    s = gr.attrs["stiffness"]
+    low, fast = _scene(w=w, r=rates[0], s=s), _scene(w=w, r=rates[-1], s=s)
+    if "g_unclog_per_seed" in gr:
+        at_break = ratio(mean_of(gr, "g_unclog", exit_width=w, rate=rates[0]), g_needed)
+        varies = mean_of(gr, "g_unclog_cv", exit_width=w, rate=rates[0])
+        never = poisson_rate_of(gr, "compliance_clogs", "compliance_exits", exit_width=w, rate=rates[-1])
+    else:  # a summary made before these were stored
+        at_break, varies, never = (replace(MISSING, declared=m) for m in ("Student t on the log", "Student t",
+                                                                         "exact Poisson"))
+    return [
+        Claim(_id("14", w), "gravity (a), gravtime", low, "g where a clog breaks (mean over the run's clogs, mean "
+              "over runs) over the g fixed-g runs need for the same flux (as claim 4a)",
+              "g rises until the clog breaks, although at that point g is larger than needed for the desired flux "
+              "rate r", f"ratio > {ON_CURVE_RATIO:g}", MEAN, Band(ON_CURVE_RATIO, math.inf, open_low=True),
+              at_break),
+        Claim(_id("14b", w), "gravtime", low, "sd/mean of g where a clog breaks, over a run's clogs, mean over runs",
+              "the particular yielding point (value of g for which the system unclogs) varies from clog to clog",
+              f"> {UNCLOG_VARIES:g} (a single yield point gives 0)", MEAN,
+              Band(UNCLOG_VARIES, math.inf, open_low=True), varies),
+        Claim(_id("15", w), "gravity (a), conclusions", fast, "clogs per droplet at the fastest rate (clog cycles "
+              "over steady exits, every run pooled)", "for fast flow rates the sample never clogs",
+              f"<= {NEVER_CLOGS:g}", "clog cycles over steady exits pooled over runs; interval: exact Poisson "
+              "(Garwood)", Band(0.0, NEVER_CLOGS), never),
+    ]
 
 
 def _g_claims(gr, w, rates, scene) -> list[Claim]:

@@ -138,6 +138,42 @@ def log_ratio_t(a: StudentT, b: StudentT) -> LogStudentT | None:
 
 
 @dataclass(frozen=True)
+class PoissonRate:
+    """A rate per trial from ``events`` in ``trials`` pooled over runs, exact for a Poisson count (Garwood's
+    chi-square quantiles; conservative, as every exact interval of a discrete count): its p-values are the
+    Poisson tails at the band's ends, so a claim can be decided with no event seen, where a t interval over
+    runs has no spread to measure."""
+
+    events: int
+    trials: int
+    method = "exact Poisson"
+
+    @property
+    def rate(self) -> float:
+        return self.events / self.trials if self.trials > 0 else math.nan
+
+    def defined(self) -> bool:
+        return self.trials > 0
+
+    def ppf(self, q: float) -> float:
+        k, t = self.events, self.trials
+        if q < 0.5:
+            return float(stats.chi2.ppf(q, 2 * k) / (2 * t)) if k else 0.0
+        return float(stats.chi2.ppf(q, 2 * k + 2) / (2 * t))
+
+    def p_values(self, low: float, high: float) -> tuple[float, float]:
+        """(p for agreement, p for disagreement) with the band [low, high], two-sided as the ledger's others:
+        agreement needs the rate shown below ``high`` (P(X <= k) at high) and above ``low`` (P(X >= k) at low;
+        nothing to show at low = 0); disagreement the rate shown beyond either end."""
+        k, t = self.events, self.trials
+        below_high = float(stats.poisson.cdf(k, high * t)) if math.isfinite(high) else 1.0
+        above_low = float(stats.poisson.sf(k - 1, low * t)) if low > 0 else 0.0
+        over_high = float(stats.poisson.sf(k - 1, high * t)) if math.isfinite(high) else 1.0
+        under_low = float(stats.poisson.cdf(k, low * t)) if low > 0 else 1.0
+        return min(1.0, 2.0 * max(below_high, above_low)), min(1.0, 2.0 * min(over_high, under_low))
+
+
+@dataclass(frozen=True)
 class SdChi2:
     """sigma from the standard deviation ``sd`` of n runs: dof sd^2 / sigma^2 is chi-square at dof = n - 1 for
     normal values; cdf(x) is the confidence that sigma <= x."""
@@ -160,7 +196,7 @@ class SdChi2:
 
 
 def dist_interval(dist, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The central ``confidence`` interval of a StudentT, LogStudentT or SdChi2."""
+    """The central ``confidence`` interval of a StudentT, LogStudentT, SdChi2 or PoissonRate."""
     a = (1.0 - confidence) / 2.0
     return dist.ppf(a), dist.ppf(1.0 - a)
 

@@ -95,12 +95,11 @@ FINDINGS: tuple[Finding, ...] = (
             "\"expected\"", (), "untested: Jensen's bound <g> <= ln(1 + s <A_excess>) holds in every run by "
             "construction (g is ln(1 + s A_excess) sample by sample), so it cannot fail; what the paper's words "
             "add, <g> above the fixed-g curve at low r, is claim 4a (F6)"),
-    Finding("F22", "gravtime", "Thus g rises until the clog breaks, although at that point g is larger than needed",
-            (), "untested: that the unclogging g varies from clog to clog needs g at each clog's end, which the "
-            "summaries do not store yet (the runs do)"),
+    Finding("F22", "gravtime", "Thus g rises until the clog breaks, although at that point g is larger than needed "
+            "for the desired flux rate r [...] the particular yielding point (value of g for which the system "
+            "unclogs) varies from clog to clog, given that the arch structure is variable.", ("14", "14b")),
     Finding("F23", "conclusions", "For fast flow rates, the driving pressure is such that the sample never clogs, "
-            "so the flow rate is steadier.", (),
-            "untested: a count of clogs in the compliance runs is not in the summaries yet (the runs hold it)"),
+            "so the flow rate is steadier.", ("15",), "read at the gravity sweep's fastest rate"),
     Finding("F16", "alpha (b), conclusions", "even for a quite stiff system there is still some hypothetical quite "
             "slow flux rate that would lead to avalanches", (), "untested: the stiffness sweep runs at r = 1e-3 "
             "only, so no stiff system is run at a slower rate"),

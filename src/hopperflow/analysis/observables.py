@@ -221,6 +221,23 @@ def g_at_unclog(ds) -> np.ndarray:
     return np.interp(ends, ds[SAMPLE_TIME].values, ds.g.values)
 
 
+def unclog_stats(ds) -> dict:
+    """A compliance run's unclogging g (g_at_unclog): its mean over the run's clogs, and its relative spread
+    sd/mean over them (NaN below 2 clogs); NaN mean without a clog."""
+    g = g_at_unclog(ds)
+    mean = float(g.mean()) if g.size else math.nan
+    cv = float(g.std(ddof=1) / mean) if g.size >= 2 and mean > 0 else math.nan
+    return {"mean": mean, "cv": cv}
+
+
+def compliance_clog_counts(ds) -> tuple[int, int]:
+    """(clog cycles, steady exits) of a compliance run: clogs per droplet as the chamber drives it (0, 0 if the
+    run never left its transient)."""
+    if not math.isfinite(transient_end(ds)):
+        return 0, 0
+    return int(clog_cycles(ds)), int(steady_exit_times(ds).size)
+
+
 def clog_counts(ds) -> tuple[int, int]:
     """(clogs, droplets passed) of a run: every exit counts, those after the last clog too (censored)."""
     return int(ds.clog_exits.size) if "clog_exits" in ds else 0, int(ds.exit_time.size)
@@ -508,6 +525,12 @@ CATALOGUE = (
     Observable("g at unclog", "g_at_unclog", "compliance", "F0 / R²",
                "g where a compliance clog breaks (interpolated at the exit that ends it)", "none without clogs",
                "pooled samples, compared by permuting whole runs", "accuracy, compare studies"),
+    Observable("unclogging g, mean and spread", "unclog_stats", "compliance", "F0 / R², 1",
+               "mean of a run's g_at_unclog over its clogs; sd/mean over them", "NaN without a clog; the spread "
+               "NaN below 2", _MEAN, "gravity; claims 14, 14b"),
+    Observable("compliance clogs per droplet", "compliance_clog_counts", "compliance", "1 (per droplet)",
+               "clog cycles over steady exits", "0 of 0 if the transient never ends",
+               "pooled over runs, exact Poisson interval", "gravity; claim 15"),
 )
 
 
