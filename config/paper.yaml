@@ -175,6 +175,10 @@ calibration:
   # observed: one more row with each claim's runs as skewed as its real runs (reads this config's claims.csv)
   ledger: {claims: 50, skewness: [0.0, 0.5], trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19,
            seeds: 8, level: 0.95, ensembles: 4000, replicates: 4000, observed: true}
+  # claim 15: clogs per droplet at the fastest rate, 8 runs of 300 steady exits, at its band's edge; Poisson
+  # counts and counts over-dispersed 2- and 4-fold (clogs in bursts)
+  poisson: {seeds: 8, trials: 300, rate: 0.01, levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000,
+            dispersion: [1, 2, 4]}
   ratio: {seeds: [6, 8], sigmas: [0.1, 0.3, 0.6], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}
   sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000}   # claim 1b
   alpha:   # refits are dear: fewer ensembles at a looser level (hopperflow.studies.calibration)

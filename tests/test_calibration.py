@@ -155,3 +155,14 @@ def test_the_permutation_test_with_points_of_unequal_spread_delivers_at_3_fold_a
     assert "3-fold" in even.shape and even.delivers and even.nominal == pytest.approx(0.025)
     assert "100-fold" in wide.shape and not wide.delivers and wide.rate > 1.5 * wide.nominal
     assert calibration.rank_spread_rows(spec) == [even, wide]  # its own stream
+
+
+def test_the_pooled_rate_test_delivers_for_poisson_clogs_and_not_for_clogs_in_bursts():
+    """Claim 15's test at its band's edge (0.01 clogs per droplet, 8 runs of 300): for Poisson counts the
+    exact test with the runs' t misses below nominal (it is conservative); with counts over-dispersed 4-fold
+    it decides far too often (about 0.047 at 0.99 in 10,000 ensembles)."""
+    spec = {"seed": 2, "seeds": 8, "trials": 300, "rate": 0.01, "levels": [0.99], "ensembles": 3000,
+            "dispersion": [1, 4]}
+    poisson, bursts = calibration.poisson_rows(spec)
+    assert "Poisson counts" in poisson.shape and poisson.delivers
+    assert "4-fold" in bursts.shape and not bursts.delivers and bursts.rate > 2 * bursts.nominal

@@ -417,13 +417,13 @@ def test_the_clogs_break_above_the_need_with_a_varying_yield_point_and_none_clog
         assert _claim(ok, cid).verdict == AGREES, cid
     assert _claim(ok, "14-w1.4").measured.value == pytest.approx(3.0, rel=0.02)
     c = _claim(ok, "15-w1.4")
-    assert c.measured.value == 0 and c.measured.method == "exact Poisson" and c.ci_low == 0
+    assert c.measured.value == 0 and c.measured.method == "exact Poisson and t" and c.ci_low == 0
     assert c.p_values()[0] == pytest.approx(2 * math.exp(-0.01 * 2400))  # P(no clog | 24 expected), two-sided
     bad = _with_clogs(_gravity_summary(base), unclog_factor=1.0, cv=0.02, fast_clogs=30)
     for cid in ("14-w1.4", "14b-w1.4", "15-w1.4"):
         assert _claim(bad, cid).verdict == DISAGREES, cid
     older = _claim(_gravity_summary(base), "15-w1.4")  # a summary without the clogs: there, unresolved
-    assert older.verdict == UNRESOLVED and older.measured.method == "exact Poisson"
+    assert older.verdict == UNRESOLVED and older.measured.method == "exact Poisson and t"
 
 
 def test_the_exact_poisson_rate_matches_the_garwood_interval():
@@ -435,6 +435,11 @@ def test_the_exact_poisson_rate_matches_the_garwood_interval():
             if k else d.ppf(0.005) == 0 and d.ppf(0.995) == pytest.approx(stats.chi2.ppf(0.995, 2) / (2 * t))
     p_agree, p_dis = ensemble.PoissonRate(40, 1000).p_values(0.0, 0.01)
     assert p_agree == 1.0 and p_dis == pytest.approx(2 * stats.poisson.sf(39, 10.0))
+    # with the runs' t: both must decide; bursty runs (all 40 clogs in one) leave the t unconvinced
+    even = observables.pooled_rate([(4, 125), (6, 125)] * 4)
+    bursty = observables.pooled_rate([(40, 125)] + [(0, 125)] * 7)
+    assert even.rate == bursty.rate == pytest.approx(0.04) and even.runs is not None
+    assert even.p_values(0.0, 0.01)[1] < 1e-4 and bursty.p_values(0.0, 0.01)[1] > 0.05
 
 
 def test_an_alpha_claims_band_is_the_fit_systematic_measured_over_the_cuts():

@@ -177,6 +177,17 @@ properties:
           skewness: {type: array, items: {type: number, minimum: 0, exclusiveMaximum: 0.995}, minItems: 1}
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
+      poisson:
+        type: object
+        additionalProperties: false
+        required: [seeds, trials, rate, levels, ensembles]
+        properties:
+          seeds: {type: integer, minimum: 2}
+          trials: {type: integer, minimum: 1}   # droplets a run
+          rate: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}   # per droplet, at the band's edge
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
+          dispersion: {type: array, items: {type: number, minimum: 1}, minItems: 1}   # variance over mean
       ledger:
         type: object
         additionalProperties: false

@@ -276,13 +276,11 @@ def p_clog_of(ds, **sel) -> Measured:
 
 
 def poisson_rate_of(ds, events: str, trials: str, **sel) -> Measured:
-    """Events per trial at one point, the stored per-run counts ``<events>_per_seed`` and ``<trials>_per_seed``
-    pooled over runs, with its exact Poisson distribution (ensemble.PoissonRate): decidable with no event."""
-    k = np.asarray(ds[f"{events}_per_seed"].sel(sel).values, float)
-    t = np.asarray(ds[f"{trials}_per_seed"].sel(sel).values, float)
-    ok = np.isfinite(k) & np.isfinite(t) & (t > 0)
-    dist = ensemble.PoissonRate(int(k[ok].sum()), int(t[ok].sum()))
-    return Measured(dist.rate, _nan_replicates(), int(ok.sum()), dist if dist.defined() else None, dist.method)
+    """Events per trial at one point from the stored per-run counts ``<events>_per_seed`` and
+    ``<trials>_per_seed`` (observables.pooled_rate: the exact Poisson test and Student t from the runs)."""
+    counts = np.stack([ds[f"{v}_per_seed"].sel(sel).values for v in (events, trials)], axis=-1)
+    dist = obs.pooled_rate(counts)
+    return Measured(dist.rate, _nan_replicates(), dist.runs_n, dist if dist.defined() else None, dist.method)
 
 
 def spread_of(ds, name: str, **sel) -> Measured:

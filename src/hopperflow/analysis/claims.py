@@ -293,7 +293,7 @@ def _unclog_claims(gr, w, rates, g_needed: Measured) -> list[Claim]:
         never = poisson_rate_of(gr, "compliance_clogs", "compliance_exits", exit_width=w, rate=rates[-1])
     else:  # a summary made before these were stored
         at_break, varies, never = (replace(MISSING, declared=m) for m in ("Student t on the log", "Student t",
-                                                                         "exact Poisson"))
+                                                                         "exact Poisson and t"))
     return [
         Claim(_id("14", w), "gravity (a), gravtime", low, "g where a clog breaks (mean over the run's clogs, mean "
               "over runs) over the g fixed-g runs need for the same flux (as claim 4a)",

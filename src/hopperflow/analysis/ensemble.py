@@ -139,14 +139,17 @@ def log_ratio_t(a: StudentT, b: StudentT) -> LogStudentT | None:
 
 @dataclass(frozen=True)
 class PoissonRate:
-    """A rate per trial from ``events`` in ``trials`` pooled over runs, exact for a Poisson count (Garwood's
-    chi-square quantiles; conservative, as every exact interval of a discrete count): its p-values are the
-    Poisson tails at the band's ends, so a claim can be decided with no event seen, where a t interval over
-    runs has no spread to measure."""
+    """A rate per trial from ``events`` in ``trials`` pooled over ``runs_n`` runs: exact for a Poisson count
+    (Garwood's chi-square quantiles, its interval; conservative, as every exact interval of a discrete count),
+    so a claim can be decided with no event seen, where a t interval over runs has no spread to measure.  With
+    ``runs`` (Student t over the runs' own rates, when an event was seen) a decision needs both tests: the
+    Poisson test alone takes bursty, over-dispersed counts for precision (observables.pooled_rate)."""
 
     events: int
     trials: int
-    method = "exact Poisson"
+    runs: StudentT | None = None
+    runs_n: int = 0
+    method = "exact Poisson and t"
 
     @property
     def rate(self) -> float:
@@ -164,13 +167,19 @@ class PoissonRate:
     def p_values(self, low: float, high: float) -> tuple[float, float]:
         """(p for agreement, p for disagreement) with the band [low, high], two-sided as the ledger's others:
         agreement needs the rate shown below ``high`` (P(X <= k) at high) and above ``low`` (P(X >= k) at low;
-        nothing to show at low = 0); disagreement the rate shown beyond either end."""
+        nothing to show at low = 0, a rate being never negative); disagreement the rate shown beyond either
+        end.  With ``runs``, the larger of the two tests' p-values, each way."""
         k, t = self.events, self.trials
-        below_high = float(stats.poisson.cdf(k, high * t)) if math.isfinite(high) else 1.0
-        above_low = float(stats.poisson.sf(k - 1, low * t)) if low > 0 else 0.0
-        over_high = float(stats.poisson.sf(k - 1, high * t)) if math.isfinite(high) else 1.0
-        under_low = float(stats.poisson.cdf(k, low * t)) if low > 0 else 1.0
-        return min(1.0, 2.0 * max(below_high, above_low)), min(1.0, 2.0 * min(over_high, under_low))
+        finite = math.isfinite(high)
+        agree = max(float(stats.poisson.cdf(k, high * t)) if finite else 0.0,
+                    float(stats.poisson.sf(k - 1, low * t)) if low > 0 else 0.0)
+        disagree = min(float(stats.poisson.sf(k - 1, high * t)) if finite else 1.0,
+                       float(stats.poisson.cdf(k, low * t)) if low > 0 else 1.0)
+        if self.runs is not None:
+            below = float(self.runs.cdf(low)) if low > 0 else 0.0
+            above = 1.0 - float(self.runs.cdf(high)) if finite else 0.0
+            agree, disagree = max(agree, below, above), max(disagree, min(1.0 - below, 1.0 - above))
+        return min(1.0, 2.0 * agree), min(1.0, 2.0 * disagree)
 
 
 @dataclass(frozen=True)

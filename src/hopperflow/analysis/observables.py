@@ -306,6 +306,30 @@ def run_alpha_fit(ds) -> tuple[float, float]:
 
 
 # ---- over the runs of one point ------------------------------------------------------------------
+def _ratio_se(k: np.ndarray, t: np.ndarray, est: float) -> float:
+    """The standard error of sum k / sum t from the runs (the ratio estimator's linearisation); NaN below
+    MIN_RUNS_SE runs or with no event (no spread to measure: the exact bound says how small)."""
+    n = k.size
+    if n < ensemble.MIN_RUNS_SE or not math.isfinite(est) or k.sum() <= 0:
+        return math.nan
+    return float(math.sqrt(((k - est * t) ** 2).sum() / (n * (n - 1))) / t.mean())
+
+
+def pooled_rate(counts) -> ensemble.PoissonRate:
+    """Events per trial over runs, ``counts`` an (events, trials) pair per run, judged by the exact Poisson test
+    and by Student t from the runs together (ensemble.PoissonRate; the t only with an event seen): exact for
+    Poisson counts, and the t guards against counts that come in bursts, which the Poisson test alone
+    mistakes for precision (the calibration study's ``poisson`` rows)."""
+    c = np.asarray(counts, float).reshape(-1, 2)
+    c = c[np.isfinite(c).all(axis=1) & (c[:, 1] > 0)]
+    k, t = c[:, 0], c[:, 1]
+    total = float(t.sum())
+    est = float(k.sum() / total) if total > 0 else math.nan
+    se = _ratio_se(k, t, est)
+    runs = ensemble.StudentT(est, se, float(k.size - 1)) if math.isfinite(se) and se > 0 else None
+    return ensemble.PoissonRate(int(k.sum()), int(total), runs, int(k.size))
+
+
 def p_clog(counts, replicates: int = ensemble.RUN_REPLICATES, rng=None) -> ensemble.Ensemble:
     """P_clog over runs, ``counts`` a (clogs, droplets) pair per run: sum of clogs over sum of droplets (the
     censored maximum-likelihood estimate of one P for every run), its standard error from the runs (the
@@ -317,9 +341,7 @@ def p_clog(counts, replicates: int = ensemble.RUN_REPLICATES, rng=None) -> ensem
     n = k.size
     est = float(k.sum() / t.sum()) if n and t.sum() > 0 else math.nan
     per_run = _per_droplet(k, t)
-    se = math.nan  # no clog in any run: no spread to measure (the exact bound, p_clog_exact, says how small)
-    if n >= ensemble.MIN_RUNS_SE and math.isfinite(est) and k.sum() > 0:
-        se = float(math.sqrt(((k - est * t) ** 2).sum() / (n * (n - 1))) / t.mean())
+    se = _ratio_se(k, t, est)
     if n >= ensemble.MIN_RUNS_BOOTSTRAP:
         idx = ensemble.resample_indices(n, replicates, ensemble.default_rng(rng))
         with np.errstate(divide="ignore", invalid="ignore"):

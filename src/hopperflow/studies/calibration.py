@@ -19,7 +19,8 @@ The statistics, as the ledger has them (and as its first version had them, for c
   that misses too often there does so at the ledger's stricter levels too (its tails only get thinner
   relative to nominal), one that delivers at 0.99 is not thereby shown to deliver at 0.999.
   With ``spread``, the same test when the points' runs spread differently (rank_spread_rows).
-- ``ratio`` (Student t on the log of a ratio of means), ``sd`` (the chi-square interval of one spread) and
+- ``poisson`` (the exact Poisson test of a pooled rate, with Student t from the runs), ``ratio`` (Student t on
+  the log of a ratio of means), ``sd`` (the chi-square interval of one spread) and
   ``ledger`` (the surrogate ledger's family-wise error): see their functions.
 
 A method "delivers" at a level when the exact (Clopper-Pearson) 95% interval of its true miss rate reaches down
@@ -36,6 +37,7 @@ import numpy as np
 from scipy import stats
 
 from ..analysis import coverage, ensemble, rank_trend
+from ..analysis import observables as obs
 from ..analysis.resampling import power_law_sample
 
 RANK_METHODS = ("percentile bootstrap", "permutation")
@@ -133,6 +135,32 @@ def rank_spread_rows(spec: dict) -> list[Row]:
                 out += [Row("permutation", n, v, m_total, miss[v], sided=True, statistic="rank",
                             shape=f"{k} points, no trend, spread rising {float(f):g}-fold across them")
                         for v in levels]
+    return out
+
+
+def poisson_rows(spec: dict) -> list[Row]:
+    """The exact Poisson test of a rate pooled over runs (claim 15: clogs per droplet at the fastest rate): each
+    of ``seeds`` runs passes ``trials`` droplets with clogs at ``rate`` per droplet, the truth on the band's
+    edge (so any decision is an error); the runs' counts Poisson, or over-dispersed by each factor of
+    ``dispersion`` (negative binomial of variance that many times the mean: clogs that come in bursts).  Its own
+    stream (seed and "poisson")."""
+    out = []
+    rng = ensemble.keyed_rng("calibration", "poisson", spec.get("seed", 0))
+    n, trials, rate = int(spec["seeds"]), int(spec["trials"]), float(spec["rate"])
+    mu = rate * trials
+    for f in spec.get("dispersion", [1.0]):
+        f = float(f)
+        if f == 1.0:
+            k = rng.poisson(mu, (spec["ensembles"], n))
+        else:  # negative binomial of mean mu and variance f mu
+            k = rng.negative_binomial(mu / (f - 1.0), 1.0 / f, (spec["ensembles"], n))
+        t = np.full(n, float(trials))
+        p = np.array([min(obs.pooled_rate(np.stack([row, t], axis=-1)).p_values(0.0, rate)) for row in k])
+        for v in spec["levels"]:
+            out.append(Row(ensemble.PoissonRate.method, n, float(v), int(spec["ensembles"]),
+                           int(np.count_nonzero(np.asarray(p) <= 1.0 - float(v))), statistic="rate",
+                           shape=f"{n} runs of {trials} droplets at {rate:g} per droplet, " +
+                                 ("Poisson counts" if f == 1.0 else f"counts over-dispersed {f:g}-fold")))
     return out
 
 
@@ -336,6 +364,8 @@ def run_study(spec: dict, claim_skewness=None) -> list[Row]:
         rows += ratio_rows(spec["ratio"], rng)
     if spec.get("sd"):  # last, for the same reason
         rows += sd_rows(spec["sd"], rng)
+    if spec.get("poisson"):
+        rows += poisson_rows({"seed": spec.get("seed", 0), **spec["poisson"]})
     if spec["rank"].get("spread"):
         rows += rank_spread_rows({"seed": spec.get("seed", 0), **spec["rank"]})
     if observed:
