@@ -166,10 +166,10 @@ calibration:
   seed: 1
   mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999],
          methods: [Student t, percentile bootstrap, bootstrap-t, BCa], ensembles: 10000, replicates: 1000}
-  # spread: also with the runs' spread rising 3- and 10-fold across the points (the permutation test's
-  # exchangeability lost; the ledger decides a trend only within what delivers)
+  # spread: also with the runs' spread rising 3-, 10- and 30-fold across the points (the permutation test's
+  # exchangeability lost), the test alone and the ledger's rule (decided within a 5-fold spread of errors)
   rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000, replicates: 4000,
-         spread: [3, 10]}
+         spread: [3, 10, 30]}
   # the ledger's tested claims (Holm's m), its trend claims' points (the permutation tests), the runs' skewness,
   # and as it was: 19 claims by the percentile bootstrap (4000 replicates)
   # observed: one more row with each claim's runs as skewed as its real runs (reads this config's claims.csv)

@@ -146,15 +146,19 @@ def test_the_surrogate_ledger_at_the_observed_skewness_reads_each_claims_runs_fr
     assert "skewness as observed" in out.read_text().splitlines()[-1]
 
 
-def test_the_permutation_test_with_points_of_unequal_spread_delivers_at_3_fold_and_not_at_100_fold():
+def test_the_permutation_test_with_points_of_unequal_spread_fails_and_the_ledgers_gated_rule_delivers():
     """No trend in the means, the runs' spread rising across the points: the ranks are no longer exchangeable.
-    At 3-fold the one-sided miss rate is within Monte Carlo error of nominal; at 100-fold, over 9 points at
-    0.95, it is about twice nominal (0.054 against 0.025 in 10,000 ensembles), far outside that error."""
+    At 100-fold over 9 points the test alone decides "rho < 0" about twice as often as 0.95 allows (0.054
+    against 0.025 in 10,000 ensembles); the ledger's rule, deciding only where the observed standard errors
+    differ at most 5-fold, delivers there and at 3-fold."""
     spec = {"seed": 3, "points": [9], "seeds": [8], "levels": [0.95], "ensembles": 6000, "spread": [3, 100]}
-    even, wide = calibration.rank_spread_rows(spec)
-    assert "3-fold" in even.shape and even.delivers and even.nominal == pytest.approx(0.025)
+    rows = calibration.rank_spread_rows(spec)
+    assert [r.method for r in rows] == ["permutation", "permutation, decided within 5-fold"] * 2
+    assert all(r.nominal == pytest.approx(0.025) for r in rows)
+    even_gated, wide, wide_gated = rows[1], rows[2], rows[3]
     assert "100-fold" in wide.shape and not wide.delivers and wide.rate > 1.5 * wide.nominal
-    assert calibration.rank_spread_rows(spec) == [even, wide]  # its own stream
+    assert even_gated.delivers and wide_gated.delivers and wide_gated.misses < wide.misses
+    assert calibration.rank_spread_rows(spec) == rows  # its own stream
 
 
 def test_the_pooled_rate_test_delivers_for_poisson_clogs_and_not_for_clogs_in_bursts():

@@ -79,8 +79,9 @@ def test_pure_noise_is_unresolved():
 
 
 def test_a_trend_whose_points_errors_differ_beyond_the_calibrated_spread_is_not_decided():
-    """The permutation test is exact for exchangeable points; the calibration study measured it delivering with
-    errors rising 3-fold across the points, not 10-fold: beyond TREND_SPREAD_LIMIT rho is shown, undecided."""
+    """The permutation test is exact for exchangeable points only; the ledger decides a trend where its points'
+    standard errors differ at most TREND_SPREAD_LIMIT-fold (5), the rule the calibration study measured
+    delivering; beyond, rho is shown and the claim is undecided."""
     def part(value, se):
         return Measured(value, np.full(R, np.nan), 8, ensemble.StudentT(value, se, 7.0))
 

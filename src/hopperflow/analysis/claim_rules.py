@@ -20,10 +20,12 @@ AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
            "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness", "point_spread")
 # The permutation test of a trend is exact only for exchangeable points.  With the same mean everywhere but
-# standard errors rising 3-fold across the sweep the calibration study measured it delivering at every level
-# and point count the ledger uses; at 10-fold it decides "rho < 0" up to 1.8 times as often as allowed
-# (docs/generated/calibration.md).  A trend whose points' errors differ more is not decided.
-TREND_SPREAD_LIMIT = 3.0
+# the runs' spread rising across the sweep it decides "rho < 0" too often (up to 1.9 times nominal at 10-fold
+# over 9 points: docs/generated/calibration.md); decided only where the points' observed standard errors
+# differ at most 5-fold, the study measured the rule delivering at every spread, point count and level it
+# tried (the observed ratio is noisy, 8 runs a point: a limit near the true spreads that break the test would
+# refuse most exchangeable sweeps too).
+TREND_SPREAD_LIMIT = 5.0
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,12 @@ CALIBRATION = {
     "Student t on the log": "delivers at 0.998 and 0.999 (ratios of means of 6 or 8 lognormal runs, log-spread to "
                             "0.6); up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
     "permutation test": "exact for exchangeable points; measured within Monte Carlo error of nominal over 6 to 9 "
-                        "points with no trend, to 0.999",
+                        "points with no trend, to 0.999; with the runs' spread rising 3- to 30-fold across the "
+                        "points the test alone misses up to 2x nominal at 0.95 and 5x at 0.999, the ledger's rule "
+                        "(decided within a 5-fold spread of the points' errors) delivers everywhere",
+    "exact Poisson and t": "conservative for Poisson counts (8 runs of 300 droplets at the band's edge: 0.2-0.4x "
+                           "nominal, 0.95 to 0.999); counts in bursts, over-dispersed 2- or 4-fold, miss 1.2-15x "
+                           "nominal",
 }
 
 

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
-from ..analysis import coverage, ensemble, rank_trend
+from ..analysis import claim_rules, coverage, ensemble, rank_trend
 from ..analysis import observables as obs
 from ..analysis.resampling import power_law_sample
 
@@ -113,28 +113,36 @@ def rank_spread_rows(spec: dict) -> list[Row]:
     to the last, geometrically), as a sweep's points differ in how well their runs pin them down (P_clog from
     a few clogs at one end, many at the other).  The ranks of the point means are then not uniform over the
     permutations (the loose points reach the extremes more often), so exactness is lost and the miss rate is
-    measured.  Permutation only (the bootstrap is not used); its own stream (seed and "rank spread"), so these
-    rows leave every other row as it was."""
+    measured: of the test alone, and of the ledger's rule, which decides a trend only where the points'
+    observed standard errors differ at most claim_rules.TREND_SPREAD_LIMIT-fold (observed from the same runs,
+    so noisy: with equal spreads, 8 runs a point, the ratio is 2 or more in half the draws over 6 points).  Its
+    own stream (seed and "rank spread"), so these rows leave every other row as it was."""
     out = []
     rng = ensemble.keyed_rng("calibration", "rank spread", spec.get("seed", 0))
     levels = [float(v) for v in spec["levels"]]
+    limit = claim_rules.TREND_SPREAD_LIMIT
+    methods = ("permutation", f"permutation, decided within {limit:g}-fold")
     for f in spec["spread"]:
         for k in spec["points"]:
             null = rank_trend.untied_null(k)
             scale = float(f) ** (np.arange(k) / (k - 1))
             for n in spec["seeds"]:
                 m_total, done = spec["ensembles"], 0
-                miss = dict.fromkeys(levels, 0)
+                miss = {(m, v): 0 for m in methods for v in levels}
                 while done < m_total:
                     m_ = min(2000, m_total - done)
-                    rho = _spearman_rows((rng.standard_normal((m_, k, n)) * scale[:, None]).mean(-1))
-                    p = rank_trend.tail_counts(null, rho)[1] / null.size
+                    x = rng.standard_normal((m_, k, n)) * scale[:, None]
+                    p = rank_trend.tail_counts(null, _spearman_rows(x.mean(-1)))[1] / null.size
+                    sd = x.std(-1, ddof=1)
+                    within = sd.max(-1) / sd.min(-1) <= limit
                     for v in levels:
-                        miss[v] += int(np.count_nonzero(p <= (1.0 - v) / 2.0))
+                        wrong = p <= (1.0 - v) / 2.0
+                        miss[methods[0], v] += int(np.count_nonzero(wrong))
+                        miss[methods[1], v] += int(np.count_nonzero(wrong & within))
                     done += m_
-                out += [Row("permutation", n, v, m_total, miss[v], sided=True, statistic="rank",
+                out += [Row(m, n, v, m_total, miss[m, v], sided=True, statistic="rank",
                             shape=f"{k} points, no trend, spread rising {float(f):g}-fold across them")
-                        for v in levels]
+                        for m in methods for v in levels]
     return out
 
 
