@@ -21,7 +21,7 @@ COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_
            "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness", "point_spread")
 # The permutation test of a trend is exact only for exchangeable points.  With the same mean everywhere but
 # the runs' spread rising across the sweep it decides "rho < 0" too often (up to 1.9 times nominal at 10-fold
-# over 9 points: docs/generated/calibration.md); decided only where the points' observed standard errors
+# over 9 points: docs/analysis.md, "The calibration study"); decided only where the points' observed standard errors
 # differ at most 5-fold, the study measured the rule delivering at every spread, point count and level it
 # tried (the observed ratio is noisy, 8 runs a point: a limit near the true spreads that break the test would
 # refuse most exchangeable sweeps too).
