@@ -166,11 +166,13 @@ calibration:
   seed: 1
   mean: {seeds: [6, 8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998, 0.999],
          methods: [Student t, percentile bootstrap, bootstrap-t, BCa], ensembles: 10000, replicates: 1000}
-  # spread: also with the runs' spread rising 3-, 10- and 30-fold across the points (the permutation test's
+  # spread: also with the runs' spread even and rising 3- to 30-fold across the points (the permutation test's
   # exchangeability lost), the test alone and the ledger's rule (decided within a 5-fold spread of errors)
   rank: {points: [6, 7, 8, 9], seeds: [8], levels: [0.95, 0.99, 0.998, 0.999], ensembles: 10000, replicates: 4000,
-         spread: [3, 10, 30]}
-  # the ledger's tested claims (Holm's m), its trend claims' points (the permutation tests), the runs' skewness,
+         spread: [1, 3, 5, 10, 30]}
+  # the ledger's tested claims (Holm's m: 50 before claims 14, 14b and 15; the next run of this study, after
+  # the paper run whose ledger its observed row reads, takes the new count), its trend claims' points (the
+  # permutation tests), the runs' skewness,
   # and as it was: 19 claims by the percentile bootstrap (4000 replicates)
   # observed: one more row with each claim's runs as skewed as its real runs (reads this config's claims.csv)
   ledger: {claims: 50, skewness: [0.0, 0.5], trends: [9, 9, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6], bootstrap: 19,

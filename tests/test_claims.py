@@ -89,11 +89,16 @@ def test_a_trend_whose_points_errors_differ_beyond_the_calibrated_spread_is_not_
     even = [part(v, 0.1) for v in np.linspace(1.0, 2.0, 6)]
     assert claim_rules.point_spread(even) == pytest.approx(1.0)
     proportional = [part(v, 0.05 * v) for v in (1.0, 3.0, 10.0, 30.0, 100.0, 300.0)]  # even on the log scale
-    assert claim_rules.point_spread(proportional) == pytest.approx(1.0)
+    assert claim_rules.point_spread(proportional, log=True) == pytest.approx(1.0)
+    assert claim_rules.point_spread(proportional) == pytest.approx(300.0)  # the scale is the claim's, not the data's
+    assert math.isnan(claim_rules.point_spread([part(-1.0, 0.1), part(1.0, 0.1), part(2.0, 0.1)], log=True))
+    # an unknown error (a pooled fit over too few runs: no replicates) leaves the trend undecided
+    unknown = [part(1.0, 0.1), part(2.0, 0.1), Measured(3.0, np.full(R, np.nan), 3)]
+    assert math.isnan(claim_rules.point_spread(unknown)) and claims.spearman(x[:3], unknown).dist is None
     loose = [part(v, se) for v, se in zip(np.linspace(-1.0, 1.0, 6), (0.1, 0.2, 0.3, 0.5, 0.8, 1.0), strict=True)]
     assert claim_rules.point_spread(loose) == pytest.approx(10.0)
     # a point with no spread (P_clog 0 with no clog) ties with its like and sets no ratio
-    assert claim_rules.point_spread([part(0.0, 0.0), part(1.0, 0.1), part(2.0, 0.2)]) == pytest.approx(1.0)
+    assert claim_rules.point_spread([part(0.0, 0.0), part(1.0, 0.1), part(2.0, 0.2)], log=True) == pytest.approx(1.0)
     decided, undecided = claims.spearman(x, even), claims.spearman(x, loose)
     assert decided.dist is not None and decided.point_spread == pytest.approx(1.0)
     assert undecided.value == 1.0 and undecided.dist is None and undecided.method == "permutation test"

@@ -20,11 +20,11 @@ AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "unresolved"
 COLUMNS = ("claim_id", "figure", "scene", "quantity", "estimate", "ci_low", "ci_high", "n_seeds", "paper_value",
            "tolerance", "test", "verdict", "ci_level", "ci_method", "run_skewness", "point_spread")
 # The permutation test of a trend is exact only for exchangeable points.  With the same mean everywhere but
-# the runs' spread rising across the sweep it decides "rho < 0" too often (up to 1.9 times nominal at 10-fold
-# over 9 points: docs/analysis.md, "The calibration study"); decided only where the points' observed standard errors
-# differ at most 5-fold, the study measured the rule delivering at every spread, point count and level it
-# tried (the observed ratio is noisy, 8 runs a point: a limit near the true spreads that break the test would
-# refuse most exchangeable sweeps too).
+# the runs' spread rising across the sweep it decides "rho < 0" too often (up to 1.5 times nominal at 10-fold
+# and 2 times at 30-fold over 6 to 9 points at 0.95: docs/analysis.md, "The calibration study"); decided only
+# where the points' observed standard errors differ at most 5-fold, the study measured the rule delivering at
+# every spread, point count and level it tried (the observed ratio is noisy, 8 runs a point: a limit near the
+# true spreads that break the test would refuse most exchangeable sweeps too).
 TREND_SPREAD_LIMIT = 5.0
 
 
@@ -120,17 +120,20 @@ def most_skewed(skews) -> float:
     return max(known, key=abs) if known else math.nan
 
 
-def spearman(x: Sequence[float], parts: Sequence[Measured]) -> Measured:
+def spearman(x: Sequence[float], parts: Sequence[Measured], log: bool = False) -> Measured:
     """Spearman's rank correlation of the quantities' estimates against x, tested by permutation of the points
-    (rank_trend.RankTrend: exact over K <= 9 points).  Needs 3 points with an estimate each, not all equal."""
+    (rank_trend.RankTrend: exact over K <= 9 points).  Needs 3 points with an estimate each, not all equal,
+    and their standard errors within TREND_SPREAD_LIMIT of each other (point_spread; ``log``: on the log
+    scale, fixed per claim before the data, for a positive quantity whose noise grows with it, P_clog)."""
     n = min((p.n for p in parts), default=0)
     y = np.array([p.value for p in parts], float)
     trend = rank_trend.rank_trend(x, y) if len(parts) >= 3 else None
     if trend is None:
         return Measured(math.nan, _nan_replicates(), n, declared=rank_trend.RankTrend.method)
-    spread = point_spread(parts)
-    # beyond the spread the test was calibrated at, rho is shown but decides nothing (no distribution)
-    return Measured(trend.rho, _nan_replicates(), n, trend if not spread > TREND_SPREAD_LIMIT else None,
+    spread = point_spread(parts, log)
+    # beyond the spread the rule was calibrated at, or with a point's error unknown, rho is shown but decides
+    # nothing (no distribution)
+    return Measured(trend.rho, _nan_replicates(), n, trend if spread <= TREND_SPREAD_LIMIT else None,
                     rank_trend.RankTrend.method, point_spread=spread)
 
 
@@ -144,12 +147,12 @@ def _standard_error(m: Measured) -> float:
     return float(reps.std(ddof=1)) if reps.size >= 2 else math.nan
 
 
-def point_spread(parts: Sequence[Measured]) -> float:
+def point_spread(parts: Sequence[Measured], log: bool = False) -> float:
     """How many-fold the standard errors of a trend's points differ: the largest over the smallest, over the
-    points with a spread (an exact 0, a P_clog with no clog, has none and ties with its like); for positive
-    estimates the smaller of that and the same ratio of relative errors, since a rank correlation is the same
-    on the log scale, where noise proportional to the value is even.  1 below two points with a spread; NaN
-    when a point's error is unknown."""
+    points with a spread (an exact 0, a P_clog with no clog, has none and ties with its like); with ``log``,
+    of the relative errors (the standard error of the log, to first order; a rank correlation is the same on
+    either scale, and noise proportional to the value is even on the log).  1 below two points with a
+    spread; NaN when a point's error is unknown, or with ``log`` a point with a spread is not positive."""
     se = np.array([_standard_error(p) for p in parts], float)
     v = np.array([p.value for p in parts], float)
     if not np.isfinite(se).all():
@@ -157,11 +160,11 @@ def point_spread(parts: Sequence[Measured]) -> float:
     ok = se > 0
     if ok.sum() < 2:
         return 1.0
-    spread = float(se[ok].max() / se[ok].min())
-    if (v[ok] > 0).all():
-        rel = se[ok] / v[ok]
-        spread = min(spread, float(rel.max() / rel.min()))
-    return spread
+    if log:
+        if not (v[ok] > 0).all():
+            return math.nan
+        se = se / np.where(ok, v, 1.0)
+    return float(se[ok].max() / se[ok].min())
 
 
 @dataclass(frozen=True)

@@ -117,8 +117,7 @@ P_CLOG = ("P_clog per point: clogs over droplets passed, summed over runs (censo
 
 def _trend(kind: str) -> str:
     return (f"sign of Spearman rho over the points' estimates ({kind}); exact permutation test of the points "
-            f"(no interval), decided only where their standard errors differ at most {TREND_SPREAD_LIMIT:g}-fold "
-            "(linear or log scale)")
+            f"(no interval), decided only where their standard errors differ at most {TREND_SPREAD_LIMIT:g}-fold")
 
 
 # ---- the claims, figure by figure ---------------------------------------------------------
@@ -339,8 +338,9 @@ def gravity_claims(sums: Mapping) -> list[Claim]:
         gs = gr.g.values[np.isfinite(gr.fixed_flux.sel(exit_width=w).values)]
         pc = [p_clog_of(gr, exit_width=w, g=g) for g in gs]
         out.append(Claim(_id("6a", w), "gravity (b)", _scene(w=w), "rho(g, P_clog)", "P_clog falls as g rises (< 0)",
-                         "sign", _trend("fixed g") + "; P_clog censored: clogs over every droplet passed", NEGATIVE,
-                         spearman(gs, pc)))
+                         "sign", _trend("fixed g") + " (relative errors: P_clog's noise grows with it); P_clog "
+                         "censored: clogs over every droplet passed", NEGATIVE,
+                         spearman(gs, pc, log=True)))
     if widths.size >= 2 and gr.g.size:
         narrow, wide = widths.min(), widths.max()
         out.append(Claim("6b", "gravity (b)", f"w/d = {narrow:g} / {wide:g}", "sum over g of P_clog, narrow over wide",

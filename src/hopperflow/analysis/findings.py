@@ -28,8 +28,9 @@ CALIBRATION = {
                             "0.6); up to 1.26x nominal at 0.99 and 0.95 at log-spread 0.6",
     "permutation test": "exact for exchangeable points; measured within Monte Carlo error of nominal over 6 to 9 "
                         "points with no trend, to 0.999; with the runs' spread rising 3- to 30-fold across the "
-                        "points the test alone misses up to 2x nominal at 0.95 and 5x at 0.999, the ledger's rule "
-                        "(decided within a 5-fold spread of the points' errors) delivers everywhere",
+                        "points the test alone misses up to 2x nominal at 0.95 and 3x at 0.999, the ledger's rule "
+                        "(decided within a 5-fold spread of the points' errors) delivers everywhere, deciding "
+                        "in 99% of even sweeps and 27-39% at 5-fold",
     "exact Poisson and t": "conservative for Poisson counts (8 runs of 300 droplets at the band's edge: 0.2-0.45x "
                            "nominal, 0.95 to 0.999); counts in bursts, over-dispersed 2- or 4-fold, miss 1.2-15x "
                            "nominal",
@@ -102,7 +103,9 @@ FINDINGS: tuple[Finding, ...] = (
             "add, <g> above the fixed-g curve at low r, is claim 4a (F6)"),
     Finding("F22", "gravtime", "Thus g rises until the clog breaks, although at that point g is larger than needed "
             "for the desired flux rate r [...] the particular yielding point (value of g for which the system "
-            "unclogs) varies from clog to clog, given that the arch structure is variable.", ("14", "14b")),
+            "unclogs) varies from clog to clog, given that the arch structure is variable.", ("14", "14b"),
+            "at the slowest rate nearly every exit ends a clog (an interval longer than clog.quiet_time), so claim "
+            "14's ratio is close to claim 4a's"),
     Finding("F23", "conclusions", "For fast flow rates, the driving pressure is such that the sample never clogs, "
             "so the flow rate is steadier.", ("15",), "read at the gravity sweep's fastest rate"),
     Finding("F16", "alpha (b), conclusions", "even for a quite stiff system there is still some hypothetical quite "

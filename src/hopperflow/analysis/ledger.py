@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from . import claim_digests, findings
-from .claims import AGREES, COLUMNS, CONFIDENCE, DISAGREES, MIN_SEEDS, UNRESOLVED, Claim
+from .claims import AGREES, COLUMNS, CONFIDENCE, DISAGREES, MIN_SEEDS, TREND_SPREAD_LIMIT, UNRESOLVED, Claim
 
 
 def _cell(v) -> str:
@@ -53,9 +53,12 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
         "likelihood ratio is the mean of each run's own fit) and, by the delta method (Welch–Satterthwaite "
         "degrees of freedom), for a sum or difference of means; `Student t on the log` for a ratio of means "
         "(the delta method on its log, the interval exponentiated: never below 0); `chi-square` for a standard "
-        "deviation over runs (claim 1b); `permutation test` for a "
+        "deviation over runs (claim 1b); `exact Poisson and t` for a count per droplet pooled over runs (claim "
+        "15: Garwood's interval, decided where both the Poisson test and Student t over the runs' rates decide; "
+        "with no event, the Poisson test alone); `permutation test` for a "
         "trend over a sweep's points: the sign of Spearman's rho of the points' estimates, against every "
-        "ordering of those estimates (exact; no interval, so none is shown). "
+        "ordering of those estimates (exact for exchangeable points; no interval, so none is shown), decided "
+        f"only where the points' standard errors differ at most {TREND_SPREAD_LIMIT:g}-fold (`point_spread`). "
         "`agrees`: the interval inside the tolerance band (a trend: the permutation test decides its sign); "
         "`disagrees`: wholly outside (a trend: the opposite sign decided); else `unresolved`. No claim is "
         "decided by a bootstrap: the calibration study measured the percentile bootstrap over 8 runs missing "

@@ -115,8 +115,11 @@ def rank_spread_rows(spec: dict) -> list[Row]:
     permutations (the loose points reach the extremes more often), so exactness is lost and the miss rate is
     measured: of the test alone, and of the ledger's rule, which decides a trend only where the points'
     observed standard errors differ at most claim_rules.TREND_SPREAD_LIMIT-fold (observed from the same runs,
-    so noisy: with equal spreads, 8 runs a point, the ratio is 2 or more in half the draws over 6 points).  Its
-    own stream (seed and "rank spread"), so these rows leave every other row as it was."""
+    so noisy: with equal spreads, 8 runs a point, the ratio is 2 or more in half the draws over 6 points), with
+    the fraction of sweeps it decides at all.  The runs are normal, the errors compared as they are; a claim
+    comparing relative errors (``spearman(log=True)``) is the same test on the log of its values, to first
+    order, the rank correlation being unchanged by the log.  Its own stream (seed and "rank spread"), so these
+    rows leave every other row as it was."""
     out = []
     rng = ensemble.keyed_rng("calibration", "rank spread", spec.get("seed", 0))
     levels = [float(v) for v in spec["levels"]]
@@ -129,19 +132,24 @@ def rank_spread_rows(spec: dict) -> list[Row]:
             for n in spec["seeds"]:
                 m_total, done = spec["ensembles"], 0
                 miss = {(m, v): 0 for m in methods for v in levels}
+                admitted = 0
                 while done < m_total:
                     m_ = min(2000, m_total - done)
                     x = rng.standard_normal((m_, k, n)) * scale[:, None]
                     p = rank_trend.tail_counts(null, _spearman_rows(x.mean(-1)))[1] / null.size
                     sd = x.std(-1, ddof=1)
                     within = sd.max(-1) / sd.min(-1) <= limit
+                    admitted += int(np.count_nonzero(within))
                     for v in levels:
                         wrong = p <= (1.0 - v) / 2.0
                         miss[methods[0], v] += int(np.count_nonzero(wrong))
                         miss[methods[1], v] += int(np.count_nonzero(wrong & within))
                     done += m_
+                shape = f"{k} points, no trend, " + (
+                    "even spread" if f == 1 else f"spread rising {float(f):g}-fold across them")
+                gated = f"{shape}; the rule decides in {admitted / m_total:.1%} of sweeps"
                 out += [Row(m, n, v, m_total, miss[m, v], sided=True, statistic="rank",
-                            shape=f"{k} points, no trend, spread rising {float(f):g}-fold across them")
+                            shape=gated if m == methods[1] else shape)
                         for m in methods for v in levels]
     return out
 
@@ -387,6 +395,8 @@ def claims_skewness(csv_text: str) -> list[float]:
     import csv
     import io
 
+    # claims by the pooled rate (exact Poisson and t) come along, drawn as a mean of normal runs: they are
+    # decided near 0 clogs, where the Poisson test is conservative
     rows = list(csv.DictReader(io.StringIO(csv_text)))
     if rows and "run_skewness" not in rows[0]:
         raise ValueError("the claims CSV has no run_skewness column: it was written before the calibration "
