@@ -170,3 +170,15 @@ def test_the_pooled_rate_test_delivers_for_poisson_clogs_and_not_for_clogs_in_bu
     poisson, bursts = calibration.poisson_rows(spec)
     assert "Poisson counts" in poisson.shape and poisson.delivers
     assert "4-fold" in bursts.shape and not bursts.delivers and bursts.rate > 2 * bursts.nominal
+
+
+def test_the_paper_configs_pooled_rate_rows_are_shaped_as_claim_15_reads_its_runs():
+    """The rows measure claim 15 as the paper config has it: its band's edge, the fastest rate's runs (seeds,
+    steady exits each)."""
+    from hopperflow.analysis import claims
+
+    cfg = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())
+    spec = cfg["calibration"]["poisson"]
+    assert spec["rate"] == claims.NEVER_CLOGS
+    assert spec["seeds"] == len(cfg["seeds"]) and spec["trials"] == cfg["compliance"]["exits"]
+    assert 1 in spec["dispersion"] and 1 in cfg["calibration"]["rank"]["spread"]
