@@ -453,12 +453,17 @@ def test_an_alpha_claims_band_is_the_fit_systematic_measured_over_the_cuts():
     its definition (digest) names the rule, not the numbers, which the scene shows."""
     rng = np.random.default_rng(5)
     data = {"pooled_alpha_per_seed": (("run",), rng.normal(1.8, 0.02, 8))}
+    jitter = rng.normal(0.0, 0.03, 8)
+    jitter -= jitter.mean()  # each run's move at a cut varies; their mean is the shift
     for q, shift in zip((50, 70, 90), (0.1, -0.25, 0.05), strict=True):
-        data[f"pooled_alpha_cut{q}_per_seed"] = (("run",), data["pooled_alpha_per_seed"][1] + shift)
+        data[f"pooled_alpha_cut{q}_per_seed"] = (("run",), data["pooled_alpha_per_seed"][1] + shift + jitter)
     ds = xr.Dataset(data, attrs={"exit_width_d": 1.4, "rate": 1e-3, "stiffness": 3e-5})
     c = claims._alpha_claim("1a", "simpic", "w/d = 1.4", "alpha", 1.7, "1.7", "per run", ds, "pooled_alpha")
     assert c.band.low == pytest.approx(1.7 - 0.25) and c.band.high == pytest.approx(1.7 + 0.25)
     assert "sys = 0.25" in c.scene and c.band.text() == "[1.7 - sys, 1.7 + sys]"
+    # its own noise beside it: the standard error of the runs' paired moves at the cut that sets it
+    se = np.std(jitter, ddof=1) / math.sqrt(8)
+    assert f"± {se:.1g} (its standard error over runs)" in c.scene
     assert claims.holm([c])[0].verdict == AGREES  # 1.8 +- 0.007 inside [1.45, 1.95]
     ds2 = ds.assign(**{f"pooled_alpha_cut{q}_per_seed": ds.pooled_alpha_per_seed + 0.05 for q in (50, 70, 90)})
     c2 = claims._alpha_claim("1a", "simpic", "w/d = 1.4", "alpha", 1.7, "1.7", "per run", ds2, "pooled_alpha")

@@ -102,8 +102,15 @@ def _alpha_claim(cid, figure, scene, quantity, paper: float, words: str, test: s
     moves = np.array([mean_of(ds, f"{name}_cut{q:g}", **sel).value - alpha.value for q in obs.ALPHA_CUTS])
     sys = float(np.nanmax(np.abs(moves))) if np.isfinite(moves).any() else math.nan
     band = Band(paper - sys, paper + sys, rule=f"[{paper:g} - sys, {paper:g} + sys]")
-    return Claim(cid, figure, f"{scene}; fit systematic sys = {sys:.2g}", quantity, words, ALPHA_SYSTEMATIC_TEXT,
-                 test, band, alpha)
+    shown = f"{scene}; fit systematic sys = {sys:.2g}"
+    if math.isfinite(sys):  # sys is measured on the same runs: its own noise, shown beside it, not in the band
+        q = obs.ALPHA_CUTS[int(np.nanargmax(np.abs(moves)))]
+        d = (np.asarray(ds[f"{name}_cut{q:g}_per_seed"].sel(sel).values, float)
+             - np.asarray(ds[f"{name}_per_seed"].sel(sel).values, float))
+        d = d[np.isfinite(d)]
+        if d.size >= 2:
+            shown += f" ± {d.std(ddof=1) / math.sqrt(d.size):.1g} (its standard error over runs)"
+    return Claim(cid, figure, shown, quantity, words, ALPHA_SYSTEMATIC_TEXT, test, band, alpha)
 
 
 ALPHA_SYSTEMATIC_TEXT = ("|alpha - paper| <= sys, the fit systematic: the largest move of the runs' mean alpha "
