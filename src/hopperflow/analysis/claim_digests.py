@@ -36,7 +36,8 @@ _FLOWING = ("fixed-g likelihood ratios from flowing intervals only (an interval 
 _PERMUTATION = ("the sign of the rank correlation decided by an exact permutation test of the points' estimates, not "
                 "by the percentile bootstrap over runs, which the calibration study shows deciding a sign 1.3-1.9 "
                 "times as often as its level allows over 6 points, and decided only where the points' standard "
-                "errors differ at most 5-fold, where the study measured that rule delivering (the "
+                "errors differ at most 5-fold (P_clog's relative errors, for 6a), where the study measured that rule "
+                "delivering (the "
                 "verdicts issue)")
 _PER_RUN = ("alpha as the mean over runs of each run's own fit with a Student t interval, not the pooled fit with a "
             "percentile bootstrap over runs, which the calibration study shows missing 3.2-3.9 times as often as "

@@ -313,7 +313,9 @@ def _unclog_claims(gr, w, rates, g_needed: Measured) -> list[Claim]:
         Claim(_id("15", w), "gravity (a), conclusions", fast, "clogs per droplet at the fastest rate (clog cycles "
               "over steady exits, every run pooled)", "for fast flow rates the sample never clogs",
               f"<= {NEVER_CLOGS:g}", "clog cycles over steady exits pooled over runs; interval: exact Poisson "
-              "(Garwood)", Band(0.0, NEVER_CLOGS), never),
+              "(Garwood), decided where the Poisson test and Student t over the runs' rates both decide (with no "
+              "clog, the Poisson test alone); assumes clogs that come one at a time", Band(0.0, NEVER_CLOGS),
+              never),
     ]
 
 

@@ -142,8 +142,9 @@ class PoissonRate:
     """A rate per trial from ``events`` in ``trials`` pooled over ``runs_n`` runs: exact for a Poisson count
     (Garwood's chi-square quantiles, its interval; conservative, as every exact interval of a discrete count),
     so a claim can be decided with no event seen, where a t interval over runs has no spread to measure.  With
-    ``runs`` (Student t over the runs' own rates, when an event was seen) a decision needs both tests: the
-    Poisson test alone takes bursty, over-dispersed counts for precision (observables.pooled_rate)."""
+    ``runs`` (Student t over the runs' own rates, when an event was seen) a decision needs both tests, which
+    reduces, without removing, the excess misses of the Poisson test on bursty, over-dispersed counts
+    (observables.pooled_rate; the calibration study's ``poisson`` rows)."""
 
     events: int
     trials: int

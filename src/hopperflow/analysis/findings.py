@@ -30,7 +30,7 @@ CALIBRATION = {
                         "points with no trend, to 0.999; with the runs' spread rising 3- to 30-fold across the "
                         "points the test alone misses up to 2x nominal at 0.95 and 3x at 0.999, the ledger's rule "
                         "(decided within a 5-fold spread of the points' errors) delivers everywhere, deciding "
-                        "in 99% of even sweeps and 27-39% at 5-fold",
+                        "in 99% of even sweeps and 26-39% at 5-fold",
     "exact Poisson and t": "conservative for Poisson counts (8 runs of 300 droplets at the band's edge: 0.2-0.45x "
                            "nominal, 0.95 to 0.999); counts in bursts, over-dispersed 2- or 4-fold, miss 1.2-15x "
                            "nominal",

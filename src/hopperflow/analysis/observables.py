@@ -318,8 +318,9 @@ def _ratio_se(k: np.ndarray, t: np.ndarray, est: float) -> float:
 def pooled_rate(counts) -> ensemble.PoissonRate:
     """Events per trial over runs, ``counts`` an (events, trials) pair per run, judged by the exact Poisson test
     and by Student t from the runs together (ensemble.PoissonRate; the t only with an event seen): exact for
-    Poisson counts, and the t guards against counts that come in bursts, which the Poisson test alone
-    mistakes for precision (the calibration study's ``poisson`` rows)."""
+    Poisson counts, events that come one at a time.  Counts that come in bursts (over-dispersed) make it miss
+    too often, the t beside it reducing the excess but not removing it (the calibration study's ``poisson``
+    rows); with no event seen it is safe against them too (docs/reproduction.md)."""
     c = np.asarray(counts, float).reshape(-1, 2)
     c = c[np.isfinite(c).all(axis=1) & (c[:, 1] > 0)]
     k, t = c[:, 0], c[:, 1]
