@@ -10,6 +10,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy import stats
 
 from . import ensemble, rank_trend
 from . import observables as obs
@@ -108,9 +109,7 @@ def run_skewness(values) -> float:
     v = v[np.isfinite(v)]
     if v.size < 3 or not np.ptp(v) > 0:
         return math.nan
-    d = v - v.mean()
-    g1 = float((d**3).mean() / (d**2).mean() ** 1.5)
-    return g1 * math.sqrt(v.size * (v.size - 1)) / (v.size - 2)
+    return float(stats.skew(v, bias=False))
 
 
 def most_skewed(skews) -> float:

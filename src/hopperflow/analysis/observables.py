@@ -361,8 +361,7 @@ def poisson_interval(clogs: int, droplets: int, confidence: float = ensemble.CON
     a = 1.0 - confidence
     if clogs == 0:
         return 0.0, -math.log(a) / droplets
-    return (float(stats.chi2.ppf(a / 2, 2 * clogs) / (2 * droplets)),
-            float(stats.chi2.ppf(1 - a / 2, 2 * clogs + 2) / (2 * droplets)))
+    return ensemble.dist_interval(ensemble.PoissonRate(clogs, droplets), confidence)
 
 
 def p_clog_exact(counts, confidence: float = ensemble.CONFIDENCE) -> tuple[float, float]:

@@ -225,6 +225,19 @@ def alpha_rows(spec: dict, rng) -> list[Row]:
     return out
 
 
+def _t_p(x: np.ndarray) -> np.ndarray:
+    """Two-sided Student t p-values of the mean 0, over the last axis (each claim's runs)."""
+    n = x.shape[-1]
+    return 2.0 * stats.t.sf(np.abs(x.mean(-1) / (x.std(-1, ddof=1) / math.sqrt(n))), n - 1)
+
+
+def _trend_p(null: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Two-sided permutation p-values of a trend over the points of ``x`` (ensembles, points, runs), judged on
+    the points' means as the ledger judges it (rank_trend.RankTrend)."""
+    up, down = rank_trend.tail_counts(null, _spearman_rows(x.mean(-1)))
+    return np.minimum(1.0, 2.0 * np.minimum(up, down) / null.size)
+
+
 def ledger_rows(spec: dict, rng) -> list[Row]:
     """The surrogate ledger's family-wise error rate: ``claims`` tested claims (Holm's m), every one at its
     band's edge (the truth on the boundary, so any verdict but unresolved is an error), Holm's procedure at
@@ -246,12 +259,9 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
     errors = dict.fromkeys(names, 0)
 
     def p_of(x, xs_trend):  # the ledger's p-values: Student t, then the trends by permutation
-        mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
-        p = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
+        p = _t_p(x)
         for j, (kp, xt) in enumerate(zip(trends, xs_trend, strict=True)):
-            null = nulls[kp]
-            up, down = rank_trend.tail_counts(null, _spearman_rows(xt.mean(-1)))
-            p[:, j] = np.minimum(1.0, 2.0 * np.minimum(up, down) / null.size)
+            p[:, j] = _trend_p(nulls[kp], xt)
         return p
 
     done = 0
@@ -264,8 +274,7 @@ def ledger_rows(spec: dict, rng) -> list[Row]:
             xt = [draw(rng, m_ * kp, n).reshape(m_, kp, n) for kp in trends]
             ps[f"as the ledger is, skewness {g:g}"] = p_of(x, xt)
         x = rng.standard_normal((m_, k, n))
-        mean, se = x.mean(-1), x.std(-1, ddof=1) / math.sqrt(n)
-        p_t = 2.0 * stats.t.sf(np.abs(mean / se), n - 1)
+        p_t = _t_p(x)
         ps["Student t for every claim"] = p_t
         if boot:
             xb = x[:, :boot]
@@ -308,10 +317,9 @@ def observed_ledger_row(spec: dict, claim_skewness) -> Row:
     while done < m_total:
         m_ = min(20, m_total - done)
         x = np.stack([d(rng, m_, n) for d in draws], axis=1)  # (ensembles, claims, runs)
-        p = 2.0 * stats.t.sf(np.abs(x.mean(-1) / (x.std(-1, ddof=1) / math.sqrt(n))), n - 1)
+        p = _t_p(x)
         for kp in trends:
-            up, down = rank_trend.tail_counts(nulls[kp], _spearman_rows(rng.standard_normal((m_, kp, n)).mean(-1)))
-            p = np.concatenate([p, np.minimum(1.0, 2.0 * np.minimum(up, down) / nulls[kp].size)[:, None]], axis=1)
+            p = np.concatenate([p, _trend_p(nulls[kp], rng.standard_normal((m_, kp, n)))[:, None]], axis=1)
         errors += int(np.count_nonzero(p.min(1) <= alpha / k))
         done += m_
     a = np.abs(skews)
