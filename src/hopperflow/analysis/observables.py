@@ -404,6 +404,17 @@ def avalanche_survival(runs_sizes, sizes=None):
     return s, sf.evaluate(s - 1.0)
 
 
+def avalanche_tail_form(runs_sizes, s_min: int = 1) -> dict:
+    """The form of the avalanche sizes' tail (sizes >= ``s_min``) pooled over runs, ``runs_sizes`` a (sizes,
+    observed) pair per run (``avalanche_sizes``): exponential, power law or stretched exponential by likelihood
+    with the censored stretches counted (analysis.size_tails.tail_form)."""
+    from .size_tails import tail_form
+
+    sizes = np.concatenate([np.asarray(s) for s, _ in runs_sizes]) if runs_sizes else np.zeros(0)
+    seen = np.concatenate([np.asarray(o, bool) for _, o in runs_sizes]) if runs_sizes else np.zeros(0, bool)
+    return tail_form(sizes, seen, s_min)
+
+
 def percentiles_pooled(samples, q=(10, 90)) -> np.ndarray:
     """Percentiles of every run's samples pooled (NaN if none): the g percentiles of the gravity figure."""
     x = np.concatenate([np.asarray(s, float) for s in samples]) if len(samples) else np.zeros(0)
@@ -538,6 +549,12 @@ CATALOGUE = (
     Observable("avalanche survival P(S ≥ s)", "avalanche_sizes, avalanche_survival", "fixed", "1",
                "Kaplan–Meier over every run's avalanches, the stretch after the last clog right-censored "
                "(scipy.stats.ecdf)", "None if no avalanche completed", "pooled over runs", "gravity"),
+    Observable("avalanche tail form", "avalanche_tail_form", "fixed", "1",
+               "exponential, power law or stretched exponential on the sizes ≥ s_min (default 1), each a survival "
+               "function discretised to whole droplets, censored stretches counted; exponential against each "
+               "alternative by likelihood ratio (Vuong; Wilks for the nested stretched exponential), 5% each",
+               "undecided below 10 completed avalanches in the tail", "pooled over runs",
+               "no figure or claim yet (tests/test_size_tails.py)"),
     Observable("exit-count skewness", "count_skewness", "compliance", "1",
                "skewness of steady exits per window holding 10 on average", "NaN below 20 steady exits",
                _MEAN, "gravity, ava; claim 10"),
