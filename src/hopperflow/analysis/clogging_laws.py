@@ -1,0 +1,146 @@
+"""The mean avalanche size against exit width: the published laws fitted by maximum likelihood on the clogs.
+
+At one driving g the runs at exit width w (in droplet diameters) pass T droplets and clog k times.  A clog
+as a Bernoulli trial at each droplet's turn, with probability p, makes the sizes geometric, P(s) = p (1 - p)^s
+with mean <s> = (1 - p)/p, and the censored log-likelihood of every size, the stretch after the last clog
+included, sum_w [k ln p + T ln(1 - p)]: the likelihood of the avalanche sizes themselves (a geometric size's
+depends on its droplets and clogs only), not a fit to binned means.  Its maximum at one width is <s> = T/k,
+observables.mean_avalanche.  Widths where no clog was seen count, as droplets that did not clog.
+
+Laws of <s>(w):
+- Thomas & Durian (PRL 114, 178001, 2015): the fraction of flowing configurations that clog is
+  F = exp[-C (w^a - 1)], and <s> is proportional to 1/F: ln <s> = ln s1 + C (w^a - 1), C > 0, with a free
+  ("thomas_durian") or a = 2, the dimension ("thomas_durian_a2");
+- a critical outlet (Zuriguel et al., PRE 71, 051303, 2005): <s> = A / (w_c - w)^gamma, w_c above every
+  width fitted, gamma > 0 ("critical").
+
+They are compared by AIC = 2 k - 2 ln L (k the law's parameters; the two three-parameter laws differ by
+2 ln L alone); the constants' and the AIC difference's spread come from a bootstrap over whole runs within each
+width (``bootstrap``), the runs being the independent units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+
+@dataclass(frozen=True)
+class Law:
+    name: str
+    params: tuple[str, ...]
+    # ln <s> at widths w from the unconstrained vector v (and the widths' maximum, for w_c's bound)
+    log_mean: object
+    # v from named values, for starting points and to report them
+    unpack: object
+
+
+def _td_log_mean(v, w, _wmax):
+    return v[0] + math.exp(v[1]) * (w ** math.exp(v[2]) - 1.0)
+
+
+def _td2_log_mean(v, w, _wmax):
+    return v[0] + math.exp(v[1]) * (w**2 - 1.0)
+
+
+def _crit_log_mean(v, w, wmax):
+    wc = wmax + math.exp(v[1])
+    return v[0] - math.exp(v[2]) * np.log(wc - w)
+
+
+LAWS = {
+    "thomas_durian": Law("thomas_durian", ("ln_s1", "C", "a"), _td_log_mean,
+                         lambda v, wmax: {"ln_s1": v[0], "C": math.exp(v[1]), "a": math.exp(v[2])}),
+    "thomas_durian_a2": Law("thomas_durian_a2", ("ln_s1", "C"), _td2_log_mean,
+                            lambda v, wmax: {"ln_s1": v[0], "C": math.exp(v[1]), "a": 2.0}),
+    "critical": Law("critical", ("ln_A", "w_c", "gamma"), _crit_log_mean,
+                    lambda v, wmax: {"ln_A": v[0], "w_c": wmax + math.exp(v[1]), "gamma": math.exp(v[2])}),
+}
+
+
+def _counts(points):
+    """(w, k, T) arrays summed over each width's runs from ``points``: width -> list of (clogs, droplets)."""
+    w = np.array(sorted(points), float)
+    k = np.array([sum(c for c, _ in points[x]) for x in sorted(points)], float)
+    t = np.array([sum(d for _, d in points[x]) for x in sorted(points)], float)
+    return w, k, t
+
+
+def log_likelihood(log_mean, k, t) -> float:
+    """sum [k ln p + T ln(1 - p)] with p = 1/(1 + <s>) from ln <s> (k clogs, T droplets passed)."""
+    m = np.asarray(log_mean, float)
+    if not np.all(np.isfinite(m)):
+        return -math.inf
+    log_p = -np.logaddexp(0.0, m)  # ln 1/(1 + e^m)
+    return float(np.sum(k * log_p + t * (m + log_p)))
+
+
+def _starts(name, w, k, t):
+    """Starting vectors from a straight line through the observed ln <s> (clogless widths at T droplets)."""
+    s = np.log(np.maximum(t, 1.0) / np.maximum(k, 1.0))
+    wmax = float(w.max())
+    out = []
+    if name.startswith("thomas_durian"):
+        for a in ((2.0,) if name == "thomas_durian_a2" else (1.0, 2.0, 4.0)):
+            x = w**a - 1.0
+            slope = max(np.polyfit(x, s, 1)[0], 1e-3) if np.ptp(x) > 0 else 1.0
+            v = [float(s[0] - slope * x[0]), math.log(slope)]
+            out.append(v if name == "thomas_durian_a2" else v + [math.log(a)])
+    else:
+        for gap in (0.05, 0.3, 1.0, 3.0):
+            x = -np.log(wmax + gap - w)
+            slope = max(np.polyfit(x, s, 1)[0], 1e-2) if np.ptp(x) > 0 else 1.0
+            out.append([float(np.mean(s - slope * x)), math.log(gap), math.log(slope)])
+    return out
+
+
+def fit(name: str, points: dict) -> dict:
+    """Maximum-likelihood fit of law ``name`` to ``points`` (width -> list of (clogs, droplets) per run):
+    its constants, ln L, AIC and <s> at each width."""
+    law = LAWS[name]
+    w, k, t = _counts(points)
+    wmax = float(w.max())
+
+    def nll(v):
+        ll = log_likelihood(law.log_mean(v, w, wmax), k, t)
+        return -ll if math.isfinite(ll) else 1e300
+
+    best = None
+    for v0 in _starts(name, w, k, t):
+        res = optimize.minimize(nll, v0, method="Nelder-Mead",
+                                options={"xatol": 1e-8, "fatol": 1e-9, "maxiter": 20000, "maxfev": 20000})
+        if best is None or res.fun < best.fun:
+            best = res
+    ll = -float(best.fun)
+    return {"law": name, **law.unpack(best.x, wmax), "loglik": ll, "aic": 2 * len(law.params) - 2 * ll,
+            "widths": w, "mean": np.exp(law.log_mean(best.x, w, wmax)), "converged": bool(best.success)}
+
+
+def compare(points: dict, laws=("thomas_durian", "thomas_durian_a2", "critical")) -> dict:
+    """Every law fitted to the same points, by name, and each AIC's difference from the critical law's
+    (``delta_aic[name]`` = AIC(critical) - AIC(name): > 0 favours ``name``)."""
+    fits = {n: fit(n, points) for n in laws}
+    ref = fits.get("critical")
+    delta = {n: (ref["aic"] - f["aic"]) if ref else math.nan for n, f in fits.items() if n != "critical"}
+    return {"fits": fits, "delta_aic": delta}
+
+
+def bootstrap(points: dict, replicates: int, rng, laws=("thomas_durian", "thomas_durian_a2", "critical")) -> dict:
+    """The comparison refitted on ``replicates`` resamples of whole runs within each width: per law each
+    constant's replicates, and each ``delta_aic``'s."""
+    names = {n: LAWS[n].params for n in laws}
+    out = {"params": {n: {p: [] for p in ps} for n, ps in names.items()},
+           "delta_aic": {n: [] for n in laws if n != "critical"}}
+    for _ in range(replicates):
+        res = {w: [runs[i] for i in rng.integers(0, len(runs), len(runs))] for w, runs in points.items()}
+        c = compare(res, laws)
+        for n, f in c["fits"].items():
+            for p in names[n]:
+                out["params"][n][p].append(f[p] if p in f else math.nan)
+        for n, d in c["delta_aic"].items():
+            out["delta_aic"][n].append(d)
+    return {"params": {n: {p: np.array(v) for p, v in ps.items()} for n, ps in out["params"].items()},
+            "delta_aic": {n: np.array(v) for n, v in out["delta_aic"].items()}}
