@@ -9,7 +9,11 @@ from snakemake.utils import min_version
 min_version("8.0")
 
 
-configfile: "config/config.yaml"
+# the default config only where none is given: a config file of its own (a subset of the scenes, say) is then
+# the whole config, not merged over the default's scenes; stacked files still merge left to right
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
@@ -24,7 +28,10 @@ include: "workflow/rules/docs.smk"
 rule all:
     default_target: True
     input:
-        figure_files(registry.figures_of("all")),
+        figure_files(registry.figures_of("all", config)),
+        # the runs of a scene that no figure reads (a scene of the user's own): `all` makes every scene's work
+        [sweeps.run_file(RESULTS, p) for sc in registry.scenes_without_figure(config)
+         for p in sweeps.scene_points(config, sc)],
 
 
 onsuccess:

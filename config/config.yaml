@@ -22,23 +22,29 @@ resources: {simulate_runtime_min: 30, pack_runtime_min: 10, mem_mb: 1000}
 # docs/generated/scenes.md): the worst |difference| over its margin, either end of the 90% interval, at the
 # probes, with 300-exit runs: gravity 11.3 (<g> +44% at r = 1e-3), alpha 10.2, simpdf 10.2, simpic 1.87,
 # gravtime 35.9; it passes none. Its figures show the paper's trends, not its numbers.
-scenes:
+scenes:   # each scene's runs as sweeps (docs/workflow.md, "Scenes"): a driving and its axes, one value or a list
   chamber: {exit_width: 1.4}
-  simpic: {exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}
-  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 60, snapshot_dt: 5.0}
-  gravtime: {exit_width: 1.4, stiffness: 3.0e-5, rates: [1.0e-3, 1.0e-2, 3.0e-2]}   # simpic's s: the paper's r = 1e-3 curve is that run
-  simpdf: {exit_width: 1.4, stiffness: 1.0e-4, rates: [1.0e-3, 1.0e-2, 3.0e-2]}
+  simpic:
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}}
+    snapshots: {count: 1}
+  intervala:
+    seeds: 1   # the first seed only
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}}
+    snapshots: {count: 60, dt: 5.0}
+  gravtime:   # simpic's s: the paper's r = 1e-3 curve is that run
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-3, 1.0e-2, 3.0e-2], stiffness: 3.0e-5}}
+  simpdf:
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-3, 1.0e-2, 3.0e-2], stiffness: 1.0e-4}}
   gravity:
-    exit_widths: [1.4, 2.0]
-    stiffness: 1.0e-4
-    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
-    g: [0.003, 0.005, 0.01, 0.02, 0.04]
+    sweeps:
+      chamber: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2],
+                stiffness: 1.0e-4}
+      fixed: {driving: fixed, exit_width: [1.4, 2.0], g: [0.003, 0.005, 0.01, 0.02, 0.04]}
   alpha:
-    exit_widths: [1.4, 2.0]
-    stiffness: 1.0e-4
-    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
-    rate: 1.0e-3
-    stiffnesses: [3.0e-5, 1.0e-4, 1.0e-3]
+    sweeps:
+      rates: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2],
+              stiffness: 1.0e-4}
+      stiffnesses: {driving: compliance, exit_width: [1.4, 2.0], rate: 1.0e-3, stiffness: [3.0e-5, 1.0e-4, 1.0e-3]}
 # Speed versus accuracy (snakemake study_accuracy; docs/numerics.md, "Speed versus accuracy").
 # The reference scene at this config's size (150 droplets); config/paper.yaml runs it at 500.
 accuracy:

@@ -33,31 +33,29 @@ scenes:
   # at w/d 2, r = 1e-3; gravtime: the 10th percentile of g at s = 3e-5). The engines are those models'
   # overrides of the engine above.
   simpic:
-    exit_width: 1.4
-    rate: 1.0e-3
-    stiffness: 3.0e-5
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 1.0e-3, stiffness: 3.0e-5}}
+    snapshots: {count: 1}
     compliance: {exits: 600}
     engine: {fastforward: {preconditioner: ilu, reuse_list: true}, integrator: {step: adaptive}}
-  intervala: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4, snapshots: 100, snapshot_dt: 2.0}   # not studied
-  gravtime:
-    exit_width: 1.4
-    stiffness: 3.0e-5   # simpic's s: the paper's r = 1e-3 curve is that run
-    rates: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
+  intervala:   # not studied
+    seeds: 1   # the first seed only
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-4}}
+    snapshots: {count: 100, dt: 2.0}
+  gravtime:   # simpic's s: the paper's r = 1e-3 curve is that run
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2], stiffness: 3.0e-5}}
     seeds: [1, 2, 3, 4, 5, 6]
     engine: &full {hopper: {outlet_length: 5.0, outlet_walls: true}, integrator: {viscous: exact}}
   simpdf:
-    exit_width: 1.4
-    stiffness: 1.0e-4
-    rates: [1.0e-3, 1.0e-2, 3.0e-2]
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-3, 1.0e-2, 3.0e-2], stiffness: 1.0e-4}}
     engine:   # adaptive_outlet
       fastforward: {preconditioner: ilu, reuse_list: true}
       hopper: {outlet_length: 5.0, outlet_walls: true}
       integrator: {step: adaptive}
   gravity:
-    exit_widths: [1.4, 2.0]
-    stiffness: 1.0e-4
-    rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1]
-    g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+    sweeps:
+      chamber: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 1.0e-1],
+                stiffness: 1.0e-4}
+      fixed: {driving: fixed, exit_width: [1.4, 2.0], g: [0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]}
     engine: &exact_adaptive_outlet
       fastforward: {preconditioner: ilu, reuse_list: true}
       hopper: {outlet_length: 5.0, outlet_walls: true}
@@ -66,11 +64,11 @@ scenes:
     fixed:
       engine: {integrator: {viscous: lagged}}
   alpha:
-    exit_widths: [1.4, 2.0]
-    stiffness: 1.0e-4
-    rates: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2]
-    rate: 1.0e-3
-    stiffnesses: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]
+    sweeps:
+      rates: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2],
+              stiffness: 1.0e-4}
+      stiffnesses: {driving: compliance, exit_width: [1.4, 2.0], rate: 1.0e-3,
+                    stiffness: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3]}
     engine: *full
 # Speed versus accuracy at the paper's size (snakemake study_accuracy --configfile config/paper.yaml):
 # the issue's reference scene, 500 droplets, tighter reference and longer statistical runs than config.yaml.

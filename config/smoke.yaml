@@ -11,15 +11,33 @@ compliance: {exits: 25, transient_exits: 10, max_time: 2.0e+4}
 fixed: {exits: 40, transient_exits: 5, clogs: 3, max_time: 4000.0}
 experiments: {data_dir: null, bootstrap: 50}   # data_dir: a folder of user data (config/README.md)
 resources: {simulate_runtime_min: 10, pack_runtime_min: 5, mem_mb: 500}
-scenes:
+scenes:   # each scene's runs as sweeps (docs/workflow.md, "Scenes"): a driving and its axes, one value or a list
   chamber: {exit_width: 1.4}
-  simpic: {exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-3}
-  intervala: {exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3, snapshots: 40, snapshot_dt: 5.0}
-  gravtime: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
-  simpdf: {exit_width: 1.4, stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2]}
-  gravity: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], g: [0.01, 0.05]}
-  alpha: {exit_widths: [1.4, 2.0], stiffness: 1.0e-3, rates: [1.0e-2, 3.0e-2], rate: 1.0e-2,
-          stiffnesses: [1.0e-3, 3.0e-3]}
+  simpic:
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 1.0e-2, stiffness: 1.0e-3}}
+    snapshots: {count: 1}
+  intervala:
+    seeds: 1   # the first seed only
+    sweeps: {run: {driving: compliance, exit_width: 1.4, rate: 3.0e-2, stiffness: 1.0e-3}}
+    snapshots: {count: 40, dt: 5.0}
+  gravtime:
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-2, 3.0e-2], stiffness: 1.0e-3}}
+  simpdf:
+    sweeps: {rates: {driving: compliance, exit_width: 1.4, rate: [1.0e-2, 3.0e-2], stiffness: 1.0e-3}}
+  gravity:
+    sweeps:
+      chamber: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-2, 3.0e-2], stiffness: 1.0e-3}
+      fixed: {driving: fixed, exit_width: [1.4, 2.0], g: [0.01, 0.05]}
+  alpha:
+    sweeps:
+      rates: {driving: compliance, exit_width: [1.4, 2.0], rate: [1.0e-2, 3.0e-2], stiffness: 1.0e-3}
+      stiffnesses: {driving: compliance, exit_width: [1.4, 2.0], rate: 1.0e-2, stiffness: [1.0e-3, 3.0e-3]}
+  clogging:   # beyond the paper, tiny: its files and figures, not its physics (clogs told within 20 time units)
+    sweeps:
+      g_low: {driving: fixed, exit_width: [0.9, 1.0, 1.1, 1.2], g: 0.005}
+      g_high: {driving: fixed, exit_width: [0.9, 1.0, 1.1, 1.2], g: 0.01}
+    engine: {clog: {quiet_time: 20.0, v_max: 1.0e-3}}
+    fixed: {exits: 40, transient_exits: 5, clogs: 4, max_time: 3000.0}
 # speed/accuracy study (snakemake study_accuracy): a tiny grid, for the tests
 accuracy:
   exit_width: 1.4

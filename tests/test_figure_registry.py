@@ -40,22 +40,41 @@ def test_options_of_one_name_are_one_option():
 
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_captions_inputs_and_options_resolve_for_every_config(configfile):
-    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
-    cfg.update(yaml.safe_load((ROOT / configfile).read_text()))  # as snakemake merges them: section by section
+    cfg = yaml.safe_load((ROOT / configfile).read_text())  # a config given is the whole config (the Snakefile)
     for f in registry.configured_figures(cfg):
         text = f.render_caption(cfg)
         assert "{" not in text and text.strip(), f.name
     for s in registry.SUMMARIES.values():
-        assert s.inputs(cfg, "results"), s.name
-        s.command_options(cfg)
+        if s.configured(cfg):
+            assert s.inputs(cfg, "results"), s.name
+            s.command_options(cfg)
 
 
 def test_scene_summaries_read_scenes_with_runs():
     """A summary built from a scene's runs names a scene sweeps knows (an unknown one would plan no runs)."""
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
-    for name in sweeps.RUN_SCENES:
+    assert sweeps.run_scenes(cfg) == ["simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha"]
+    for name in sweeps.run_scenes(cfg):
         runs = {sweeps.run_file("results", p) for p in sweeps.scene_points(cfg, name)}
         assert set(registry.SUMMARIES[name].inputs(cfg, "results")) == runs
+
+
+def test_a_config_with_some_scenes_draws_only_their_figures():
+    """A scene left out of the config: its figure (and, for gravity and alpha both, the experimental figures
+    that read their runs) is not drawn; studies stay as configured."""
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    for gone in ("chamber", "simpic", "intervala", "gravtime", "simpdf", "alpha"):
+        del cfg["scenes"][gone]
+    drawn = set(registry.figures_of("all", cfg))
+    assert drawn == {"gravity", "ava", "intervalhist", "phase", "intervalfitting"}
+    for f in registry.configured_figures(cfg):
+        assert "{" not in f.render_caption(cfg), f.name
+    del cfg["scenes"]["gravity"]
+    cfg["scenes"]["mine"] = {"sweeps": {"g": {"driving": "fixed", "exit_width": [1.4, 2.0], "g": 0.01}}}
+    assert registry.figures_of("all", cfg) == []  # a scene of no figure: its runs, no paper figure
+    assert {p.name for p in sweeps.all_points(cfg)} == {f"fixed/w{w}_g0.01_seed{k}" for w in (1.4, 2) for k in (1, 2)}
+    cfg["experiments"]["data_dir"] = "examples/experiments"  # user data: the experimental figures again
+    assert set(registry.figures_of("all", cfg)) == {"ava", "intervalhist", "phase", "intervalfitting"}
 
 
 def test_every_study_has_a_table():

@@ -104,3 +104,56 @@ def test_writing_a_default_value_forks_no_run():
 def test_gravtime_runs_every_seed_of_its_scene():
     cfg = _cfg(gravtime={"seeds": [1, 2, 3]})
     assert {p.seed for p in sweeps.scene_points(cfg, "gravtime")} == {1, 2, 3}
+
+
+def test_a_sweep_is_the_product_of_its_axes_or_its_points_listed():
+    cfg = copy.deepcopy(BASE)
+    cfg["scenes"]["mine"] = {"sweeps": {
+        "grid": {"driving": "fixed", "exit_width": [1.4, 1.6, 1.8], "g": [0.01, 0.1]},
+        "listed": {"driving": "compliance", "points": [{"exit_width": 1.5, "rate": 1e-2, "stiffness": 1e-3},
+                                                        {"exit_width": 2.5, "rate": 3e-2, "stiffness": 1e-3}]}},
+        "seeds": [7]}
+    names = [p.name for p in sweeps.scene_points(cfg, "mine")]
+    assert names == [f"fixed/w{w}_g{g}_seed7" for w in (1.4, 1.6, 1.8) for g in (0.01, 0.1)] + [
+        "compliance/w1.5_r0.01_s0.001_seed7", "compliance/w2.5_r0.03_s0.001_seed7"]
+    sweeps.validate_points(cfg)
+    assert sweeps.scene_axis(cfg, "mine", "exit_width") == [1.4, 1.5, 1.6, 1.8, 2.5]
+    assert sweeps.scene_axis(cfg, "mine", "stiffness") == 1e-3 and sweeps.scene_axis(cfg, "mine", "g", "grid") == [
+        0.01, 0.1]
+    assert sweeps.run_scenes(cfg)[-1] == "mine"  # after the paper's, in the config's order
+
+
+def test_a_point_two_sweeps_share_is_one_run_and_seeds_can_be_the_first_n():
+    alpha = sweeps.scene_points(BASE, "alpha")  # w 1.4 and 2, r 1e-2 at s 1e-3 is in both sweeps
+    assert len(alpha) == len(set(alpha)) == 2 * (2 + 2 - 1) * len(BASE["seeds"])
+    cfg = copy.deepcopy(BASE)
+    cfg["seeds"] = [5, 6, 7]
+    cfg["scenes"]["gravtime"]["seeds"] = 2
+    assert {p.seed for p in sweeps.scene_points(cfg, "gravtime")} == {5, 6}
+    assert [p.seed for p in sweeps.scene_points(cfg, "intervala")] == [5]  # seeds: 1 in the smoke config
+
+
+def test_snapshots_make_a_scenes_own_tagged_points():
+    pt = sweeps.scene_points(BASE, "intervala")[0]
+    assert pt.tag == "intervala" and pt.name.startswith("compliance/intervala_")
+    run = sweeps.engine_config(BASE, pt)["run"]
+    assert run["transient_snapshots"] == 40 and run["transient_snapshot_dt"] == 5.0
+    simpic = sweeps.engine_config(BASE, sweeps.scene_points(BASE, "simpic")[0])["run"]
+    assert simpic["transient_snapshots"] == 1 and "transient_snapshot_dt" not in simpic
+
+
+@pytest.mark.parametrize("sweep, message", [
+    ({"driving": "fixed", "exit_width": 1.4, "g": 0.01, "rate": 1e-3},
+     r"^scenes\.mine\.sweeps\.s: rate is not an axis of fixed runs \(they take exit_width, g\)$"),
+    ({"driving": "compliance", "exit_width": 1.4, "rate": 1e-3},
+     r"^scenes\.mine\.sweeps\.s: compliance runs need stiffness \(a value or a list\), or points$"),
+    ({"driving": "fixed", "exit_width": 1.4, "points": [{"exit_width": 1.4, "g": 0.01}]},
+     r"^scenes\.mine\.sweeps\.s: give either its axes \(exit_width\) or its points, not both$"),
+    ({"driving": "fixed", "points": [{"exit_width": 1.4}]},
+     r"^scenes\.mine\.sweeps\.s\.points\[0\]: each point gives exactly exit_width, g \(got exit_width\)$"),
+])
+def test_a_sweep_without_its_drivings_axes_is_refused_naming_it(sweep, message):
+    cfg = copy.deepcopy(BASE)
+    cfg["scenes"]["mine"] = {"sweeps": {"s": sweep}}
+    with pytest.raises(ConfigError, match=message):
+        sweeps.validate_points(cfg)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import copy_workflow, snakemake
+from conftest import assert_same_data, copy_workflow, snakemake
 
 from hopperflow.figures import registry
 
@@ -72,10 +72,10 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
 def test_bad_config_stops_before_any_job(tmp_path):
     d = copy_workflow(tmp_path)
     cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
-    cfg["scenes"]["gravity"]["rates"] = [-1.0]
+    cfg["scenes"]["gravity"]["sweeps"]["chamber"]["rate"] = [-1.0]
     (d / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
     out = snakemake(d, "-n", "--configfile", "config/bad.yaml", check=False)
-    assert out.returncode != 0 and "rates" in out.stdout + out.stderr
+    assert out.returncode != 0 and "scenes.gravity.sweeps.chamber.rate[0]" in out.stdout + out.stderr
     cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
     cfg["engine"]["integrator"]["dt"] = 0.0
     (d / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
@@ -87,10 +87,31 @@ def test_bad_config_stops_before_any_job(tmp_path):
     assert not (d / "results").exists()
 
 
+def test_a_config_of_some_scenes_plans_only_theirs(tmp_path):
+    """A config with the gravity scene and one of its own: their runs, the gravity and experimental figures, no
+    other scene's runs or figures, and no claims target (the ledger reads five scenes)."""
+    d = copy_workflow(tmp_path)
+    cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
+    cfg["scenes"] = {"gravity": cfg["scenes"]["gravity"],
+                     "mine": {"sweeps": {"grid": {"driving": "fixed", "exit_width": [1.4, 1.6], "g": 0.1}},
+                              "fixed": {"clogs": 1}}}
+    (d / "config/some.yaml").write_text(yaml.safe_dump(cfg))
+    jobs = _planned(snakemake(d, "-n", "--configfile", "config/some.yaml").stdout)
+    sims = sorted(o for r, o in jobs if r == "simulate")
+    mine = [o for o in sims if "_g0.1_" in o]
+    assert len(sims) == 2 * (2 + 2) + 2 and len(mine) == 2, sims  # gravity: 2 w x (2 r + 2 g); mine 2 w
+    assert all(re.search(r"w1\.[46]_g0\.1_seed1_v[0-9a-f]{8}\.nc$", o) for o in mine), mine  # its own stop rule
+    figs = sorted(r for r, _ in jobs if r.startswith("fig_"))
+    assert figs == ["fig_ava", "fig_gravity", "fig_intervalfitting", "fig_intervalhist", "fig_phase"], figs
+    out = snakemake(d, "-n", "claims", "--configfile", "config/some.yaml", check=False)
+    assert out.returncode != 0 and "No rule to produce claims" in out.stdout + out.stderr
+    assert not (d / "results").exists()
+
+
 def test_workflow_config_reads_numbers_refuses_repeats_and_names_the_key_in_one_line(tmp_path):
     d = copy_workflow(tmp_path)
     (d / "config/numbers.yaml").write_text("compliance: {exits: 25, transient_exits: 10, max_time: 2e4}\n"
-                                           "scenes:\n  simpic: {exit_width: 1.4, rate: 1e-2, stiffness: 1E-3}\n")
+                                           "scenes:\n  simpic: {sweeps: {run: {rate: 1e-2, stiffness: 1E-3}}}\n")
     out = snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/numbers.yaml", check=False)
     assert out.returncode == 0, out.stderr[-2000:]
     (d / "config/dup.yaml").write_text("seeds: [1]\nseeds: [2]\n")
@@ -157,8 +178,8 @@ def test_report_has_every_figure_with_its_caption(smoke_dir):
         html = " ".join(z.read("report/report.html").decode().replace("\\n", " ").split())  # captions' line breaks
     for f in FIGURES:
         assert f'"rule": "fig_{f}"' in html
-    alpha = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())["scenes"]["alpha"]
-    assert f"against s at r = {alpha['rate']}, for exit widths {alpha['exit_widths']}" in html  # filled from config
+    alpha = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())["scenes"]["alpha"]["sweeps"]
+    assert f"against s at r = {alpha['stiffnesses']['rate']}, for exit widths {alpha['rates']['exit_width']}" in html
 
 
 def _planned(out: str) -> list[tuple[str, str]]:
@@ -205,7 +226,7 @@ def test_a_config_never_touches_another_configs_results(smoke_dir):
 
 def test_changing_one_sweep_point_reruns_only_it_and_its_dependents(smoke_dir):
     cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
-    cfg["scenes"]["gravtime"]["rates"] = [1.0e-2, 5.0e-2]  # was [1e-2, 3e-2]
+    cfg["scenes"]["gravtime"]["sweeps"]["rates"]["rate"] = [1.0e-2, 5.0e-2]  # was [1e-2, 3e-2]
     jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "touched")).stdout)
     rules = sorted(r for r, _ in jobs)
     assert rules == sorted(["point_config", "simulate", "summary", "fig_gravtime", "all"]), jobs
@@ -220,8 +241,8 @@ def test_a_scene_engine_override_reruns_only_that_scenes_points(smoke_dir):
     jobs = _planned(snakemake(smoke_dir, "-n", "--configfile", _edited(smoke_dir, cfg, "outlet")).stdout)
     assert sorted({r for r, _ in jobs}) == ["all", "fig_gravtime", "point_config", "simulate", "summary"], jobs
     sim = sorted(o for r, o in jobs if r == "simulate")  # gravtime's points, renamed; no packing (outlet keys)
-    assert len(sim) == len(cfg["scenes"]["gravtime"]["rates"]) and all(re.search(r"_seed1_v[0-9a-f]{8}\.nc$", o)
-                                                                        for o in sim), sim
+    rates = cfg["scenes"]["gravtime"]["sweeps"]["rates"]["rate"]
+    assert len(sim) == len(rates) and all(re.search(r"_seed1_v[0-9a-f]{8}\.nc$", o) for o in sim), sim
     assert [o for r, o in jobs if r == "summary"] == ["results/smoke/summaries/gravtime.nc"]
     # a droplets override settles its own packings first
     cfg["scenes"]["gravtime"]["engine"] = {"droplets": {"n": 30}}
@@ -312,3 +333,18 @@ def test_the_paper_config_plans_eight_seeds_of_every_sweep_point_with_the_ensemb
     assert a_eng["hopper"]["outlet_length"] == 5.0 and a_eng["fastforward"] == {"enabled": True}
     simpic = next(pt for pt in all_points(cfg) if pt.tag == "simpic")
     assert engine_config(cfg, simpic)["run"]["exits"] == 600  # its figure's 553-exit window whole
+
+
+@pytest.mark.parametrize("name", ["gravity", "alpha"])
+def test_a_summary_does_not_depend_on_the_order_of_its_runs(smoke_dir, name):
+    """The sweeps list a scene's points sweep by sweep; a summary groups its runs by point, seeds in order, so the
+    order its inputs come in (the layout of the config's sweeps) changes no value."""
+    from hopperflow import sweeps
+
+    cfg = yaml.safe_load((smoke_dir / "config/smoke.yaml").read_text())
+    s = registry.SUMMARIES[name]
+    runs = [str(smoke_dir / sweeps.run_file("results/smoke", p)) for p in sweeps.scene_points(cfg, name)]
+    options = {o.name: o.type(o.from_config(cfg)) for o in s.options}
+    by_name = sorted(runs, key=lambda f: f.rsplit("/", 1)[1])  # every point's seeds still in order
+    assert by_name != runs
+    assert_same_data(s.summarize(by_name, **options), smoke_dir / f"results/smoke/summaries/{name}.nc")

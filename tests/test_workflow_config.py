@@ -20,9 +20,11 @@ def test_strings_that_yaml_1_2_reads_as_numbers_become_numbers():
 
 def test_a_snakemake_loaded_config_with_exponents_passes_the_schema(tmp_path):
     cfg = yaml.safe_load(SMOKE.read_text())  # as Snakemake loads it: YAML 1.1
-    cfg["scenes"]["simpic"]["rate"] = "1e-2"
+    cfg["scenes"]["simpic"]["sweeps"]["run"]["rate"] = "1e-2"
+    cfg["scenes"]["gravity"]["sweeps"]["fixed"]["g"] = ["1e-2", "5E-2"]
     out = workflow_config.prepare(cfg, [SMOKE], SCHEMA)
-    assert out["scenes"]["simpic"]["rate"] == 0.01
+    assert out["scenes"]["simpic"]["sweeps"]["run"]["rate"] == 0.01
+    assert out["scenes"]["gravity"]["sweeps"]["fixed"]["g"] == [0.01, 0.05]
 
 
 def test_repeated_keys_and_empty_files_are_refused(tmp_path):
@@ -39,11 +41,19 @@ def test_repeated_keys_and_empty_files_are_refused(tmp_path):
 def test_each_schema_problem_is_one_line_naming_its_key():
     cfg = yaml.safe_load(SMOKE.read_text())
     cfg["bogus"] = 1
-    cfg["scenes"]["gravity"]["rates"] = ["abc", -1.0]
+    cfg["scenes"]["gravity"]["sweeps"]["chamber"]["rate"] = ["abc", -1.0]
+    cfg["scenes"]["gravity"]["sweeps"]["fixed"]["driving"] = "fixd"
+    cfg["scenes"]["gravity"]["rates"] = [1.0e-3]  # the layout before sweeps
+    cfg["scenes"]["intervala"]["snapshots"].pop("dt")
+    del cfg["scenes"]["alpha"]["sweeps"]["rates"]
     errors = workflow_config.schema_errors(cfg, SCHEMA)
     assert "(top level): Additional properties are not allowed ('bogus' was unexpected)" in errors
-    assert any(e.startswith("scenes.gravity.rates[0]: 'abc' is not of type 'number'") for e in errors)
-    assert any(e.startswith("scenes.gravity.rates[1]:") for e in errors)
+    assert any(e.startswith("scenes.gravity.sweeps.chamber.rate[0]: 'abc' is not of type 'number'") for e in errors)
+    assert any(e.startswith("scenes.gravity.sweeps.chamber.rate[1]:") for e in errors)
+    assert "scenes.gravity.sweeps.fixed.driving: 'fixd' is not one of ['compliance', 'fixed']" in errors
+    assert "scenes.gravity: Additional properties are not allowed ('rates' was unexpected)" in errors
+    assert "scenes.intervala.snapshots: 'dt' is a required property" in errors
+    assert "scenes.alpha.sweeps: 'rates' is a required property" in errors
     assert all("\n" not in e and len(e) < 260 for e in errors)
 
 

@@ -273,10 +273,10 @@ def estimate(cfg: dict, runs: list, exact_over_lagged: float = EXACT_OVER_LAGGED
 def job_groups(cfg: dict) -> dict[str, str]:
     """Each simulation point's job group: the first scene (in the workflow's order) that reads it, its fixed-g
     points a group of their own ("gravity, fixed g")."""
-    from .sweeps import RUN_SCENES, scene_points
+    from .sweeps import run_scenes, scene_points
 
     out: dict[str, str] = {}
-    for scene in RUN_SCENES:
+    for scene in run_scenes(cfg):
         for pt in scene_points(cfg, scene):
             out.setdefault(pt.name, scene + (", fixed g" if pt.kind == "fixed" else ""))
     return out

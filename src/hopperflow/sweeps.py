@@ -2,11 +2,15 @@
 
 The workflow config (config/*.yaml) has an ``engine`` section (hopperflow's
 own parameter format, shared by every run), ``seeds``, the stop rules of
-the ``compliance`` and ``fixed`` runs, and one entry per scene (figure)
-naming the parameter points it needs.  Every point becomes one simulation
-job writing one NetCDF; a point shared by several scenes (same exit width,
-r, s or g, seed) has one file and runs once.  Scenes that must store more
-than exits and g samples (snapshots) get their own, tagged, points.
+the ``compliance`` and ``fixed`` runs, and the scenes (figures) it draws, a
+subset of them or all.  A scene that reads runs declares them as data: its
+``sweeps``, each a driving kind and its axes (``exit_width``, ``rate`` and
+``stiffness`` under compliance; ``exit_width`` and ``g`` at fixed g), every
+axis one value or a list, combined as a product, or its ``points`` listed
+one by one.  Every point (times each seed) becomes one simulation job
+writing one NetCDF; a point shared by several scenes (same exit width, r, s
+or g, seed) has one file and runs once.  Scenes that must store more than
+exits and g samples (``snapshots``) get their own, tagged, points.
 
 A scene may carry its own ``engine`` mapping (merged over the top-level
 ``engine``, section by section), its own ``seeds`` and its own ``compliance``
@@ -24,18 +28,34 @@ from __future__ import annotations
 import copy
 import functools
 import hashlib
+import itertools
 import json
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
 
-# the scenes whose figures read simulation runs (scene_points); which figures read them is in figures/registry.py
-RUN_SCENES = ("simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
+# the paper's scenes in the workflow's order (a point read by several scenes is costed to the first); a config's
+# other scenes follow in the order it lists them.  Which figures read which scene is in figures/registry.py
+PAPER_SCENES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
+# each driving's axes, in the order a sweep's product runs through them
+DRIVING_AXES = {"compliance": ("exit_width", "rate", "stiffness"), "fixed": ("exit_width", "g")}
+
+
+def scenes(cfg: dict) -> list[str]:
+    """The scenes this config defines, the paper's first in the workflow's order."""
+    mine = list(cfg.get("scenes") or {})
+    return [s for s in PAPER_SCENES if s in mine] + [s for s in mine if s not in PAPER_SCENES]
+
+
+def run_scenes(cfg: dict) -> list[str]:
+    """The scenes of this config that read simulation runs (those with ``sweeps``)."""
+    return [s for s in scenes(cfg) if cfg["scenes"][s].get("sweeps")]
 
 
 def experiment_points(cfg: dict) -> list[Point]:
     """Default data of the experimental figures: every compliance run of the sweeps, one experiment each."""
-    pts = {p for f in ("gravity", "alpha") for p in scene_points(cfg, f) if p.kind == "compliance"}
+    pts = {p for f in ("gravity", "alpha") if f in run_scenes(cfg) for p in scene_points(cfg, f)
+           if p.kind == "compliance"}
     return sorted(pts)
 
 
@@ -129,7 +149,11 @@ def scene_stops(cfg: dict, scene: str, kind: str) -> dict:
 
 
 def scene_seeds(cfg: dict, scene: str) -> list[int]:
-    return list(cfg["scenes"][scene].get("seeds") or cfg["seeds"])
+    """A scene's seeds: its own list, the first n of the config's (``seeds: n``), else the config's."""
+    own = cfg["scenes"][scene].get("seeds")
+    if isinstance(own, int) and not isinstance(own, bool):
+        return list(cfg["seeds"])[:own]
+    return list(own or cfg["seeds"])
 
 
 @functools.lru_cache(maxsize=256)
@@ -192,66 +216,63 @@ def run_variant(cfg: dict, scene: str, kind: str) -> str:
 def _variants(cfg: dict) -> dict[str, tuple[dict, dict]]:
     """Every run variant in use -> (its engine config, its stop rules); "" for the top level's."""
     out = {kind: {"": (merge_config(cfg["engine"], {}), cfg[kind])} for kind in ("compliance", "fixed")}
-    for scene in RUN_SCENES:
+    for scene in run_scenes(cfg):
         for kind in out:
             out[kind][run_variant(cfg, scene, kind)] = (scene_engine(cfg, scene, kind),
                                                         scene_stops(cfg, scene, kind))
     return out
 
 
-def _compliance(w, r, s, seeds, tag="", variant=("", "")):
-    return [Point("compliance", float(w), int(k), rate=float(r), stiffness=float(s), tag=tag, variant=variant[0],
-                  packing_variant=variant[1]) for k in seeds]
+def _as_list(v) -> list:
+    return list(v) if isinstance(v, (list, tuple)) else [v]
 
 
-def _fixed(w, g, seeds, variant=("", "")):
-    return [Point("fixed", float(w), int(k), g=float(g), variant=variant[0], packing_variant=variant[1])
-            for k in seeds]
+def sweep_combinations(sweep: dict) -> list[dict[str, float]]:
+    """A sweep's parameter combinations (axis -> value, without seeds): its ``points`` as listed, else the
+    product of its axes in DRIVING_AXES order (the first axis slowest)."""
+    axes = DRIVING_AXES[sweep["driving"]]
+    if sweep.get("points") is not None:
+        return [{a: float(pt[a]) for a in axes} for pt in sweep["points"]]
+    return [dict(zip(axes, map(float, combo))) for combo in itertools.product(*(_as_list(sweep[a]) for a in axes))]
 
 
 def scene_points(cfg: dict, figure: str) -> list[Point]:
-    """The simulation points one figure reads (none for the chamber schematic)."""
-    if figure not in RUN_SCENES:
-        return _no_points(figure)
-    sc = cfg["scenes"][figure]
-    seeds = scene_seeds(cfg, figure)
-    cv = (run_variant(cfg, figure, "compliance"), packing_variant(cfg, figure, "compliance"))
-    fv = (run_variant(cfg, figure, "fixed"), packing_variant(cfg, figure, "fixed"))
-    if figure == "intervala":  # one drawn run; simpic runs every seed for claim 1 and its figure draws the first
-        seeds = seeds[:1]
-    if figure in ("simpic", "intervala"):
-        return _compliance(sc["exit_width"], sc["rate"], sc["stiffness"], seeds, tag=figure, variant=cv)
-    if figure in ("gravtime", "simpdf"):
-        pts = []
-        for r in sc["rates"]:
-            pts += _compliance(sc["exit_width"], r, sc["stiffness"], seeds, variant=cv)
-        return pts
-    if figure == "gravity":
-        pts = []
-        for w in sc["exit_widths"]:
-            for r in sc["rates"]:
-                pts += _compliance(w, r, sc["stiffness"], seeds, variant=cv)
-            for g in sc["g"]:
-                pts += _fixed(w, g, seeds, variant=fv)
-        return pts
-    pts = []  # alpha
-    for w in sc["exit_widths"]:
-        for r in sc["rates"]:
-            pts += _compliance(w, r, sc["stiffness"], seeds, variant=cv)
-        for s in sc["stiffnesses"]:
-            pts += _compliance(w, sc["rate"], s, seeds, variant=cv)
-    return sorted(set(pts))
-
-
-def _no_points(figure: str) -> list[Point]:
-    if figure == "chamber":
+    """The simulation points one scene reads, sweep by sweep in the config's order, seeds innermost; none for a
+    scene without sweeps (the chamber schematic)."""
+    sc = (cfg.get("scenes") or {}).get(figure)
+    if sc is None:
+        raise KeyError(figure)
+    if not sc.get("sweeps"):
         return []
-    raise KeyError(figure)
+    seeds = scene_seeds(cfg, figure)
+    tag = figure if sc.get("snapshots") else ""
+    out: dict[Point, None] = {}  # ordered and without repeats: a point two sweeps share runs once
+    for sweep in sc["sweeps"].values():
+        kind = sweep["driving"]
+        v, pv = run_variant(cfg, figure, kind), packing_variant(cfg, figure, kind)
+        for c in sweep_combinations(sweep):
+            for k in seeds:
+                if kind == "compliance":
+                    pt = Point(kind, c["exit_width"], int(k), rate=c["rate"], stiffness=c["stiffness"], tag=tag,
+                               variant=v, packing_variant=pv)
+                else:
+                    pt = Point(kind, c["exit_width"], int(k), g=c["g"], tag=tag, variant=v, packing_variant=pv)
+                out.setdefault(pt)
+    return list(out)
+
+
+def scene_axis(cfg: dict, scene: str, axis: str, sweep: str | None = None):
+    """The values a scene's points (or one sweep's) take on one axis, sorted: one number where they share one,
+    else the list (for captions and figure options)."""
+    sweeps_ = cfg["scenes"][scene]["sweeps"]
+    chosen = [sweeps_[sweep]] if sweep else list(sweeps_.values())
+    vals = sorted({c[axis] for sw in chosen for c in sweep_combinations(sw) if axis in c})
+    return vals[0] if len(vals) == 1 else vals
 
 
 def all_points(cfg: dict) -> list[Point]:
     pts = set()
-    for scene in RUN_SCENES:
+    for scene in run_scenes(cfg):
         pts.update(scene_points(cfg, scene))
     return sorted(pts)
 
@@ -272,19 +293,18 @@ def engine_config(cfg: dict, point: Point) -> dict:
     else:
         extra["driving"] = {"mode": "fixed", "g": point.g}
         extra["run"]["clogs"] = stop["clogs"]
-    if point.tag == "simpic":
-        extra["run"]["transient_snapshots"] = 1
-    elif point.tag == "intervala":
-        sc = cfg["scenes"]["intervala"]
-        extra["run"]["transient_snapshots"] = sc["snapshots"]
-        extra["run"]["transient_snapshot_dt"] = sc["snapshot_dt"]
+    if point.tag:  # the scene's snapshots of the transient
+        snaps = cfg["scenes"][point.tag]["snapshots"]
+        extra["run"]["transient_snapshots"] = snaps["count"]
+        if snaps.get("dt") is not None:
+            extra["run"]["transient_snapshot_dt"] = snaps["dt"]
     return merge_config(engine, extra)
 
 
 def _packing_engines(cfg: dict) -> dict[str, dict]:
     """Every packing variant in use -> an engine config it is settled with ("" for the top level's)."""
     out = {"": merge_config(cfg["engine"], {})}
-    for scene in ("chamber", *RUN_SCENES):
+    for scene in scenes(cfg):
         for kind in (None, "compliance", "fixed"):
             out.setdefault(packing_variant(cfg, scene, kind), scene_engine(cfg, scene, kind))
     for engine in study_model_engines(cfg).values():
@@ -307,8 +327,9 @@ def chamber_packing(cfg: dict) -> str:
 def packings(cfg: dict) -> dict[str, tuple[float, int, str]]:
     """Every packing the config needs: name -> (exit width, seed, packing variant)."""
     pk = {(p.exit_width, p.seed, p.packing_variant) for p in all_points(cfg)}
-    pk.add((float(cfg["scenes"]["chamber"]["exit_width"]), scene_seeds(cfg, "chamber")[0],
-            packing_variant(cfg, "chamber")))
+    if "chamber" in scenes(cfg):
+        pk.add((float(cfg["scenes"]["chamber"]["exit_width"]), scene_seeds(cfg, "chamber")[0],
+                packing_variant(cfg, "chamber")))
     acc = cfg.get("accuracy")  # the speed/accuracy study starts from the top level's packings
     if acc:
         pk.update((float(acc["exit_width"]), int(s), "") for s in acc["seeds"])
@@ -350,9 +371,36 @@ def check_override(override, where: str, point_keys: bool = True) -> None:
         raise ConfigError("\n".join(errs))
 
 
+def check_sweeps(cfg: dict) -> None:
+    """Each sweep names its driving's axes and no other: every one of them (a value or a list) or ``points``
+    listing them, not both; the schema has checked each value's type."""
+    errs = []
+    for scene in scenes(cfg):
+        for name, sw in (cfg["scenes"][scene].get("sweeps") or {}).items():
+            where, axes = f"scenes.{scene}.sweeps.{name}", DRIVING_AXES[sw["driving"]]
+            given = [a for a in ("exit_width", "rate", "stiffness", "g") if a in sw]
+            wrong = [a for a in given if a not in axes]
+            if wrong:
+                errs.append(f"{where}: {', '.join(wrong)} is not an axis of {sw['driving']} runs (they take "
+                            f"{', '.join(axes)})")
+            if sw.get("points") is not None:
+                if given:
+                    errs.append(f"{where}: give either its axes ({', '.join(given)}) or its points, not both")
+                for i, pt in enumerate(sw["points"]):
+                    if sorted(pt) != sorted(axes):
+                        errs.append(f"{where}.points[{i}]: each point gives exactly {', '.join(axes)} "
+                                    f"(got {', '.join(pt) or 'nothing'})")
+            elif missing := [a for a in axes if a not in sw]:
+                errs.append(f"{where}: {sw['driving']} runs need {', '.join(missing)} (a value or a list), or "
+                            "points")
+    if errs:
+        raise ConfigError("\n".join(errs))
+
+
 def validate_points(cfg: dict) -> None:
     """Validate each scene's engine override and every point's engine config now, before any job runs."""
-    for scene in ("chamber", *RUN_SCENES):
+    check_sweeps(cfg)
+    for scene in scenes(cfg):
         for kind in (None, "compliance", "fixed"):
             sec = cfg["scenes"][scene] if kind is None else cfg["scenes"][scene].get(kind) or {}
             if sec.get("engine") is None:

@@ -1,26 +1,25 @@
 # The claims ledger: the paper's claims judged from the stored figure summaries (hopperflow claims; rules and
 # thresholds in hopperflow.analysis.claims). Not part of `all`: snakemake --cores all claims.
-from hopperflow.analysis.claims import SUMMARIES as CLAIM_SUMMARIES
-
-
 CLAIMS_COMMAND = _invocation("claims")
 
 
-rule claims:
-    input:
-        [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
-    output:
-        csv=f"{RESULTS}/claims.csv",
-        md=f"{FIGDIR}/claims.md",
-        pdf=f"{FIGDIR}/claims.pdf",
-        png=f"{FIGDIR}/claims.png",
-    params:
-        command=CLAIMS_COMMAND,
-    log:
-        f"{LOGS}/claims.log",
-    localrule: True
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow claims {input} -o {output.csv} --markdown {output.md} --figure {output.pdf} "
-        "--command {params.command:q} > {log} 2>&1"
+if LEDGER:
+
+    rule claims:
+        input:
+            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
+        output:
+            csv=f"{RESULTS}/claims.csv",
+            md=f"{FIGDIR}/claims.md",
+            pdf=f"{FIGDIR}/claims.pdf",
+            png=f"{FIGDIR}/claims.png",
+        params:
+            command=CLAIMS_COMMAND,
+        log:
+            f"{LOGS}/claims.log",
+        localrule: True
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow claims {input} -o {output.csv} --markdown {output.md} --figure {output.pdf} "
+            "--command {params.command:q} > {log} 2>&1"

@@ -50,6 +50,10 @@ except (OSError, ValueError) as exc:
 # per-job logs and Snakemake benchmark files inside the config's results, beside the runs they record
 LOGS, BENCH = os.path.join(RESULTS, "logs"), os.path.join(RESULTS, "benchmarks")
 POINTS = {p.name: p for p in sweeps.all_points(config)}
+# the paper's claims ledger needs every scene it reads: a config with a subset of them has no claims target
+from hopperflow.analysis.claims import SUMMARIES as CLAIM_SUMMARIES
+
+LEDGER = all(registry.SUMMARIES[s].configured(config) for s in CLAIM_SUMMARIES)
 PACKINGS = sweeps.packings(config)  # name -> (exit width, seed, packing variant)
 
 

@@ -29,36 +29,38 @@ rule docs_table:
         "-o {output} > {log} 2>&1"
 
 
-rule docs_claims:
-    input:
-        [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
-    output:
-        "docs/generated/claims.md",
-    params:
-        command=_invocation("docs"),  # the command line that ran, as typed (common.smk)
-    log:
-        f"{LOGS}/docs/claims.log",
-    localrule: True
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow claims {input} --markdown {output} --command {params.command:q} > {log} 2>&1"
+if LEDGER:  # the ledger, and P_clog's estimates from the gravity scene
+
+    rule docs_claims:
+        input:
+            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
+        output:
+            "docs/generated/claims.md",
+        params:
+            command=_invocation("docs"),  # the command line that ran, as typed (common.smk)
+        log:
+            f"{LOGS}/docs/claims.log",
+        localrule: True
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow claims {input} --markdown {output} --command {params.command:q} > {log} 2>&1"
 
 
-rule docs_p_clog:
-    input:
-        f"{RESULTS}/summaries/gravity.nc",
-    output:
-        "docs/generated/p_clog.md",
-    params:
-        command=_invocation("docs"),
-    log:
-        f"{LOGS}/docs/p_clog.log",
-    localrule: True
-    conda:
-        "../envs/hopperflow.yaml"
-    shell:
-        "hopperflow observables --p-clog {input} -o {output} --command {params.command:q} > {log} 2>&1"
+    rule docs_p_clog:
+        input:
+            f"{RESULTS}/summaries/gravity.nc",
+        output:
+            "docs/generated/p_clog.md",
+        params:
+            command=_invocation("docs"),
+        log:
+            f"{LOGS}/docs/p_clog.log",
+        localrule: True
+        conda:
+            "../envs/hopperflow.yaml"
+        shell:
+            "hopperflow observables --p-clog {input} -o {output} --command {params.command:q} > {log} 2>&1"
 
 
 rule docs_observables:
@@ -93,6 +95,5 @@ rule docs:
     input:
         [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
         ["docs/generated/calibration.md"] if config.get("calibration") else [],
-        "docs/generated/claims.md",
-        "docs/generated/p_clog.md",
+        ["docs/generated/claims.md", "docs/generated/p_clog.md"] if LEDGER else [],
         "docs/generated/observables.md",

@@ -201,7 +201,7 @@ for STUDY in registry.configured_studies(config):
             f"study_{STUDY.name}"
         input:
             f"{RESULTS}/studies/{STUDY.name}.csv",
-            figure_files(registry.figures_of(f"study_{STUDY.name}")),
+            figure_files(registry.figures_of(f"study_{STUDY.name}", config)),
 
 
 # ---- calibration of the interval methods (hopperflow.studies.calibration) ------------------------
@@ -224,7 +224,8 @@ if config.get("calibration"):
             "../scripts/write_config.py"
 
     # the surrogate ledger at the observed skewness reads the real ledger: then the study follows the runs
-    CAL_CLAIMS = [f"{RESULTS}/claims.csv"] if config["calibration"].get("ledger", {}).get("observed") else []
+    CAL_CLAIMS = ([f"{RESULTS}/claims.csv"] if LEDGER and config["calibration"].get("ledger", {}).get("observed")
+                  else [])
 
     rule study_calibration:
         input:

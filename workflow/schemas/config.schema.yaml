@@ -44,6 +44,65 @@ definitions:
     items: {type: integer, minimum: 0}
     minItems: 1
     uniqueItems: true
+  axis:
+    description: one value or a list of them (each keyword applies to its own type)
+    type: [number, array]
+    exclusiveMinimum: 0
+    items: {type: number, exclusiveMinimum: 0}
+    minItems: 1
+  sweep:
+    description: runs of one driving, its axes (compliance exit_width, rate, stiffness; fixed exit_width, g)
+      each one value or a list, combined as a product; or its points listed one by one
+    type: object
+    additionalProperties: false
+    required: [driving]
+    properties:
+      driving: {enum: [compliance, fixed]}
+      exit_width: {$ref: "#/definitions/axis"}
+      rate: {$ref: "#/definitions/axis"}
+      stiffness: {$ref: "#/definitions/axis"}
+      g: {$ref: "#/definitions/axis"}
+      points:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            exit_width: {$ref: "#/definitions/width"}
+            rate: {$ref: "#/definitions/posnum"}
+            stiffness: {$ref: "#/definitions/posnum"}
+            g: {$ref: "#/definitions/posnum"}
+  scene_seeds:
+    description: the scene's own seeds, or n for the first n of the config's
+    type: [array, integer]
+    minimum: 1
+    items: {type: integer, minimum: 0}
+    minItems: 1
+    uniqueItems: true
+  scene:
+    description: a scene that reads runs, its sweeps by name (hopperflow.sweeps)
+    type: object
+    additionalProperties: false
+    required: [sweeps]
+    properties:
+      sweeps:
+        type: object
+        minProperties: 1
+        additionalProperties: {$ref: "#/definitions/sweep"}
+      snapshots:
+        description: droplet snapshots of the transient (count, and dt between them); its points are the
+          scene's own
+        type: object
+        additionalProperties: false
+        required: [count]
+        properties:
+          count: {type: integer, minimum: 1}
+          dt: {$ref: "#/definitions/posnum"}
+      engine: {$ref: "#/definitions/engine_override"}
+      seeds: {$ref: "#/definitions/scene_seeds"}
+      compliance: {$ref: "#/definitions/scene_runs"}
+      fixed: {$ref: "#/definitions/scene_runs"}
 properties:
   # where they are absent: results/<name> and figures/<name>, the name that of the config files
   # (hopperflow.workflow_config.output_folders)
@@ -263,9 +322,12 @@ properties:
       compliance: {$ref: "#/definitions/stop_override"}
       fixed: {$ref: "#/definitions/stop_override"}
   scenes:
+    description: the scenes (figures) this config draws, any subset; a figure whose scene is absent is not a
+      target. A scene that reads runs declares them in its sweeps (hopperflow.sweeps); the paper's scenes add
+      what their figures need
     type: object
-    additionalProperties: false
-    required: [chamber, simpic, intervala, gravtime, simpdf, gravity, alpha]
+    minProperties: 1
+    additionalProperties: {$ref: "#/definitions/scene"}
     properties:
       chamber:
         type: object
@@ -274,71 +336,24 @@ properties:
         properties:
           exit_width: {$ref: "#/definitions/width"}
           engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-      simpic:
-        type: object
-        additionalProperties: false
-        required: [exit_width, rate, stiffness]
-        properties:
-          exit_width: {$ref: "#/definitions/width"}
-          rate: {$ref: "#/definitions/posnum"}
-          stiffness: {$ref: "#/definitions/posnum"}
-          engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/scene_runs"}
-          fixed: {$ref: "#/definitions/scene_runs"}
-      intervala:
-        type: object
-        additionalProperties: false
-        required: [exit_width, rate, stiffness, snapshots, snapshot_dt]
-        properties:
-          exit_width: {$ref: "#/definitions/width"}
-          rate: {$ref: "#/definitions/posnum"}
-          stiffness: {$ref: "#/definitions/posnum"}
-          snapshots: {type: integer, minimum: 2}
-          snapshot_dt: {$ref: "#/definitions/posnum"}
-          engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/scene_runs"}
-          fixed: {$ref: "#/definitions/scene_runs"}
-      gravtime: &rate_sweep
-        type: object
-        additionalProperties: false
-        required: [exit_width, stiffness, rates]
-        properties:
-          exit_width: {$ref: "#/definitions/width"}
-          stiffness: {$ref: "#/definitions/posnum"}
-          rates: {$ref: "#/definitions/rates"}
-          engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/scene_runs"}
-          fixed: {$ref: "#/definitions/scene_runs"}
-      simpdf: *rate_sweep
-      gravity:
-        type: object
-        additionalProperties: false
-        required: [exit_widths, stiffness, rates, g]
-        properties:
-          exit_widths: {type: array, items: {$ref: "#/definitions/width"}, minItems: 1}
-          stiffness: {$ref: "#/definitions/posnum"}
-          rates: {$ref: "#/definitions/rates"}
-          g: {$ref: "#/definitions/rates"}
-          engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/scene_runs"}
-          fixed: {$ref: "#/definitions/scene_runs"}
-      alpha:
-        type: object
-        additionalProperties: false
-        required: [exit_widths, stiffness, rates, rate, stiffnesses]
-        properties:
-          exit_widths: {type: array, items: {$ref: "#/definitions/width"}, minItems: 1}
-          stiffness: {$ref: "#/definitions/posnum"}
-          rates: {$ref: "#/definitions/rates"}
-          rate: {$ref: "#/definitions/posnum"}
-          stiffnesses: {$ref: "#/definitions/rates"}
-          engine: {$ref: "#/definitions/engine_override"}
-          seeds: {$ref: "#/definitions/seeds"}
-          compliance: {$ref: "#/definitions/scene_runs"}
-          fixed: {$ref: "#/definitions/scene_runs"}
+          seeds: {$ref: "#/definitions/scene_seeds"}
+      simpic:   # one snapshot at the transient's end, drawn from the first seed
+        allOf: [{$ref: "#/definitions/scene"}, {required: [snapshots]}]
+      intervala:   # a film of the transient
+        allOf:
+          - {$ref: "#/definitions/scene"}
+          - required: [snapshots]
+            properties: {snapshots: {required: [count, dt], properties: {count: {minimum: 2}}}}
+      gravtime: {$ref: "#/definitions/scene"}
+      simpdf: {$ref: "#/definitions/scene"}
+      gravity: {$ref: "#/definitions/scene"}
+      alpha:   # panel (a) against r at one s (sweep rates), panel (b) against s at one r (sweep stiffnesses)
+        allOf:
+          - {$ref: "#/definitions/scene"}
+          - properties:
+              sweeps:
+                required: [rates, stiffnesses]
+                properties:
+                  rates: {properties: {stiffness: {$ref: "#/definitions/posnum"}}}
+                  stiffnesses: {properties: {rate: {$ref: "#/definitions/posnum"}}}
 required: [compliance, fixed, scenes]

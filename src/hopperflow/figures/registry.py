@@ -47,6 +47,15 @@ class Summary:
     options: tuple[Option, ...] = ()
     input_kind: str | None = "run"  # what its inputs are (preflight.TITLES); None: any experiment data
     module: str = "hopperflow.summaries"  # where summarize_<name> is
+    # the scenes whose runs (or packing) it reads, any one of which configures it; () for the experiments'
+    # summary, configured by user data or by the scenes its default data come from (sweeps.experiment_points)
+    scenes: tuple[str, ...] = ()
+
+    def configured(self, cfg: dict) -> bool:
+        """Whether this config makes the summary: one of its scenes is there (or its user data)."""
+        if not self.scenes:
+            return bool((cfg.get("experiments") or {}).get("data_dir")) or bool(sweeps.experiment_points(cfg))
+        return any(s in (cfg.get("scenes") or {}) for s in self.scenes)
 
     @property
     def path(self) -> str:
@@ -96,21 +105,35 @@ class Figure:
         """Report categories of its PDF and PNG."""
         return ("Studies", "Studies") if isinstance(self.reads, Study) else ("Figures", "Figures (PNG)")
 
+    def configured(self, cfg: dict) -> bool:
+        """Whether this config draws it: its study configured, or the scene(s) its summary reads present."""
+        return self.reads.configured(cfg)
+
     def render_caption(self, cfg: dict) -> str:
         return self.caption.format_map(caption_context(cfg))
 
 
 def caption_context(cfg: dict) -> dict:
-    """What captions may name: the workflow config, its engine section in full (defaults filled in),
-    and where the experimental figures' data come from."""
+    """What captions may name: the workflow config, its engine section in full (defaults filled in), the values
+    each scene's points take on each axis (``axes[scene][axis]``, and per sweep ``sweep_axes[scene][sweep][axis]``:
+    one number, or the sorted list), and where the experimental figures' data come from."""
     from ..params import load_params
 
     data_dir = cfg["experiments"]["data_dir"]
     data = (f"user data in {data_dir}" if data_dir
             else "the compliance runs of the gravity and alpha scenes, with those scenes' engine settings "
                  "(each run one experiment; labelled simulation)")
-    return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data,
-            "chamber_engine": load_params(sweeps.scene_engine(cfg, "chamber")).as_dict()}  # with its own override
+    run = sweeps.run_scenes(cfg)
+    axes = {sc: {a: sweeps.scene_axis(cfg, sc, a) for a in AXES} for sc in run}
+    sweep_axes = {sc: {sw: {a: sweeps.scene_axis(cfg, sc, a, sw) for a in AXES} for sw in cfg["scenes"][sc]["sweeps"]}
+                  for sc in run}
+    chamber = ({"chamber_engine": load_params(sweeps.scene_engine(cfg, "chamber")).as_dict()}  # its own override
+               if "chamber" in sweeps.scenes(cfg) else {})
+    return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data, "axes": axes,
+            "sweep_axes": sweep_axes, **chamber}
+
+
+AXES = ("exit_width", "rate", "stiffness", "g")
 
 
 # ---- summaries --------------------------------------------------------------------------
@@ -127,19 +150,27 @@ def _chamber_packing(cfg: dict, results: str) -> list[str]:
 
 BOOTSTRAP = Option("bootstrap", int, "resamples for alpha's spread over the x_min choice",
                    lambda cfg: cfg["experiments"]["bootstrap"], default=50)
-ALPHA_OPTIONS = (Option("rate", float, "the fixed r of panel (b)", lambda cfg: cfg["scenes"]["alpha"]["rate"]),
+ALPHA_OPTIONS = (Option("rate", float, "the fixed r of panel (b)",
+                        lambda cfg: sweeps.scene_axis(cfg, "alpha", "rate", "stiffnesses")),
                  Option("stiffness", float, "the fixed s of panel (a)",
-                        lambda cfg: cfg["scenes"]["alpha"]["stiffness"]),
+                        lambda cfg: sweeps.scene_axis(cfg, "alpha", "stiffness", "rates")),
                  BOOTSTRAP)
 
+# the clogging laws' refits are dear: 200 resamples of whole runs, fixed before the runs
+LAWS_BOOTSTRAP = Option("laws_bootstrap", int, "resamples of whole runs for the clogging laws' constants",
+                        lambda cfg: 200, default=200)
+
 SUMMARIES = {s.name: s for s in (
-    Summary("chamber", _chamber_packing, one_input=True, input_kind="packing"),
-    Summary("simpic", _scene_runs("simpic")),
-    Summary("intervala", _scene_runs("intervala"), one_input=True),
-    Summary("gravtime", _scene_runs("gravtime")),
-    Summary("simpdf", _scene_runs("simpdf"), options=(BOOTSTRAP,)),
-    Summary("gravity", _scene_runs("gravity")),
-    Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS),
+    Summary("chamber", _chamber_packing, one_input=True, input_kind="packing", scenes=("chamber",)),
+    Summary("simpic", _scene_runs("simpic"), scenes=("simpic",)),
+    Summary("intervala", _scene_runs("intervala"), one_input=True, scenes=("intervala",)),
+    Summary("gravtime", _scene_runs("gravtime"), scenes=("gravtime",)),
+    Summary("simpdf", _scene_runs("simpdf"), options=(BOOTSTRAP,), scenes=("simpdf",)),
+    Summary("gravity", _scene_runs("gravity"), scenes=("gravity",)),
+    Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS, scenes=("alpha",)),
+    # beyond the paper: clogging against exit width and g (hopperflow.summaries_clogging)
+    Summary("clogging", _scene_runs("clogging"), options=(LAWS_BOOTSTRAP,), module="hopperflow.summaries_clogging",
+            scenes=("clogging",)),
     # the experimental-analysis figures: user data if configured, else every compliance run of the sweeps
     Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,), input_kind=None,
             module="hopperflow.experiment_summary"),
@@ -163,47 +194,74 @@ W/d = {chamber_engine[hopper][channel_width]:g}, with the settled packing
 sample-chamber schematic (Methods)."""),
     Figure("simpic", SUMMARIES["simpic"], """\
 Droplets at the end of the initial transient (the first seed's run), coloured
-by the time (times r) after which each exits: w/d = {scenes[simpic][exit_width]},
-r = {scenes[simpic][rate]},
-s = {scenes[simpic][stiffness]}. The power-law exponent
+by the time (times r) after which each exits: w/d = {axes[simpic][exit_width]},
+r = {axes[simpic][rate]},
+s = {axes[simpic][stiffness]}. The power-law exponent
 α of the run's exit-interval distribution is in the panel title. Counterpart of the
 paper's Fig. simpic (α ≈ 1.7 there)."""),
     Figure("intervala", SUMMARIES["intervala"], """\
 The definition of Δt: two snapshots of one run, each just before one of two
 successive exits, the exiting droplet in red
-(r = {scenes[intervala][rate]},
-s = {scenes[intervala][stiffness]}). Counterpart of the
+(r = {axes[intervala][rate]},
+s = {axes[intervala][stiffness]}). Counterpart of the
 paper's Δt schematic."""),
     Figure("gravtime", SUMMARIES["gravtime"], """\
-The driving g against normalised time r t for r = {scenes[gravtime][rates]}
-at s = {scenes[gravtime][stiffness]}, w/d =
-{scenes[gravtime][exit_width]} (first seed; the legend gives the largest g of
+The driving g against normalised time r t for r = {axes[gravtime][rate]}
+at s = {axes[gravtime][stiffness]}, w/d =
+{axes[gravtime][exit_width]} (first seed; the legend gives the largest g of
 every seed's run, mean ± standard deviation). Rising
 stretches are clogs. Counterpart of the paper's Fig. gravtime."""),
     Figure("simpdf", SUMMARIES["simpdf"], """\
-P(Δt) with Δt normalised by r, for r = {scenes[simpdf][rates]}
-at s = {scenes[simpdf][stiffness]} (seeds pooled), with the
+P(Δt) with Δt normalised by r, for r = {axes[simpdf][rate]}
+at s = {axes[simpdf][stiffness]} (seeds pooled), with the
 maximum-likelihood power-law tail fit (x_min by KS distance; with several seeds
 its 95% bootstrap interval over runs in the legend) and an exponential
 fit. Counterpart of the paper's Fig. simpdf (exponential / intermediate /
 power law, α = 6.5 and 2.1 there)."""),
     Figure("gravity", SUMMARIES["gravity"], """\
 (a) Symbols: time-averaged g against the imposed flux r (s =
-{scenes[gravity][stiffness]}) with bars from the 10th to the
+{axes[gravity][stiffness]}) with bars from the 10th to the
 90th percentile of g; lines: the mean flux of fixed-g runs (flowing time only), drawn
 between the measured g only (claim 4a of the ledger extends the lowest segment below them).
 (b) Clogging probability per droplet from the fixed-g runs, P_clog = clogs /
 droplets passed over every seed (the droplets after a run's last clog
 counted: censored data), with its exact 95% Poisson interval (open
 triangles: the 95% upper bound where no clog was seen). Exit widths
-{scenes[gravity][exit_widths]}. Counterpart of the paper's Fig. gravity."""),
+{axes[gravity][exit_width]}. Counterpart of the paper's Fig. gravity."""),
     Figure("alpha", SUMMARIES["alpha"], """\
 Power-law exponent α of P(Δt): (a) against r at s =
-{scenes[alpha][stiffness]}, (b) against s at r =
-{scenes[alpha][rate]}, for exit widths
-{scenes[alpha][exit_widths]}. Error bars: the larger of
+{sweep_axes[alpha][rates][stiffness]}, (b) against s at r =
+{sweep_axes[alpha][stiffnesses][rate]}, for exit widths
+{axes[alpha][exit_width]}. Error bars: the larger of
 the fit's standard error and the spread over seeds. Counterpart of the paper's
 Fig. alpha."""),
+    Figure("clogsurvival", SUMMARIES["clogging"], """\
+Beyond the paper. Kaplan–Meier survival P(S ≥ s) of the avalanche sizes
+(droplets between clogs, the stretch after a run's last clog censored), every
+run of a point pooled, one panel per fixed g = {axes[clogging][g]}; the legend
+gives each tail's form by likelihood ratio (exponential unless a power law or
+a stretched exponential fits better at p < 0.05). A straight line on these
+axes is the exponential tail of Zuriguel et al. (PRE 71, 051303, 2005) and
+Janda et al. (EPL 84, 44002, 2008)."""),
+    Figure("clogmean", SUMMARIES["clogging"], """\
+Beyond the paper. Mean avalanche size ⟨s⟩ (droplets passed over clogs,
+every run summed) against exit width w/d = {axes[clogging][exit_width]} at
+each g, with its 95% interval over runs; lines: the Thomas–Durian law ln ⟨s⟩ =
+ln s1 + C((w/d)^a − 1) (PRL 114, 178001, 2015; a free and a = 2) and a
+critical outlet ⟨s⟩ = A/(w_c − w)^γ (Zuriguel et al. 2005), each fitted by
+likelihood on the clogs themselves and compared by AIC in the summary."""),
+    Figure("clogcollapse", SUMMARIES["clogging"], """\
+Beyond the paper. (a) ⟨s⟩ against w/d over w*, the width where each g's
+Thomas–Durian fit (a = 2) reaches ⟨s⟩ = 100: curves that fall on one another
+say the force enters only through w*. (b) w* against the deformation δ = g R²/F0,
+the fraction by which one droplet pressed on a wall by its own driving force is
+deformed, the softness variable of Hong et al. (PRE 96, 062605, 2017), with
+the 95% bootstrap interval of C carried to w*."""),
+    Figure("clogarch", SUMMARIES["clogging"], """\
+Beyond the paper. Droplets in the arch that blocks the exit at each clog,
+the mean over each run's clogs averaged over runs, with its 95% interval,
+against w/d at each g. The mean arch grows with the exit in To, Lai & Pak's
+2D hopper of disks (PRL 86, 71, 2001)."""),
     Figure("ava", SUMMARIES["experiments"], """\
 Cumulative exits against time (top) and histograms of exits per window,
 the window holding 10 exits on average, with their skewness (bottom), for
@@ -252,17 +310,23 @@ passes, is ringed."""),
 
 
 def configured_figures(cfg: dict) -> list[Figure]:
-    """The figures a workflow config can draw: all but those of studies it does not configure."""
-    return [f for f in FIGURES.values() if not isinstance(f.reads, Study) or f.reads.configured(cfg)]
+    """The figures a workflow config can draw: those whose scene (or study) it configures."""
+    return [f for f in FIGURES.values() if f.configured(cfg)]
+
+
+def scenes_without_figure(cfg: dict) -> list[str]:
+    """The config's run scenes that no summary reads (a user's own): their runs are targets by themselves."""
+    read = {sc for s in SUMMARIES.values() for sc in s.scenes}
+    return [sc for sc in sweeps.run_scenes(cfg) if sc not in read]
 
 
 def configured_studies(cfg: dict) -> list[Study]:
     return [s for s in STUDIES.values() if s.configured(cfg)]
 
 
-def figures_of(group: str) -> list[str]:
-    """Names of the figures a target draws ("all" or "study_<study>")."""
-    return [f.name for f in FIGURES.values() if f.group == group]
+def figures_of(group: str, cfg: dict | None = None) -> list[str]:
+    """Names of the figures a target draws ("all" or "study_<study>"), under ``cfg`` those it configures."""
+    return [f.name for f in FIGURES.values() if f.group == group and (cfg is None or f.configured(cfg))]
 
 
 def summary_options() -> list[Option]:

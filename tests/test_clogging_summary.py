@@ -1,0 +1,99 @@
+"""The clogging scene's summary (summaries_clogging.py) on run files whose clogs are drawn from a known law."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from hopperflow.analysis import clogging_laws as cl
+from hopperflow.analysis import observables as obs
+from hopperflow.summaries_clogging import summarize_clogging
+
+GS = (0.005, 0.01, 0.02)
+WIDTHS = (1.2, 1.4, 1.6, 1.8, 2.0)
+SEEDS = (1, 2, 3, 4)
+
+
+def ln_mean(w, g):
+    """A Thomas-Durian law whose constant C grows with g (a larger force clogs less)."""
+    return math.log(2.0) + 40.0 * g * (w**2 - 1.0)
+
+
+def _run_file(path, rng, w, g, seed, droplets=3000):
+    """A fixed-g run file as the engine writes its clog record: geometric sizes between clogs until ``droplets``
+    have passed (the last stretch censored), an arch of 2 to 4 droplets at each clog."""
+    p = 1.0 / (1.0 + math.exp(ln_mean(w, g)))
+    sizes = []
+    while sum(sizes) < droplets:
+        sizes.append(int(rng.geometric(p)) - 1)
+    sizes = sizes[:-1]
+    cfg = {"driving": {"mode": "fixed", "g": g}, "hopper": {"exit_width": w}, "run": {"seed": seed}}
+    ds = xr.Dataset({"exit_time": ("exit", np.arange(droplets, dtype=float)),
+                     "clog_exits": ("clog", np.array(sizes, np.int64)),
+                     "arch_size": ("clog", rng.integers(2, 5, len(sizes)).astype(np.int64))},
+                    attrs={"config": yaml.safe_dump(cfg), "stop_reason": "exits"})
+    ds.to_netcdf(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("clogging")
+    rng = np.random.default_rng(9)
+    return [_run_file(d / f"w{w}_g{g}_seed{k}.nc", rng, w, g, k) for g in GS for w in WIDTHS for k in SEEDS]
+
+
+def test_the_summary_reads_every_point_from_the_observables(runs):
+    s = summarize_clogging([str(p) for p in runs], laws_bootstrap=20)
+    assert list(s.g.values) == list(GS) and list(s.exit_width.values) == list(WIDTHS)
+    assert np.allclose(s.deformation.values, GS)  # g R^2 / F0 at R = 1
+    for i, g in enumerate(GS):
+        for j, w in enumerate(WIDTHS):
+            mine = [str(p) for p in runs if f"w{w}_g{g}_" in str(p)]
+            counts = [obs.clog_counts(xr.load_dataset(f)) for f in mine]
+            k, t = sum(c for c, _ in counts), sum(d for _, d in counts)
+            assert s.mean_avalanche.values[i, j] == pytest.approx(t / k)
+            assert s.p_clog.values[i, j] == pytest.approx(k / t)
+            assert 2.0 <= s.arch_size.values[i, j] <= 4.0
+            sizes = np.concatenate([obs.avalanche_sizes(xr.load_dataset(f))[0] for f in mine])
+            # P(S >= 1) = 1 - P(S = 0): every avalanche is at risk at size 0, the censored ones too
+            assert s.avalanche_survival.values[i, j, 0] == pytest.approx(1.0 - np.mean(sizes == 0))
+    # geometric sizes: the tail is called exponential nearly everywhere (5% tests, 15 points)
+    assert (s.tail_form.values == "exponential").sum() >= 12
+
+
+def test_the_laws_are_fitted_per_g_as_clogging_laws_fits_them(runs):
+    s = summarize_clogging([str(p) for p in runs], laws_bootstrap=20)
+    for i, g in enumerate(GS):
+        pts = {w: [obs.clog_counts(xr.load_dataset(str(p))) for p in runs if f"w{w}_g{g}_" in str(p)]
+               for w in WIDTHS}
+        want = cl.fit("thomas_durian_a2", pts)
+        assert s.law_thomas_durian_a2_C.values[i] == pytest.approx(want["C"])
+        assert s.law_thomas_durian_a2_C.values[i] == pytest.approx(40.0 * g, rel=0.25)
+        lo, hi = s.law_thomas_durian_a2_C_ci_low.values[i], s.law_thomas_durian_a2_C_ci_high.values[i]
+        assert lo <= want["C"] <= hi
+        assert np.isfinite(s.law_thomas_durian_a2_delta_aic.values[i])
+    curve = s.law_mean_avalanche.sel(law="thomas_durian_a2").values
+    assert np.all(np.diff(curve, axis=1) > 0)  # <s> rises with the width along each fitted curve
+
+
+def test_compliance_runs_are_refused(tmp_path, runs):
+    ds = xr.load_dataset(runs[0])
+    ds.attrs["config"] = yaml.safe_dump({"driving": {"mode": "compliance", "rate": 1e-3, "stiffness": 1e-4}})
+    ds.to_netcdf(tmp_path / "c.nc")
+    with pytest.raises(ValueError, match="fixed-g runs only"):
+        summarize_clogging([str(tmp_path / "c.nc")])
+
+
+@pytest.mark.parametrize("name", ["clogsurvival", "clogmean", "clogcollapse", "clogarch"])
+def test_the_scenes_figures_draw_their_fits_readably(runs, name):
+    from test_figures_readable import unreadable
+
+    from hopperflow.figures import draw
+
+    s = summarize_clogging([str(p) for p in runs], laws_bootstrap=20)
+    fig = draw(name, s)
+    assert sum(len(ax.lines) + len(ax.collections) for ax in fig.axes) > 0
+    assert unreadable(fig) == []
