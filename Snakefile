@@ -9,11 +9,9 @@ from snakemake.utils import min_version
 min_version("8.0")
 
 
-# the default config only where none is given: a config file of its own (a subset of the scenes, say) is then
-# the whole config, not merged over the default's scenes; stacked files still merge left to right
-if not workflow.overwrite_configfiles:
-
-    configfile: "config/config.yaml"
+# the default config, under any given with --configfile (Snakemake merges them over it, mapping by mapping; a
+# scene set to null is dropped: hopperflow.workflow_config.prepare)
+configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"

@@ -1,4 +1,4 @@
-# Smoke configuration: tiny hoppers and few exits, for the tests (about a minute on 2 cores).
+# Smoke configuration: tiny hoppers and few exits, for the tests (minutes on 2 cores).
 # Trends are not expected to be right at this size; files and figures are.
 engine:
   droplets: {n: 40}

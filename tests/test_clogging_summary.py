@@ -77,6 +77,23 @@ def test_the_laws_are_fitted_per_g_as_clogging_laws_fits_them(runs):
         assert np.isfinite(s.law_thomas_durian_a2_delta_aic.values[i])
     curve = s.law_mean_avalanche.sel(law="thomas_durian_a2").values
     assert np.all(np.diff(curve, axis=1) > 0)  # <s> rises with the width along each fitted curve
+    # w*, where the a = 2 fit reaches <s> = 100, and its interval from each resample's own fit
+    from hopperflow.summaries_clogging import w_star
+
+    for i, g in enumerate(GS):
+        want = math.sqrt(1.0 + (math.log(100.0) - math.log(2.0)) / (40.0 * g))
+        assert s.law_w_star.values[i] == pytest.approx(float(w_star(s.law_thomas_durian_a2_ln_s1.values[i],
+                                                                     s.law_thomas_durian_a2_C.values[i])))
+        assert s.law_w_star.values[i] == pytest.approx(want, rel=0.1)
+        assert s.law_w_star_ci_low.values[i] <= s.law_w_star.values[i] <= s.law_w_star_ci_high.values[i]
+
+
+def test_one_run_per_width_leaves_the_laws_intervals_undefined(tmp_path):
+    rng = np.random.default_rng(4)
+    one = [str(_run_file(tmp_path / f"w{w}.nc", rng, w, 0.01, 1)) for w in WIDTHS]
+    s = summarize_clogging(one, laws_bootstrap=10)
+    assert np.isfinite(s.law_thomas_durian_a2_C.values).all()
+    assert np.isnan(s.law_thomas_durian_a2_C_ci_low.values).all() and np.isnan(s.law_w_star_ci_low.values).all()
 
 
 def test_compliance_runs_are_refused(tmp_path, runs):

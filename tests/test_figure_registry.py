@@ -40,7 +40,8 @@ def test_options_of_one_name_are_one_option():
 
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_captions_inputs_and_options_resolve_for_every_config(configfile):
-    cfg = yaml.safe_load((ROOT / configfile).read_text())  # a config given is the whole config (the Snakefile)
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg.update(yaml.safe_load((ROOT / configfile).read_text()))  # as snakemake merges them: section by section
     for f in registry.configured_figures(cfg):
         text = f.render_caption(cfg)
         assert "{" not in text and text.strip(), f.name

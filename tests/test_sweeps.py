@@ -10,6 +10,7 @@ from hopperflow import sweeps
 from hopperflow.params import ConfigError
 
 BASE = yaml.safe_load(open("config/smoke.yaml"))
+BASE["scenes"].pop("clogging")  # the paper's scenes alone (the clogging scene runs a model of its own)
 
 
 def _cfg(**scene_settings):
@@ -155,5 +156,31 @@ def test_snapshots_make_a_scenes_own_tagged_points():
 def test_a_sweep_without_its_drivings_axes_is_refused_naming_it(sweep, message):
     cfg = copy.deepcopy(BASE)
     cfg["scenes"]["mine"] = {"sweeps": {"s": sweep}}
+    with pytest.raises(ConfigError, match=message):
+        sweeps.validate_points(cfg)
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["scenes"]["simpdf"]["sweeps"]["rates"].update(driving="fixed", g=0.01, rate=None),
+     r"^scenes\.simpdf\.sweeps: its figure reads compliance runs \(got fixed\)$"),
+    (lambda c: c["scenes"]["gravity"]["sweeps"].pop("fixed"),
+     r"^scenes\.gravity\.sweeps: its figure reads compliance and fixed runs \(got compliance\)$"),
+    (lambda c: c["scenes"]["intervala"]["sweeps"]["run"].update(rate=[1e-2, 3e-2]),
+     r"^scenes\.intervala\.sweeps: its figure draws one point \(got 2\)$"),
+    (lambda c: c["scenes"]["intervala"].update(seeds=[1, 2]),
+     r"^scenes\.intervala\.seeds: its figure draws one run \(give seeds: 1\)$"),
+    (lambda c: c["scenes"]["alpha"]["sweeps"]["stiffnesses"].update(rate=[1e-2, 3e-2]),
+     r"^scenes\.alpha\.sweeps\.stiffnesses\.rate: one value \(the panel's fixed rate\)$"),
+    (lambda c: c["scenes"]["gravtime"].update(seeds=3),
+     r"^scenes\.gravtime\.seeds = 3: the config has only 1 seeds to take the first of$"),
+    (lambda c: c["scenes"].update({"my scene": c["scenes"]["gravtime"]}),
+     r"^scenes\.my scene: a scene's name is letters, digits and underscores, from a letter$"),
+])
+def test_a_paper_scene_whose_sweeps_its_figure_cannot_read_is_refused(edit, message):
+    cfg = copy.deepcopy(BASE)
+    edit(cfg)
+    for sw in cfg["scenes"]["simpdf"]["sweeps"].values():
+        if sw.get("rate", 0) is None:
+            del sw["rate"], sw["stiffness"]
     with pytest.raises(ConfigError, match=message):
         sweeps.validate_points(cfg)

@@ -88,22 +88,23 @@ def test_bad_config_stops_before_any_job(tmp_path):
 
 
 def test_a_config_of_some_scenes_plans_only_theirs(tmp_path):
-    """A config with the gravity scene and one of its own: their runs, the gravity and experimental figures, no
-    other scene's runs or figures, and no claims target (the ledger reads five scenes)."""
+    """An overlay that drops every scene but gravity (a scene set to null) and adds one of its own: their runs,
+    the gravity and experimental figures, no other scene's runs or figures, and no claims target (the ledger
+    reads five scenes)."""
     d = copy_workflow(tmp_path)
-    cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
-    cfg["scenes"] = {"gravity": cfg["scenes"]["gravity"],
-                     "mine": {"sweeps": {"grid": {"driving": "fixed", "exit_width": [1.4, 1.6], "g": 0.1}},
-                              "fixed": {"clogs": 1}}}
-    (d / "config/some.yaml").write_text(yaml.safe_dump(cfg))
-    jobs = _planned(snakemake(d, "-n", "--configfile", "config/some.yaml").stdout)
+    scenes = {s: None for s in ("chamber", "simpic", "intervala", "gravtime", "simpdf", "alpha", "clogging")}
+    scenes["mine"] = {"sweeps": {"grid": {"driving": "fixed", "exit_width": [1.4, 1.6], "g": 0.1}},
+                      "fixed": {"clogs": 1}}
+    (d / "config/some.yaml").write_text(yaml.safe_dump({"scenes": scenes}))
+    jobs = _planned(snakemake(d, "-n", "--configfile", "config/smoke.yaml", "config/some.yaml").stdout)
     sims = sorted(o for r, o in jobs if r == "simulate")
     mine = [o for o in sims if "_g0.1_" in o]
     assert len(sims) == 2 * (2 + 2) + 2 and len(mine) == 2, sims  # gravity: 2 w x (2 r + 2 g); mine 2 w
     assert all(re.search(r"w1\.[46]_g0\.1_seed1_v[0-9a-f]{8}\.nc$", o) for o in mine), mine  # its own stop rule
+    assert all(o.startswith("results/smoke+some/") for o in sims)
     figs = sorted(r for r, _ in jobs if r.startswith("fig_"))
     assert figs == ["fig_ava", "fig_gravity", "fig_intervalfitting", "fig_intervalhist", "fig_phase"], figs
-    out = snakemake(d, "-n", "claims", "--configfile", "config/some.yaml", check=False)
+    out = snakemake(d, "-n", "claims", "--configfile", "config/smoke.yaml", "config/some.yaml", check=False)
     assert out.returncode != 0 and "No rule to produce claims" in out.stdout + out.stderr
     assert not (d / "results").exists()
 

@@ -94,3 +94,10 @@ def test_a_packing_file_that_cannot_be_read_is_named_not_a_traceback(tmp_path):
     (tmp_path / "w1.4_seed1.nc").write_bytes(b"")
     lines = workflow_config.unsettled_warnings(tmp_path)
     assert len(lines) == 1 and "cannot be read" in lines[0] and "w1.4_seed1.nc" in lines[0]
+
+
+def test_a_scene_set_to_null_is_left_out():
+    cfg = yaml.safe_load(SMOKE.read_text())
+    cfg["scenes"]["alpha"] = None  # as an overlay's `scenes: {alpha: null}` arrives, merged over the base
+    out = workflow_config.prepare(cfg, [SMOKE], SCHEMA)
+    assert "alpha" not in out["scenes"] and "gravity" in out["scenes"]

@@ -38,6 +38,7 @@ from .summaries import (
 LAW_NAMES = ("thomas_durian", "thomas_durian_a2", "critical")
 FORM_NAMES = ("exponential", "power law", "stretched exponential", "power law or stretched exponential", "undecided")
 CURVE_POINTS = 60  # widths at which each fitted law's <s> is drawn
+S_STAR = 100.0  # droplets: the <s> whose width w* the collapse figure scales by (stated before the runs)
 MIN_CLOGGED_WIDTHS = 3  # widths with a clog below which no law is fitted (three constants)
 SURVIVAL_POINTS = 40  # avalanche sizes (log-spaced whole droplets) at which the survival is stored
 
@@ -88,6 +89,8 @@ def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
     for n in LAW_NAMES[:-1]:
         for k in ("delta_aic", "delta_aic_ci_low", "delta_aic_ci_high"):
             out[f"{n}_{k}"] = np.full(len(gs), np.nan)
+    for k in ("w_star", "w_star_ci_low", "w_star_ci_high"):
+        out[k] = np.full(len(gs), np.nan)
     curves = np.full((len(gs), len(LAW_NAMES), fine.size), np.nan)
     for i, g in enumerate(gs):
         pts = {w: [obs.clog_counts(ds) for ds, _, _ in runs] for (gg, w), runs in groups.items() if gg == g}
@@ -102,18 +105,33 @@ def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
                 out[f"{n}_{k}"][i] = f[k]
             if boot:
                 for k, reps in boot["params"][n].items():
-                    out[f"{n}_{k}_ci_low"][i], out[f"{n}_{k}_ci_high"][i] = np.nanpercentile(reps, [2.5, 97.5])
-            wmax = float(max(pts))
+                    if np.isfinite(reps).any():
+                        out[f"{n}_{k}_ci_low"][i], out[f"{n}_{k}_ci_high"][i] = np.nanpercentile(reps, [2.5, 97.5])
+            wmin, wmax = float(min(pts)), float(max(pts))
             law = laws.LAWS[n]
             vec = _law_vector(n, f, wmax)
-            curves[i, j] = np.exp(law.log_mean(vec, fine, wmax)) if n != "critical" else np.where(
-                fine < f["w_c"], np.exp(law.log_mean(vec, np.minimum(fine, f["w_c"] - 1e-9), wmax)), np.nan)
+            inside = (fine >= wmin) & (fine <= wmax)  # drawn over the widths this g was fitted on, no further
+            curves[i, j] = np.where(inside, np.exp(law.log_mean(vec, np.clip(fine, wmin, wmax), wmax)), np.nan)
+        a2 = cmp["fits"]["thomas_durian_a2"]
+        out["w_star"][i] = w_star(a2["ln_s1"], a2["C"])
+        if boot:  # each resample's own (ln s1, C): the two are correlated, so w* is computed replicate by replicate
+            reps = w_star(boot["params"]["thomas_durian_a2"]["ln_s1"], boot["params"]["thomas_durian_a2"]["C"])
+            if np.isfinite(reps).any():
+                out["w_star_ci_low"][i], out["w_star_ci_high"][i] = np.nanpercentile(reps, [2.5, 97.5])
         for n, d in cmp["delta_aic"].items():
             out[f"{n}_delta_aic"][i] = d
-            if boot:
+            if boot and np.isfinite(boot["delta_aic"][n]).any():
                 out[f"{n}_delta_aic_ci_low"][i], out[f"{n}_delta_aic_ci_high"][i] = np.nanpercentile(
                     boot["delta_aic"][n], [2.5, 97.5])
     return out, curves
+
+
+def w_star(ln_s1, c):
+    """w/d where the a = 2 law ln s1 + C ((w/d)^2 - 1) reaches <s> = S_STAR (NaN where it does not)."""
+    ln_s1, c = np.asarray(ln_s1, float), np.asarray(c, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = 1.0 + (math.log(S_STAR) - ln_s1) / c
+        return np.where((c > 0) & (x > 0), np.sqrt(np.where(x > 0, x, 1.0)), np.nan)
 
 
 def _law_vector(name, f, wmax):
@@ -135,6 +153,13 @@ def summarize_clogging(run_paths, laws_bootstrap: int = 0) -> xr.Dataset:
     gs, widths = sorted({g for g, _ in groups}), sorted({w for _, w in groups})
     width = max(len(v) for v in groups.values())
     p0 = next(iter(groups.values()))[0][1]
+    every = [p for runs in groups.values() for _, p, _ in runs]
+    if len({(p.droplets.radius_mean, p.hopper.wall_force) for p in every}) > 1:
+        raise ValueError("the clogging summary reads runs of one droplet size and wall law (its deformation "
+                         "coordinate is g R^2 / F0 under one of them)")
+    # g R^2 / F0 is the deformation under the linear wall law F0 (1 - h/R); the inverse law deforms otherwise
+    deformation = (np.array(gs) * p0.droplets.radius_mean**2 if p0.hopper.wall_force == "linear"
+                   else np.full(len(gs), np.nan))
     grids, counts, sizes, km, form, fv = _points(groups, gs, widths, width)
     law_vals, curves = _law_vars(groups, gs, widths, bootstrap)
     dims = ("g", "exit_width")
@@ -167,18 +192,22 @@ def summarize_clogging(run_paths, laws_bootstrap: int = 0) -> xr.Dataset:
         **{f"law_{k}": var(("g",), v, "1", _law_long_name(k)) for k, v in law_vals.items()},
     }
     coords = {"g": ("g", np.array(gs), G_COORD), "exit_width": ("exit_width", np.array(widths), WIDTH_COORD),
-              "deformation": ("g", np.array(gs) * p0.droplets.radius_mean**2, {
+              "deformation": ("g", deformation, {
                   "units": "1", "long_name": "fractional deformation of one droplet pressed on a flat wall by its "
-                                             "driving force, g R^2 / F0 (Hong et al. 2017's softness variable)"}),
+                                             "driving force, g R^2 / F0 under the linear wall law (NaN under "
+                                             "another; Hong et al. 2017's softness variable)"}),
               "law": ("law", np.array(LAW_NAMES)),
               "width_fine": ("width_fine", np.linspace(min(widths), max(widths), CURVE_POINTS), WIDTH_COORD),
               "avalanche_size": ("avalanche_size", sizes, {"units": "1", "long_name": "avalanche size s (droplets)"})}
     return cf_dataset(xr.Dataset(data, coords=coords, attrs={**summary_attrs("clogging", run_paths),
-                                                             "law_bootstrap": int(bootstrap),
+                                                             "law_bootstrap": int(bootstrap), "s_star": S_STAR,
                                                              "radius_mean": p0.droplets.radius_mean}))
 
 
 def _law_long_name(key: str) -> str:
+    if key.startswith("w_star"):
+        end = "" if key == "w_star" else f": {key.rsplit('_', 1)[1]} end of the 95% percentile bootstrap over runs"
+        return f"w/d where the thomas_durian_a2 law reaches <s> = {S_STAR:g}, its own fit per resample" + end
     law = next(n for n in sorted(LAW_NAMES, key=len, reverse=True) if key.startswith(n + "_"))
     what = key[len(law) + 1:]
     if what.startswith("delta_aic"):

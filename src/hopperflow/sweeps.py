@@ -30,6 +30,7 @@ import functools
 import hashlib
 import itertools
 import json
+import re
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
@@ -371,10 +372,48 @@ def check_override(override, where: str, point_keys: bool = True) -> None:
         raise ConfigError("\n".join(errs))
 
 
+# what the paper's scenes' summaries read: the drivings of their runs (each one there), and the scenes whose
+# figure draws one parameter point (intervala one run as well)
+SCENE_DRIVINGS = {"simpic": {"compliance"}, "intervala": {"compliance"}, "gravtime": {"compliance"},
+                  "simpdf": {"compliance"}, "alpha": {"compliance"}, "gravity": {"compliance", "fixed"},
+                  "clogging": {"fixed"}}
+ONE_POINT = ("simpic", "intervala")
+SCENE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # a scene's name prefixes its snapshot runs' file names
+
+
+def _scene_contract(cfg: dict, scene: str) -> list[str]:
+    """What a paper scene's summary needs of its sweeps, one line per breach."""
+    sc, where = cfg["scenes"][scene], f"scenes.{scene}"
+    errs = []
+    own = sc.get("seeds")
+    if isinstance(own, int) and not isinstance(own, bool) and own > len(cfg["seeds"]):
+        errs.append(f"{where}.seeds = {own}: the config has only {len(cfg['seeds'])} seeds to take the first of")
+    if not sc.get("sweeps"):
+        return errs
+    drivings = {sw["driving"] for sw in sc["sweeps"].values()}
+    want = SCENE_DRIVINGS.get(scene)
+    if want and drivings != want:
+        errs.append(f"{where}.sweeps: its figure reads {' and '.join(sorted(want))} runs (got "
+                    f"{' and '.join(sorted(drivings))})")
+    if scene in ONE_POINT:
+        combos = {tuple(c.values()) for sw in sc["sweeps"].values() for c in sweep_combinations(sw)}
+        if len(combos) != 1:
+            errs.append(f"{where}.sweeps: its figure draws one point (got {len(combos)})")
+    if scene == "intervala" and len(scene_seeds(cfg, scene)) != 1:
+        errs.append(f"{where}.seeds: its figure draws one run (give seeds: 1)")
+    if scene == "alpha" and not errs:
+        for sweep, axis in (("rates", "stiffness"), ("stiffnesses", "rate")):
+            if isinstance(scene_axis(cfg, scene, axis, sweep), list):
+                errs.append(f"{where}.sweeps.{sweep}.{axis}: one value (the panel's fixed {axis})")
+    return errs
+
+
 def check_sweeps(cfg: dict) -> None:
     """Each sweep names its driving's axes and no other: every one of them (a value or a list) or ``points``
-    listing them, not both; the schema has checked each value's type."""
-    errs = []
+    listing them, not both (the schema has checked each value's type); each paper scene's sweeps are what its
+    summary reads (SCENE_DRIVINGS, ONE_POINT, alpha's two panels); scene names are file-name safe."""
+    errs = [f"scenes.{s}: a scene's name is letters, digits and underscores, from a letter" for s in scenes(cfg)
+            if not SCENE_NAME.fullmatch(s)]
     for scene in scenes(cfg):
         for name, sw in (cfg["scenes"][scene].get("sweeps") or {}).items():
             where, axes = f"scenes.{scene}.sweeps.{name}", DRIVING_AXES[sw["driving"]]
@@ -393,6 +432,9 @@ def check_sweeps(cfg: dict) -> None:
             elif missing := [a for a in axes if a not in sw]:
                 errs.append(f"{where}: {sw['driving']} runs need {', '.join(missing)} (a value or a list), or "
                             "points")
+    if errs:  # the contracts read the sweeps' combinations: only once every sweep is whole
+        raise ConfigError("\n".join(errs))
+    errs = [e for scene in scenes(cfg) for e in _scene_contract(cfg, scene)]
     if errs:
         raise ConfigError("\n".join(errs))
 

@@ -54,10 +54,20 @@ def schema_errors(config: dict, schema_path) -> list[str]:
     return lines
 
 
+def drop_null_scenes(config: dict) -> dict:
+    """The config without the scenes set to null: Snakemake merges every config file over the default one,
+    mapping by mapping, so an overlay leaves a scene out by naming it with no value (``scenes: {alpha: null}``)."""
+    scenes = config.get("scenes")
+    if not isinstance(scenes, dict):
+        return config
+    return {**config, "scenes": {k: v for k, v in scenes.items() if v is not None}}
+
+
 def prepare(config: dict, files, schema_path) -> dict:
-    """The config with numbers as written, checked; ``ConfigError`` (one line per problem) if it is not valid."""
+    """The config with numbers as written and null scenes dropped, checked; ``ConfigError`` (one line per
+    problem) if it is not valid."""
     check_files(files)
-    out = numbers_as_written(config)
+    out = drop_null_scenes(numbers_as_written(config))
     errors = schema_errors(out, schema_path)
     if errors:
         raise ConfigError("\n".join(f"workflow config: {e}" for e in errors))

@@ -9,8 +9,8 @@ rule summary:
         f"{RESULTS}/summaries/{{summary}}.nc",
     params:
         options=lambda wc: registry.SUMMARIES[wc.summary].command_options(config),
-    wildcard_constraints:
-        summary="|".join(registry.SUMMARIES),
+    wildcard_constraints:  # the summaries of this config's scenes only (an absent scene has no runs to read)
+        summary="|".join(s.name for s in registry.SUMMARIES.values() if s.configured(config)) or "(?!)",
     log:
         f"{LOGS}/summaries/{{summary}}.log",
     localrule: True

@@ -29,7 +29,7 @@ rule docs_table:
         "-o {output} > {log} 2>&1"
 
 
-if LEDGER:  # the ledger, and P_clog's estimates from the gravity scene
+if LEDGER:  # the ledger
 
     rule docs_claims:
         input:
@@ -46,6 +46,8 @@ if LEDGER:  # the ledger, and P_clog's estimates from the gravity scene
         shell:
             "hopperflow claims {input} --markdown {output} --command {params.command:q} > {log} 2>&1"
 
+
+if "gravity" in config["scenes"]:  # P_clog's estimates side by side, from the gravity scene
 
     rule docs_p_clog:
         input:
@@ -95,5 +97,6 @@ rule docs:
     input:
         [f"docs/generated/{s.name}.md" for s in registry.configured_studies(config)],
         ["docs/generated/calibration.md"] if config.get("calibration") else [],
-        ["docs/generated/claims.md", "docs/generated/p_clog.md"] if LEDGER else [],
+        ["docs/generated/claims.md"] if LEDGER else [],
+        ["docs/generated/p_clog.md"] if "gravity" in config["scenes"] else [],
         "docs/generated/observables.md",

@@ -130,8 +130,15 @@ def compare(points: dict, laws=("thomas_durian", "thomas_durian_a2", "critical")
 
 def bootstrap(points: dict, replicates: int, rng, laws=("thomas_durian", "thomas_durian_a2", "critical")) -> dict:
     """The comparison refitted on ``replicates`` resamples of whole runs within each width: per law each
-    constant's replicates, and each ``delta_aic``'s."""
+    constant's replicates, and each ``delta_aic``'s; NaN throughout where a width has fewer than
+    ensemble.MIN_RUNS_BOOTSTRAP runs (fewer cannot show the spread over runs: one run resamples to itself)."""
+    from .ensemble import MIN_RUNS_BOOTSTRAP
+
     names = {n: LAWS[n].params for n in laws}
+    if min(len(runs) for runs in points.values()) < MIN_RUNS_BOOTSTRAP:
+        nan = np.full(replicates, math.nan)
+        return {"params": {n: {p: nan.copy() for p in ps} for n, ps in names.items()},
+                "delta_aic": {n: nan.copy() for n in laws if n != "critical"}}
     out = {"params": {n: {p: [] for p in ps} for n, ps in names.items()},
            "delta_aic": {n: [] for n in laws if n != "critical"}}
     for _ in range(replicates):

@@ -256,7 +256,7 @@ Thomas–Durian fit (a = 2) reaches ⟨s⟩ = 100: curves that fall on one anoth
 say the force enters only through w*. (b) w* against the deformation δ = g R²/F0,
 the fraction by which one droplet pressed on a wall by its own driving force is
 deformed, the softness variable of Hong et al. (PRE 96, 062605, 2017), with
-the 95% bootstrap interval of C carried to w*."""),
+its 95% bootstrap interval over runs (w* of each resample's own fit)."""),
     Figure("clogarch", SUMMARIES["clogging"], """\
 Beyond the paper. Droplets in the arch that blocks the exit at each clog,
 the mean over each run's clogs averaged over runs, with its 95% interval,

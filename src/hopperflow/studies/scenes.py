@@ -187,6 +187,10 @@ def validate(cfg: dict) -> None:
     errs = []
     for k, p in enumerate(st["probes"]):
         scene = p["scene"]
+        if scene not in (cfg.get("scenes") or {}):
+            errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene of this config (it has "
+                        f"{', '.join(cfg.get('scenes') or {}) or 'none'})")
+            continue
         if scene not in OBSERVABLES:
             errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene with observables (one of "
                         f"{', '.join(OBSERVABLES)})")
