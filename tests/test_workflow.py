@@ -104,6 +104,8 @@ def test_a_config_of_some_scenes_plans_only_theirs(tmp_path):
     assert all(o.startswith("results/smoke+some/") for o in sims)
     figs = sorted(r for r, _ in jobs if r.startswith("fig_"))
     assert figs == ["fig_ava", "fig_gravity", "fig_intervalfitting", "fig_intervalhist", "fig_phase"], figs
+    only = _planned(snakemake(d, "-n", "scene_mine", "--configfile", "config/smoke.yaml", "config/some.yaml").stdout)
+    assert sorted(o for r, o in only if r == "simulate") == sorted(mine)  # one scene's runs and nothing else
     out = snakemake(d, "-n", "claims", "--configfile", "config/smoke.yaml", "config/some.yaml", check=False)
     assert out.returncode != 0 and "No rule to produce claims" in out.stdout + out.stderr
     assert not (d / "results").exists()

@@ -74,3 +74,14 @@ rule simulate:
         "../envs/hopperflow.yaml"
     shell:
         "hopperflow simulate {input.cfg} --packing {input.packing} -o {output} --quiet > {log} 2>&1"
+
+
+# scene_<name>: every run of one scene, and nothing else (a pilot's runs, a scene of the user's own)
+for SCENE in sweeps.run_scenes(config):
+
+    rule:
+        name:
+            f"scene_{SCENE}"
+        input:
+            [sweeps.run_file(RESULTS, p) for p in sweeps.scene_points(config, SCENE)],
+        localrule: True
