@@ -21,9 +21,9 @@ def ln_mean(w, g):
     return math.log(2.0) + 40.0 * g * (w**2 - 1.0)
 
 
-def _run_file(path, rng, w, g, seed, droplets=3000):
+def _run_file(path, rng, w, g, seed, droplets=3000, arch=lambda rng, w, n: rng.integers(2, 5, n)):
     """A fixed-g run file as the engine writes its clog record: geometric sizes between clogs until ``droplets``
-    have passed (the last stretch censored), an arch of 2 to 4 droplets at each clog."""
+    have passed (the last stretch censored), an arch of ``arch(rng, w, clogs)`` droplets at each clog (2 to 4)."""
     p = 1.0 / (1.0 + math.exp(ln_mean(w, g)))
     sizes = []
     while sum(sizes) < droplets:
@@ -32,7 +32,7 @@ def _run_file(path, rng, w, g, seed, droplets=3000):
     cfg = {"driving": {"mode": "fixed", "g": g}, "hopper": {"exit_width": w}, "run": {"seed": seed}}
     ds = xr.Dataset({"exit_time": ("exit", np.arange(droplets, dtype=float)),
                      "clog_exits": ("clog", np.array(sizes, np.int64)),
-                     "arch_size": ("clog", rng.integers(2, 5, len(sizes)).astype(np.int64))},
+                     "arch_size": ("clog", np.asarray(arch(rng, w, len(sizes))).astype(np.int64))},
                     attrs={"config": yaml.safe_dump(cfg), "stop_reason": "exits"})
     ds.to_netcdf(path)
     return path
@@ -114,3 +114,34 @@ def test_the_scenes_figures_draw_their_fits_readably(runs, name):
     fig = draw(name, s)
     assert sum(len(ax.lines) + len(ax.collections) for ax in fig.axes) > 0
     assert unreadable(fig) == []
+
+
+def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
+    """Six widths at three g, eight runs each, <s> rising with w/d and with g, arches growing with w/d: B1 and B3
+    agree at every g; B2's three forces cannot decide (the permutation test's least p is 1/3! = 1/6)."""
+    from hopperflow.analysis import claims_beyond
+
+    rng = np.random.default_rng(6)
+    widths = (1.2, 1.3, 1.4, 1.5, 1.6, 1.7)
+    files = [str(_run_file(tmp_path / f"w{w}_g{g}_seed{k}.nc", rng, w, g, k, droplets=4000,
+                           arch=lambda rng, w, n: 1 + rng.poisson(4 * (w - 1.0), n)))
+             for g in GS for w in widths for k in range(1, 9)]
+    summary = summarize_clogging(files)
+    claims = claims_beyond.clogging_claims(summary)
+    verdict = {c.claim_id: c.verdict for c in claims}
+    assert {k for k in verdict if k.startswith(("B1", "B3"))} == {f"B{n}-g{g:g}" for n in (1, 3) for g in GS}
+    assert all(verdict[f"B1-g{g:g}"] == "agrees" for g in GS), verdict
+    assert all(verdict[f"B3-g{g:g}"] == "agrees" for g in GS), verdict
+    assert all(v == "unresolved" for k, v in verdict.items() if k.startswith("B2")) and len(verdict) == 12
+
+    # the command line writes the family's rows and its own section; the paper's ledger is not asked for
+    from hopperflow import cli
+
+    path = tmp_path / "clogging.nc"
+    summary.to_netcdf(path)
+    assert cli.main(["claims", str(path), "-o", str(tmp_path / "c.csv"), "--markdown", str(tmp_path / "c.md")]) == 0
+    rows = (tmp_path / "c.csv").read_text().splitlines()
+    assert len(rows) == 1 + 12 and all(r.startswith("B") for r in rows[1:])
+    page = (tmp_path / "c.md").read_text()
+    assert "## Beyond the paper" in page and "Holm's correction over them alone" in page
+    assert cli.main(["claims", str(path), str(path), "-o", str(tmp_path / "d.csv")]) == 2  # two of one summary

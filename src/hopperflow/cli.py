@@ -438,65 +438,18 @@ def _run_table(args) -> int:
 
 # ---- claims: the paper's claims judged from the stored summaries ---------------------------
 def _add_claims(sub):
-    s = _command(sub, "claims", "judge the paper's claims from the stored figure summaries",
-                 "Reads the simpic, gravtime, simpdf, gravity and alpha summaries; the rules and thresholds are in "
-                 "hopperflow.analysis.claims.")
-    s.add_argument("summaries", nargs="+", help="the figure summaries (results/<config>/summaries/<name>.nc)")
-    s.add_argument("-o", "--output", help="the ledger as CSV (results/<config>/claims.csv)")
-    s.add_argument("--markdown", help="the ledger as Markdown (figures/<config>/claims.md)")
-    s.add_argument("--figure", help="the ledger on one page: this PDF and the PNG beside it")
-    s.add_argument("--command", default="hopperflow claims", help="the command that made the files, quoted in them")
+    from .claims_cli import add_arguments
+
+    add_arguments(_command(sub, "claims", "judge the paper's claims from the stored figure summaries",
+                           "Reads the simpic, gravtime, simpdf, gravity and alpha summaries, and with the clogging "
+                           "summary the family beyond the paper (hopperflow.analysis.claims_beyond); the rules and "
+                           "thresholds are in hopperflow.analysis.claims."))
 
 
 def _run_claims(args) -> int:
-    from pathlib import Path
+    from .claims_cli import run
 
-    import xarray as xr
-
-    from .analysis import claims
-    from .analysis import ledger as ledger_file
-    from .output import atomic_file
-
-    if not (args.output or args.markdown or args.figure):
-        return _fail("claims writes nothing without -o CSV, --markdown MD or --figure PDF")
-    sums = {}
-    for f in args.summaries:
-        preflight.input_file(f, "summary", "claims input")
-        with xr.open_dataset(f, engine="netcdf4") as ds:
-            name = ds.attrs.get("figure")
-        if name not in claims.SUMMARIES:
-            return _fail(f"claims input {f} is the {name} summary, which no claim reads "
-                         f"(give the {', '.join(claims.SUMMARIES)} summaries)")
-        if name in sums:
-            return _fail(f"claims input: two {name} summaries ({sums[name]} and {f})")
-        sums[name] = f
-    missing = [n for n in claims.SUMMARIES if n not in sums]
-    if missing:
-        return _fail("claims needs the " + ", ".join(f"{n} (results/<config>/summaries/{n}.nc)" for n in missing)
-                     + " summar" + ("y" if len(missing) == 1 else "ies") + " too")
-    for out in (args.output, args.markdown, args.figure):
-        if out:
-            preflight.output_path(out)
-    try:
-        ledger = claims.evaluate({n: xr.load_dataset(f, engine="netcdf4") for n, f in sums.items()})
-    except (KeyError, AttributeError, IndexError) as exc:
-        raise DataError(f"claims cannot be read from the summaries ({type(exc).__name__}: {exc}): they predate the "
-                        "ensembles; remake them (hopperflow summarize, or snakemake claims)") from None
-    if args.output:
-        with atomic_file(args.output, "claims table") as tmp:
-            Path(tmp).write_text(ledger_file.to_csv(ledger))
-    png = None
-    if args.figure:
-        from .figures.claims import draw
-        from .figures.common import save
-
-        png = save(draw(ledger), args.figure)[1]
-    if args.markdown:
-        rel = os.path.relpath(png, Path(args.markdown).parent) if png else None
-        with atomic_file(args.markdown, "claims page") as tmp:
-            Path(tmp).write_text(ledger_file.markdown(ledger, args.command, [str(sums[n]) for n in claims.SUMMARIES],
-                                                     rel))
-    return 0
+    return run(args)
 
 
 # ---- observables: their catalogue, and P_clog's two estimates side by side ---------------------------

@@ -6,8 +6,8 @@ CLAIMS_COMMAND = _invocation("claims")
 if LEDGER:
 
     rule claims:
-        input:
-            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
+        input:  # the clogging scene's summary too where the config has it: the family beyond the paper
+            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES + BEYOND_SUMMARIES],
         output:
             csv=f"{RESULTS}/claims.csv",
             md=f"{FIGDIR}/claims.md",

@@ -54,6 +54,9 @@ POINTS = {p.name: p for p in sweeps.all_points(config)}
 from hopperflow.analysis.claims import SUMMARIES as CLAIM_SUMMARIES
 
 LEDGER = all(registry.SUMMARIES[s].configured(config) for s in CLAIM_SUMMARIES)
+CLAIM_SUMMARIES = list(CLAIM_SUMMARIES)
+# the family beyond the paper (hopperflow.analysis.claims_beyond), beside the ledger where the config has its scene
+BEYOND_SUMMARIES = ["clogging"] if registry.SUMMARIES["clogging"].configured(config) else []
 if not LEDGER and ((config.get("calibration") or {}).get("ledger") or {}).get("observed"):
     config_error(ConfigError("calibration.ledger.observed: the surrogate ledger at the observed skewness reads the "
                              f"claims ledger, which needs the {', '.join(CLAIM_SUMMARIES)} scenes"))

@@ -33,7 +33,7 @@ if LEDGER:  # the ledger
 
     rule docs_claims:
         input:
-            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES],
+            [f"{RESULTS}/summaries/{s}.nc" for s in CLAIM_SUMMARIES + BEYOND_SUMMARIES],
         output:
             "docs/generated/claims.md",
         params:

@@ -142,3 +142,28 @@ def deviations_section(claims: Sequence[Claim]) -> list[str]:
               + ("; ".join(f"{m['claim_id']} {m['published_verdict']} → {m['verdict']}" for m in moved) or "none")
               + "."]
     return lines + ([""] + general if general else [])
+
+
+def beyond_section(claims: Sequence[Claim], source: str) -> list[str]:
+    """The family beyond the paper (analysis.claims_beyond) as a section of its own: its Holm family, its
+    digest, its table."""
+    counts = {v: sum(c.verdict == v for c in claims) for v in (AGREES, DISAGREES, UNRESOLVED)}
+    tested = sum(math.isfinite(c.p_values()[0]) for c in claims)
+    digests = {c.claim_id: claim_digests.digest(claim_digests.definition(c)) for c in claims}
+    lines = ["## Beyond the paper: clogging against exit width and force", "",
+             f"From `{source}` (the clogging scene, docs/clogging.md): a family of its own, {CONFIDENCE:.0%} for "
+             "its claims together by Holm's correction over them alone, so that it cannot move the paper's "
+             f"verdicts. {len(claims)} claims: {counts[AGREES]} agree, {counts[DISAGREES]} disagree, "
+             f"{counts[UNRESOLVED]} unresolved; {tested} could be tested. Claim set digest "
+             f"`{claim_digests.set_digest(digests)}`.", ""]
+    if not claims:
+        return lines + ["No claim could be formed: a trend needs 3 points with at least 2 runs each."]
+    lines += ["| claim | figure | scene | quantity | estimate | n | published | agrees if | verdict |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for c in claims:
+        cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), str(c.measured.n), c.paper_value,
+                 f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
+        lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
+    lines += ["", "How each quantity is measured (`test`):", ""]
+    lines += [f"- {c.claim_id} [{digests[c.claim_id]}]: {c.test}" for c in claims]
+    return lines
