@@ -198,6 +198,7 @@ ALLOWED = {  # module -> why it may read a run's variables directly
     "figures": "reads figure summaries (their g coordinate, simpic's exit times), not runs",
     "analysis/claims.py": "reads figure summaries (the gravity summary's g coordinate), not runs",
     "analysis/pclog_comparison.py": "reads the gravity summary (its g coordinate), not runs",
+    "analysis/claims_beyond.py": "reads the clogging summary (its g coordinate), not runs",
 }
 
 

@@ -51,7 +51,7 @@ def _survival_sizes(avalanches) -> np.ndarray:
 def _points(groups, gs, widths, width):
     """Per (g, w/d) grid point: its observables' ensembles and counts."""
     shape = (len(gs), len(widths))
-    grids = {k: np.full(shape, None, object) for k in ("p_clog", "mean_avalanche", "arch_size", "runs")}
+    grids = {k: np.full(shape, None, object) for k in ("p_clog", "mean_avalanche", "arch", "runs")}
     counts = np.full(shape + (width, 2), np.nan)
     avalanches = {key: [obs.avalanche_sizes(ds) for ds, _, _ in runs] for key, runs in groups.items()}
     sizes = _survival_sizes(avalanches)
@@ -65,8 +65,8 @@ def _points(groups, gs, widths, width):
         counts[ij][: len(runs)] = c
         grids["p_clog"][ij] = obs.p_clog(c, rng=_rng("clogging", "p_clog", g=g, w=w))
         grids["mean_avalanche"][ij] = obs.mean_avalanche_of(grids["p_clog"][ij])
-        arches = [float(np.mean(ds.arch_size.values)) if ds.arch_size.size else math.nan for ds, _, _ in runs]
-        grids["arch_size"][ij] = ensemble.mean_over_runs(arches, rng=_rng("clogging", "arch_size", g=g, w=w))
+        arches = [obs.mean_arch_size(ds) for ds, _, _ in runs]
+        grids["arch"][ij] = ensemble.mean_over_runs(arches, rng=_rng("clogging", "arch_size", g=g, w=w))
         grids["runs"][ij] = runs
         surv = obs.avalanche_survival(avalanches[(g, w)], sizes)
         if surv is not None:
@@ -173,7 +173,7 @@ def summarize_clogging(run_paths, laws_bootstrap: int = 0) -> xr.Dataset:
                          estimate="clogs over droplets passed, summed over runs (censored maximum likelihood)"),
         **_ensemble_vars("mean_avalanche", dims, grids["mean_avalanche"], width, "mean avalanche size <s>",
                          estimate="mean avalanche size: droplets passed over clogs, summed over runs (inf: none)"),
-        **_ensemble_vars("arch_size", dims, grids["arch_size"], width, "droplets in a clog's arch, mean over "
+        **_ensemble_vars("arch_size", dims, grids["arch"], width, "droplets in a clog's arch, mean over "
                          "the run's clogs", positive=True, estimate="mean arch size, mean over runs"),
         "avalanche_survival": var(dims + ("avalanche_size",), km, "1", "Kaplan-Meier P(S >= s) of the avalanche "
                                   "sizes, every run pooled, the stretch after a run's last clog censored"),

@@ -255,6 +255,12 @@ def avalanche_sizes(ds) -> tuple[np.ndarray, np.ndarray]:
     return np.r_[sizes, tail], np.r_[np.ones(k, bool), False]
 
 
+def mean_arch_size(ds) -> float:
+    """Droplets in the arch that blocked the exit, averaged over a run's clogs (NaN without a clog)."""
+    sizes = ds.arch_size.values if "arch_size" in ds else np.zeros(0)
+    return float(np.mean(sizes)) if sizes.size else math.nan
+
+
 def _per_droplet(k, t):
     """clogs / droplets, elementwise: 1 where clogs came before any droplet passed, NaN with neither."""
     k, t = np.asarray(k, float), np.asarray(t, float)
@@ -549,12 +555,15 @@ CATALOGUE = (
     Observable("avalanche survival P(S ≥ s)", "avalanche_sizes, avalanche_survival", "fixed", "1",
                "Kaplan–Meier over every run's avalanches, the stretch after the last clog right-censored "
                "(scipy.stats.ecdf)", "None if no avalanche completed", "pooled over runs", "gravity"),
+    Observable("arch size", "mean_arch_size", "fixed", "1 (droplets)",
+               "droplets in the arch that blocked the exit (hopperflow.arches), averaged over a run's clogs",
+               "NaN without a clog", _MEAN, "clogarch; claim B3"),
     Observable("avalanche tail form", "avalanche_tail_form", "fixed", "1",
                "exponential, power law or stretched exponential on the sizes ≥ s_min (default 1), each a survival "
                "function discretised to whole droplets, censored stretches counted; exponential against each "
                "alternative by likelihood ratio (Vuong; Wilks for the nested stretched exponential), 5% each",
                "undecided below 10 completed avalanches in the tail", "pooled over runs",
-               "no figure or claim yet (tests/test_size_tails.py)"),
+               "the clogging summary (clogsurvival's legend); no claim yet"),
     Observable("exit-count skewness", "count_skewness", "compliance", "1",
                "skewness of steady exits per window holding 10 on average", "NaN below 20 steady exits",
                _MEAN, "gravity, ava; claim 10"),
