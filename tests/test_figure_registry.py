@@ -12,7 +12,7 @@ from conftest import ROOT
 from hopperflow import sweeps, tables
 from hopperflow.figures import registry
 
-CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
+CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml", "config/clogging.yaml"]
 # modules that run simulations: a figure loading them would need (and compile) the engine to restyle a plot
 ENGINE = ("hopperflow.engine", "hopperflow.run", "hopperflow.integrate", "hopperflow.implicit", "hopperflow.studies",
           "hopperflow.packing", "hopperflow.forces", "hopperflow.neighbours")

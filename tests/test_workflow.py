@@ -15,7 +15,7 @@ from hopperflow.figures import registry
 
 FIGURES = registry.figures_of("all")  # the figures of `snakemake all`
 SUMMARY = {f: registry.FIGURES[f].reads.name for f in FIGURES}
-CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml"]
+CONFIGS = ["config/config.yaml", "config/paper.yaml", "config/smoke.yaml", "config/clogging.yaml"]
 # the rule a dry run of each target must plan, where it is not a simulation
 PLANS = {"fig_chamber": "pack", "fig_stability": "stability_table", "study_stability": "stability_table",
          "fig_accuracy": "accuracy_run", "study_accuracy": "accuracy_run", "fig_scenes": "scenes_run",
@@ -28,10 +28,26 @@ def test_lint_is_clean(tmp_path):
     assert "Lints for" not in out.stdout + out.stderr
 
 
+def _merged(configfile: str) -> dict:
+    """A shipped config as the workflow reads it: merged over the default config, mapping by mapping (Snakemake's
+    update), numbers as written, null scenes and sections dropped."""
+    from hopperflow.workflow_config import drop_null_scenes, numbers_as_written
+
+    def update(a, b):
+        for k, v in b.items():
+            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return a
+
+    cfg = yaml.safe_load(open("config/config.yaml"))
+    return drop_null_scenes(numbers_as_written(update(cfg, yaml.safe_load(open(configfile)))))
+
+
 @pytest.mark.parametrize("configfile", CONFIGS)
 def test_dry_run_builds_every_target(tmp_path, configfile):
     d = copy_workflow(tmp_path)
-    targets = ["all", *(f"fig_{f}" for f in registry.FIGURES), *(f"study_{s}" for s in registry.STUDIES), "docs"]
+    cfg = _merged(configfile)
+    targets = ["all", *(f"fig_{f.name}" for f in registry.configured_figures(cfg)),
+               *(f"study_{s.name}" for s in registry.configured_studies(cfg)), "docs"]
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
         assert PLANS.get(t, "simulate") in out.stdout, (t, out.stdout[-2000:])
@@ -52,7 +68,11 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
     """Every registry figure is a `hopperflow figure` choice and a fig_ rule; studies' only where configured."""
     d = copy_workflow(tmp_path)
     rules = set(snakemake(d, "--list-rules").stdout.split())
-    assert {r for r in rules if r.startswith("fig_")} == {f"fig_{f}" for f in registry.FIGURES}
+    default = {f.name for f in registry.configured_figures(_merged("config/config.yaml"))}
+    assert {r for r in rules if r.startswith("fig_")} == {f"fig_{f}" for f in default}
+    # every figure of the registry is some shipped config's
+    assert set().union(*({f.name for f in registry.configured_figures(_merged(c))} for c in CONFIGS)) == set(
+        registry.FIGURES)
     # the studies with figures, and the calibration study (tables only, hopperflow.studies.calibration)
     assert {r for r in rules if r.startswith("study_")} == {f"study_{s}" for s in registry.STUDIES} | {
         "study_calibration"}

@@ -178,7 +178,8 @@ def summarize_clogging(run_paths, laws_bootstrap: int = 0) -> xr.Dataset:
         "avalanche_survival": var(dims + ("avalanche_size",), km, "1", "Kaplan-Meier P(S >= s) of the avalanche "
                                   "sizes, every run pooled, the stretch after a run's last clog censored"),
         "tail_form": (dims, _objects(list(form.flat)).reshape(form.shape).astype(str),
-                      {"long_name": "the avalanche-size tail's form by likelihood ratio (analysis.size_tails): "
+                      {"units": "1", "long_name": "the avalanche-size tail's form by likelihood ratio "
+                                                  "(analysis.size_tails): "
                                     + ", ".join(FORM_NAMES)}),
         "tail_lam": var(dims, fv["lam"], "1", "exponential tail's rate per droplet"),
         "tail_alpha": var(dims, fv["alpha"], "1", "power-law tail's exponent"),

@@ -43,8 +43,8 @@ DRIVING_AXES = {"compliance": ("exit_width", "rate", "stiffness"), "fixed": ("ex
 
 
 def scenes(cfg: dict) -> list[str]:
-    """The scenes this config defines, the paper's first in the workflow's order."""
-    mine = list(cfg.get("scenes") or {})
+    """The scenes this config defines (one set to null is left out), the paper's first in the workflow's order."""
+    mine = [k for k, v in (cfg.get("scenes") or {}).items() if v is not None]
     return [s for s in PAPER_SCENES if s in mine] + [s for s in mine if s not in PAPER_SCENES]
 
 

@@ -55,12 +55,14 @@ def schema_errors(config: dict, schema_path) -> list[str]:
 
 
 def drop_null_scenes(config: dict) -> dict:
-    """The config without the scenes set to null: Snakemake merges every config file over the default one,
-    mapping by mapping, so an overlay leaves a scene out by naming it with no value (``scenes: {alpha: null}``)."""
-    scenes = config.get("scenes")
-    if not isinstance(scenes, dict):
-        return config
-    return {**config, "scenes": {k: v for k, v in scenes.items() if v is not None}}
+    """The config without the scenes and the top-level sections set to null: Snakemake merges every config file
+    over the default one, mapping by mapping, so a config leaves a scene or a study out by naming it with no
+    value (``scenes: {alpha: null}``, ``accuracy: null``)."""
+    out = {k: v for k, v in config.items() if v is not None}
+    scenes = out.get("scenes")
+    if isinstance(scenes, dict):
+        out["scenes"] = {k: v for k, v in scenes.items() if v is not None}
+    return out
 
 
 def prepare(config: dict, files, schema_path) -> dict:

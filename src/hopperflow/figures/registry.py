@@ -55,7 +55,7 @@ class Summary:
         """Whether this config makes the summary: one of its scenes is there (or its user data)."""
         if not self.scenes:
             return bool((cfg.get("experiments") or {}).get("data_dir")) or bool(sweeps.experiment_points(cfg))
-        return any(s in (cfg.get("scenes") or {}) for s in self.scenes)
+        return any((cfg.get("scenes") or {}).get(s) is not None for s in self.scenes)
 
     @property
     def path(self) -> str:
