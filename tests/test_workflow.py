@@ -31,7 +31,7 @@ def test_lint_is_clean(tmp_path):
 def _merged(configfile: str) -> dict:
     """A shipped config as the workflow reads it: merged over the default config, mapping by mapping (Snakemake's
     update), numbers as written, null scenes and sections dropped."""
-    from hopperflow.workflow_config import drop_null_scenes, numbers_as_written
+    from hopperflow.workflow_config import drop_nulls, numbers_as_written
 
     def update(a, b):
         for k, v in b.items():
@@ -39,7 +39,7 @@ def _merged(configfile: str) -> dict:
         return a
 
     cfg = yaml.safe_load(open("config/config.yaml"))
-    return drop_null_scenes(numbers_as_written(update(cfg, yaml.safe_load(open(configfile)))))
+    return drop_nulls(numbers_as_written(update(cfg, yaml.safe_load(open(configfile)))))
 
 
 @pytest.mark.parametrize("configfile", CONFIGS)

@@ -40,9 +40,9 @@ def report(args) -> int:
     if not isinstance(cfg, dict) or "engine" not in cfg:
         raise ConfigError(f"workflow config {args.workflow_config} has no engine: section (give config/*.yaml)")
     from .sweeps import check_sweeps
-    from .workflow_config import drop_null_scenes
+    from .workflow_config import drop_nulls
 
-    cfg = drop_null_scenes(cfg)
+    cfg = drop_nulls(cfg)
     check_sweeps(cfg)  # a sweep without its driving's axes: one line naming it, before any costing
     args.results = args.results or ["results/config"]
     runs = calibration_runs(args)

@@ -105,25 +105,27 @@ def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
                 out[f"{n}_{k}"][i] = f[k]
             if boot:
                 for k, reps in boot["params"][n].items():
-                    if np.isfinite(reps).any():
-                        out[f"{n}_{k}_ci_low"][i], out[f"{n}_{k}_ci_high"][i] = np.nanpercentile(reps, [2.5, 97.5])
+                    out[f"{n}_{k}_ci_low"][i], out[f"{n}_{k}_ci_high"][i] = _percentile_interval(reps)
             wmin, wmax = float(min(pts)), float(max(pts))
-            law = laws.LAWS[n]
-            vec = _law_vector(n, f, wmax)
             inside = (fine >= wmin) & (fine <= wmax)  # drawn over the widths this g was fitted on, no further
-            curves[i, j] = np.where(inside, np.exp(law.log_mean(vec, np.clip(fine, wmin, wmax), wmax)), np.nan)
+            curves[i, j] = np.where(inside, laws.curve(f, np.clip(fine, wmin, wmax)), np.nan)
         a2 = cmp["fits"]["thomas_durian_a2"]
         out["w_star"][i] = w_star(a2["ln_s1"], a2["C"])
         if boot:  # each resample's own (ln s1, C): the two are correlated, so w* is computed replicate by replicate
             reps = w_star(boot["params"]["thomas_durian_a2"]["ln_s1"], boot["params"]["thomas_durian_a2"]["C"])
-            if np.isfinite(reps).any():
-                out["w_star_ci_low"][i], out["w_star_ci_high"][i] = np.nanpercentile(reps, [2.5, 97.5])
+            out["w_star_ci_low"][i], out["w_star_ci_high"][i] = _percentile_interval(reps)
         for n, d in cmp["delta_aic"].items():
             out[f"{n}_delta_aic"][i] = d
-            if boot and np.isfinite(boot["delta_aic"][n]).any():
-                out[f"{n}_delta_aic_ci_low"][i], out[f"{n}_delta_aic_ci_high"][i] = np.nanpercentile(
-                    boot["delta_aic"][n], [2.5, 97.5])
+            if boot:
+                out[f"{n}_delta_aic_ci_low"][i], out[f"{n}_delta_aic_ci_high"][i] = _percentile_interval(
+                    boot["delta_aic"][n])
     return out, curves
+
+
+def _percentile_interval(reps) -> tuple[float, float]:
+    """The central 95% of the finite replicates (NaN, NaN where none is: too few runs to resample)."""
+    reps = np.asarray(reps, float)
+    return tuple(np.nanpercentile(reps, [2.5, 97.5])) if np.isfinite(reps).any() else (math.nan, math.nan)
 
 
 def w_star(ln_s1, c):
@@ -132,14 +134,6 @@ def w_star(ln_s1, c):
     with np.errstate(divide="ignore", invalid="ignore"):
         x = 1.0 + (math.log(S_STAR) - ln_s1) / c
         return np.where((c > 0) & (x > 0), np.sqrt(np.where(x > 0, x, 1.0)), np.nan)
-
-
-def _law_vector(name, f, wmax):
-    """The unconstrained vector of a fitted law (clogging_laws' parametrisation) from its named constants."""
-    if name == "critical":
-        return [f["ln_A"], math.log(f["w_c"] - wmax), math.log(f["gamma"])]
-    vec = [f["ln_s1"], math.log(f["C"])]
-    return vec if name == "thomas_durian_a2" else vec + [math.log(f["a"])]
 
 
 def summarize_clogging(run_paths, laws_bootstrap: int = 0) -> xr.Dataset:

@@ -40,6 +40,7 @@ from .params import ConfigError, load_params
 PAPER_SCENES = ("chamber", "simpic", "intervala", "gravtime", "simpdf", "gravity", "alpha")
 # each driving's axes, in the order a sweep's product runs through them
 DRIVING_AXES = {"compliance": ("exit_width", "rate", "stiffness"), "fixed": ("exit_width", "g")}
+AXES = ("exit_width", "rate", "stiffness", "g")  # every axis a sweep may have
 
 
 def scenes(cfg: dict) -> list[str]:
@@ -149,10 +150,15 @@ def scene_stops(cfg: dict, scene: str, kind: str) -> dict:
     return {**cfg[kind], **own}
 
 
+def _first_n(own) -> int | None:
+    """n where a scene's ``seeds`` is a count (the first n of the config's), else None."""
+    return own if isinstance(own, int) and not isinstance(own, bool) else None
+
+
 def scene_seeds(cfg: dict, scene: str) -> list[int]:
     """A scene's seeds: its own list, the first n of the config's (``seeds: n``), else the config's."""
     own = cfg["scenes"][scene].get("seeds")
-    if isinstance(own, int) and not isinstance(own, bool):
+    if _first_n(own) is not None:
         return list(cfg["seeds"])[:own]
     return list(own or cfg["seeds"])
 
@@ -385,8 +391,8 @@ def _scene_contract(cfg: dict, scene: str) -> list[str]:
     """What a paper scene's summary needs of its sweeps, one line per breach."""
     sc, where = cfg["scenes"][scene], f"scenes.{scene}"
     errs = []
-    own = sc.get("seeds")
-    if isinstance(own, int) and not isinstance(own, bool) and own > len(cfg["seeds"]):
+    own = _first_n(sc.get("seeds"))
+    if own is not None and own > len(cfg["seeds"]):
         errs.append(f"{where}.seeds = {own}: the config has only {len(cfg['seeds'])} seeds to take the first of")
     if not sc.get("sweeps"):
         return errs
@@ -417,7 +423,7 @@ def check_sweeps(cfg: dict) -> None:
     for scene in scenes(cfg):
         for name, sw in (cfg["scenes"][scene].get("sweeps") or {}).items():
             where, axes = f"scenes.{scene}.sweeps.{name}", DRIVING_AXES[sw["driving"]]
-            given = [a for a in ("exit_width", "rate", "stiffness", "g") if a in sw]
+            given = [a for a in AXES if a in sw]
             wrong = [a for a in given if a not in axes]
             if wrong:
                 errs.append(f"{where}: {', '.join(wrong)} is not an axis of {sw['driving']} runs (they take "

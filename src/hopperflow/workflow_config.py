@@ -54,7 +54,7 @@ def schema_errors(config: dict, schema_path) -> list[str]:
     return lines
 
 
-def drop_null_scenes(config: dict) -> dict:
+def drop_nulls(config: dict) -> dict:
     """The config without the scenes and the top-level sections set to null: Snakemake merges every config file
     over the default one, mapping by mapping, so a config leaves a scene or a study out by naming it with no
     value (``scenes: {alpha: null}``, ``accuracy: null``)."""
@@ -66,10 +66,10 @@ def drop_null_scenes(config: dict) -> dict:
 
 
 def prepare(config: dict, files, schema_path) -> dict:
-    """The config with numbers as written and null scenes dropped, checked; ``ConfigError`` (one line per
+    """The config with numbers as written and null scenes and sections dropped, checked; ``ConfigError`` (one line per
     problem) if it is not valid."""
     check_files(files)
-    out = drop_null_scenes(numbers_as_written(config))
+    out = drop_nulls(numbers_as_written(config))
     errors = schema_errors(out, schema_path)
     if errors:
         raise ConfigError("\n".join(f"workflow config: {e}" for e in errors))

@@ -116,7 +116,13 @@ def fit(name: str, points: dict) -> dict:
             best = res
     ll = -float(best.fun)
     return {"law": name, **law.unpack(best.x, wmax), "loglik": ll, "aic": 2 * len(law.params) - 2 * ll,
-            "widths": w, "mean": np.exp(law.log_mean(best.x, w, wmax)), "converged": bool(best.success)}
+            "widths": w, "mean": np.exp(law.log_mean(best.x, w, wmax)), "converged": bool(best.success),
+            "vector": np.array(best.x), "wmax": wmax}
+
+
+def curve(f: dict, widths) -> np.ndarray:
+    """A fitted law's <s> at ``widths`` (within those it was fitted on: the critical law has no value past w_c)."""
+    return np.exp(LAWS[f["law"]].log_mean(f["vector"], np.asarray(widths, float), f["wmax"]))
 
 
 def compare(points: dict, laws=("thomas_durian", "thomas_durian_a2", "critical")) -> dict:

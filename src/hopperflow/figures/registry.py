@@ -55,7 +55,7 @@ class Summary:
         """Whether this config makes the summary: one of its scenes is there (or its user data)."""
         if not self.scenes:
             return bool((cfg.get("experiments") or {}).get("data_dir")) or bool(sweeps.experiment_points(cfg))
-        return any((cfg.get("scenes") or {}).get(s) is not None for s in self.scenes)
+        return any(s in sweeps.scenes(cfg) for s in self.scenes)
 
     @property
     def path(self) -> str:
@@ -124,16 +124,13 @@ def caption_context(cfg: dict) -> dict:
             else "the compliance runs of the gravity and alpha scenes, with those scenes' engine settings "
                  "(each run one experiment; labelled simulation)")
     run = sweeps.run_scenes(cfg)
-    axes = {sc: {a: sweeps.scene_axis(cfg, sc, a) for a in AXES} for sc in run}
-    sweep_axes = {sc: {sw: {a: sweeps.scene_axis(cfg, sc, a, sw) for a in AXES} for sw in cfg["scenes"][sc]["sweeps"]}
-                  for sc in run}
+    axes = {sc: {a: sweeps.scene_axis(cfg, sc, a) for a in sweeps.AXES} for sc in run}
+    sweep_axes = {sc: {sw: {a: sweeps.scene_axis(cfg, sc, a, sw) for a in sweeps.AXES}
+                       for sw in cfg["scenes"][sc]["sweeps"]} for sc in run}
     chamber = ({"chamber_engine": load_params(sweeps.scene_engine(cfg, "chamber")).as_dict()}  # its own override
                if "chamber" in sweeps.scenes(cfg) else {})
     return {**cfg, "engine": load_params(cfg["engine"]).as_dict(), "experiment_data": data, "axes": axes,
             "sweep_axes": sweep_axes, **chamber}
-
-
-AXES = ("exit_width", "rate", "stiffness", "g")
 
 
 # ---- summaries --------------------------------------------------------------------------

@@ -57,6 +57,7 @@ from ..sweeps import (
     normal_engine,
     packing_name,
     scene_stops,
+    scenes,
     study_model_engines,
     study_model_seeds,
 )
@@ -187,9 +188,9 @@ def validate(cfg: dict) -> None:
     errs = []
     for k, p in enumerate(st["probes"]):
         scene = p["scene"]
-        if scene not in (cfg.get("scenes") or {}):
+        if scene not in scenes(cfg):
             errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene of this config (it has "
-                        f"{', '.join(cfg.get('scenes') or {}) or 'none'})")
+                        f"{', '.join(scenes(cfg)) or 'none'})")
             continue
         if scene not in OBSERVABLES:
             errs.append(f"scenes_study.probes[{k}].scene = {scene!r}: not a scene with observables (one of "
