@@ -5,8 +5,9 @@
 #   hopperflow claims results/clogging/summaries/clogging.nc -o results/clogging/claims.csv \
 #     --markdown figures/clogging/claims.md                             # the family beyond the paper
 # The widths at each g come from the two pilots (config/studies/clogging_pilot*.yaml: one seed a point), from
-# where runs clog within a few droplets to <s> of several hundred; seven widths a g, so that the permutation
-# test of a trend over them can decide at the family's Holm levels (its least p is 1/7! = 2e-4).
+# where runs clog within a few droplets to <s> of several hundred; seven or eight widths a g, so that the
+# permutation test of a trend over them can decide at the family's Holm levels (its least p is 1/7! = 2e-4), and
+# widths that neighbouring forces share (1.0 for all three, 1.2 to 2.2 for the two weaker), where B2 compares them.
 engine:
   droplets: {n: 500, radius_mean: 1.0, polydispersity: 0.1}
   hopper: {channel_width: 20.0, angle_deg: 56.0, wall_force: linear}
@@ -35,8 +36,8 @@ scenes:
   alpha: null
   clogging:
     sweeps:
-      g1e-3: {driving: fixed, exit_width: [1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4], g: 1.0e-3}
-      g3e-3: {driving: fixed, exit_width: [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2], g: 3.0e-3}
+      g1e-3: {driving: fixed, exit_width: [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4], g: 1.0e-3}
+      g3e-3: {driving: fixed, exit_width: [0.9, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2], g: 3.0e-3}
       g1e-2: {driving: fixed, exit_width: [0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1], g: 1.0e-2}
     # the paper config's fixed-g model (gravity.fixed: the adaptive step with the outlet, the lagged solve)
     engine:

@@ -129,3 +129,21 @@ calibration:
   ratio: {seeds: [8], sigmas: [0.3], levels: [0.95, 0.998], ensembles: 1000}
   sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998], ensembles: 2000}   # claim 1b
   alpha: {seeds: [8], level: 0.99, ensembles: 20, replicates: 50, shapes: [{alpha: 2.0, size: 150}]}
+  # the clogging family's tail tests (B4, B4s): geometric sizes at <s> of config/clogging.yaml's 23 points (its
+  # pilots' values, interpolated between them), 8 runs of 20 clogs or 3000 droplets each
+  tails: {means: [2.0, 4.6, 7.7, 14, 31, 74, 206, 663, 2.5, 4.1, 9.7, 23, 47, 96, 200, 420,
+                  1.3, 13, 135, 220, 356, 855, 1700],
+          seeds: 8, clogs: 20, exits: 3000, levels: [0.95, 0.99, 0.995], ensembles: 200}
+  # its law choice (B5): <s>(w/d) from each law fitted to the pilots at g = 1e-3 (w/d 1.2 to 2.4), and at g = 1e-2's
+  # steeper rise (w/d 0.7 to 1.1) from an a = 2 law through its pilots' ends and the critical law closest to it
+  laws:
+    seeds: 8
+    clogs: 20
+    exits: 3000
+    levels: [0.95, 0.99, 0.995]
+    ensembles: 200
+    cases:
+      - {law: thomas_durian, params: {ln_s1: 1.12, C: 0.72, a: 2.44}, widths: &w3 [1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4]}
+      - {law: critical, params: {ln_A: 4.89, w_c: 3.13, gamma: 5.17}, widths: *w3}
+      - {law: thomas_durian_a2, params: {ln_s1: 5.74, C: 10.75}, widths: &w2 [0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1]}
+      - {law: critical, params: {ln_A: -0.038, w_c: 1.68, gamma: 15.0}, widths: *w2}

@@ -330,6 +330,11 @@ STUDIES = [
       "needs --config"),
     C("study-calibration-no-section", "study calibration with a config that has no calibration: section",
       "study calibration -o c.csv --config wf.yaml", "no calibration: section", {"wf.yaml": WORKFLOW}),
+    C("study-calibration-critical-wc", "study calibration with a critical-law truth whose w_c lies inside its "
+      "widths", "study calibration -o c.csv --config cal.yaml",
+      "calibration.laws.cases[0] (critical): critical law: w_c = 1.5 must exceed every width",
+      {"cal.yaml": "calibration:\n  mean: {}\n  rank: {}\n  laws:\n    cases: [{law: critical, params: {ln_A: 1.0, "
+                   "w_c: 1.5, gamma: 2.0}, widths: [1.2, 1.4, 1.6, 1.8]}]\n"}),
     C("study-stability-o-proc", "study stability -o in /proc", "study stability -o /proc/x",
       "cannot write in /proc"),
     C("study-window-o-proc", "study accuracy-window -o in /proc", "study accuracy-window -o /proc/x",

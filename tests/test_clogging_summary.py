@@ -118,7 +118,9 @@ def test_the_scenes_figures_draw_their_fits_readably(runs, name):
 
 def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
     """Six widths at three g, eight runs each, <s> rising with w/d and with g, arches growing with w/d: B1 and B3
-    agree at every g; B2's three forces cannot decide (the permutation test's least p is 1/3! = 1/6)."""
+    agree at every g, and B2 at each width and pair of neighbouring g (P_clog's ratio below 1); the sizes
+    are geometric, so B4 agrees (the exponential beats the power law at every point) and B4s finds no departure;
+    B5, one row per g, is judged by Vuong's test over the runs (its interval that of the AIC difference)."""
     from hopperflow.analysis import claims_beyond
 
     rng = np.random.default_rng(6)
@@ -132,7 +134,18 @@ def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
     assert {k for k in verdict if k.startswith(("B1", "B3"))} == {f"B{n}-g{g:g}" for n in (1, 3) for g in GS}
     assert all(verdict[f"B1-g{g:g}"] == "agrees" for g in GS), verdict
     assert all(verdict[f"B3-g{g:g}"] == "agrees" for g in GS), verdict
-    assert all(v == "unresolved" for k, v in verdict.items() if k.startswith("B2")) and len(verdict) == 12
+    b2 = {k: v for k, v in verdict.items() if k.startswith("B2")}
+    assert set(b2) == {f"B2-w{w:g}-g{lo:g}-{hi:g}" for w in widths for lo, hi in zip(GS, GS[1:])}
+    assert set(b2.values()) == {"agrees"}, b2
+    assert verdict["B4"] == "agrees" and verdict["B4s"] == "unresolved"
+    b5 = [c for c in claims if c.claim_id.startswith("B5")]
+    assert [c.claim_id for c in b5] == [f"B5-g{g:g}" for g in GS] and len(verdict) == 6 + 12 + 2 + 3
+    for c, g in zip(b5, GS):  # the estimate is the AIC difference of the two fits, inside its own interval
+        counts = {w: list(zip(*(summary[v].sel(g=g, exit_width=w).values.tolist()
+                                for v in ("n_clogs_per_seed", "n_droplets_per_seed")))) for w in widths}
+        f = cl.compare(counts, ("thomas_durian", "critical"))
+        assert c.measured.value == pytest.approx(f["delta_aic"]["thomas_durian"], abs=1e-6)
+        assert c.ci_low < c.measured.value < c.ci_high
 
     # the command line writes the family's rows and its own section; the paper's ledger is not asked for
     from hopperflow import cli
@@ -141,7 +154,7 @@ def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
     summary.to_netcdf(path)
     assert cli.main(["claims", str(path), "-o", str(tmp_path / "c.csv"), "--markdown", str(tmp_path / "c.md")]) == 0
     rows = (tmp_path / "c.csv").read_text().splitlines()
-    assert len(rows) == 1 + 12 and all(r.startswith("B") for r in rows[1:])
+    assert len(rows) == 1 + 23 and all(r.startswith("B") for r in rows[1:])
     page = (tmp_path / "c.md").read_text()
     assert "## Beyond the paper" in page and "Holm's correction over them alone" in page
     assert cli.main(["claims", str(path), str(path), "-o", str(tmp_path / "d.csv")]) == 2  # two of one summary

@@ -39,7 +39,6 @@ LAW_NAMES = ("thomas_durian", "thomas_durian_a2", "critical")
 FORM_NAMES = ("exponential", "power law", "stretched exponential", "power law or stretched exponential", "undecided")
 CURVE_POINTS = 60  # widths at which each fitted law's <s> is drawn
 S_STAR = 100.0  # droplets: the <s> whose width w* the collapse figure scales by (stated before the runs)
-MIN_CLOGGED_WIDTHS = 3  # widths with a clog below which no law is fitted (three constants)
 SURVIVAL_POINTS = 40  # avalanche sizes (log-spaced whole droplets) at which the survival is stored
 
 
@@ -94,8 +93,7 @@ def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
     curves = np.full((len(gs), len(LAW_NAMES), fine.size), np.nan)
     for i, g in enumerate(gs):
         pts = {w: [obs.clog_counts(ds) for ds, _, _ in runs] for (gg, w), runs in groups.items() if gg == g}
-        clogged = sum(sum(c for c, _ in runs) > 0 for runs in pts.values())
-        if len(pts) < 4 or clogged < MIN_CLOGGED_WIDTHS:  # three constants need more widths than that
+        if not laws.fittable(pts):  # three constants need more widths than that
             continue
         cmp = laws.compare(pts, LAW_NAMES)
         boot = laws.bootstrap(pts, bootstrap, _rng("clogging", "laws", g=g), LAW_NAMES) if bootstrap else None

@@ -247,6 +247,38 @@ properties:
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
           dispersion: {type: array, items: {type: number, minimum: 1}, minItems: 1}   # variance over mean
+      tails:   # the clogging family's tail tests (B4, B4s) on geometric sizes at the scene's points
+        type: object
+        additionalProperties: false
+        required: [means, seeds, clogs, exits, levels, ensembles]
+        properties:
+          means: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}   # <s> at each point
+          seeds: {type: integer, minimum: 2}
+          clogs: {type: integer, minimum: 1}   # a run's stop rules, as run.clogs and run.exits
+          exits: {type: integer, minimum: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
+      laws:   # the clogging family's law choice (B5) with <s>(w/d) drawn from a law
+        type: object
+        additionalProperties: false
+        required: [cases, seeds, clogs, exits, levels, ensembles]
+        properties:
+          cases:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [law, params, widths]
+              properties:
+                law: {enum: [thomas_durian, thomas_durian_a2, critical]}
+                params: {type: object, additionalProperties: {type: number}}   # the law's constants by name
+                widths: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4}
+          seeds: {type: integer, minimum: 2}
+          clogs: {type: integer, minimum: 1}
+          exits: {type: integer, minimum: 1}
+          levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          ensembles: {type: integer, minimum: 10}
       ledger:
         type: object
         additionalProperties: false

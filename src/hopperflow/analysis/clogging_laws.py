@@ -27,6 +27,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
+MIN_WIDTHS = 4  # widths a law is fitted on at the least (three constants)
+MIN_CLOGGED_WIDTHS = 3  # of them with a clog
+
+
+def fittable(points: dict) -> bool:
+    """Whether ``points`` (width -> list of (clogs, droplets) per run) has widths enough to fit a law to."""
+    clogged = sum(sum(c for c, _ in runs) > 0 for runs in points.values())
+    return len(points) >= MIN_WIDTHS and clogged >= MIN_CLOGGED_WIDTHS
+
 
 @dataclass(frozen=True)
 class Law:
@@ -123,6 +132,31 @@ def fit(name: str, points: dict) -> dict:
 def curve(f: dict, widths) -> np.ndarray:
     """A fitted law's <s> at ``widths`` (within those it was fitted on: the critical law has no value past w_c)."""
     return np.exp(LAWS[f["law"]].log_mean(f["vector"], np.asarray(widths, float), f["wmax"]))
+
+
+def run_logliks(f: dict, points: dict) -> np.ndarray:
+    """Each run's ln L under the fitted law ``f`` (its clogs and droplets at its width's <s>), the runs in
+    ``points``' order of sorted widths, then as listed: the units of a Vuong test between laws."""
+    out = []
+    for w, mean in zip(f["widths"], f["mean"]):
+        log_p = -math.log1p(mean)  # p = 1/(1 + <s>)
+        log_q = math.log(mean) + log_p
+        out += [k * log_p + t * log_q for k, t in points[float(w)]]
+    return np.array(out, float)
+
+
+def mean_at(name: str, params: dict, widths) -> np.ndarray:
+    """Law ``name``'s <s> at ``widths`` from its named constants (those ``fit`` reports): the truths the
+    calibration study draws runs from."""
+    w = np.asarray(widths, float)
+    wmax = float(w.max())
+    if name == "critical":
+        if not params["w_c"] > wmax:
+            raise ValueError(f"critical law: w_c = {params['w_c']} must exceed every width (largest {wmax})")
+        v = [params["ln_A"], math.log(params["w_c"] - wmax), math.log(params["gamma"])]
+    else:
+        v = [params["ln_s1"], math.log(params["C"])] + ([math.log(params["a"])] if name == "thomas_durian" else [])
+    return np.exp(LAWS[name].log_mean(v, w, wmax))
 
 
 def compare(points: dict, laws=("thomas_durian", "thomas_durian_a2", "critical")) -> dict:

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import stats
@@ -189,3 +189,12 @@ def skew_normal(mean: float, sd: float, skewness: float) -> Draw:
         return loc + scale * dist.rvs(size=(m_, n), random_state=rng)
 
     return draw
+
+
+@dataclass(frozen=True)
+class Row(Coverage):
+    """One row of the calibration study's table (hopperflow.studies.calibration): a method's misses on one kind
+    of statistic and population."""
+
+    statistic: str = field(kw_only=True)  # mean, rank, alpha, ledger, ratio, tail form, law choice, ...
+    shape: str = field(kw_only=True)  # the population, in words

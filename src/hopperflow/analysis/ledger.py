@@ -161,11 +161,14 @@ def beyond_section(claims: Sequence[Claim], source: str) -> list[str]:
              f"`{claim_digests.set_digest(digests)}`.", ""]
     if not claims:
         return lines + ["No claim could be formed: a trend needs 3 points with at least 2 runs each."]
-    lines += ["| claim | figure | scene | quantity | estimate | n | published | agrees if | verdict |",
-              "|---|---|---|---|---|---|---|---|---|"]
+    lines += ["| claim | figure | scene | quantity | estimate | interval (level) | n | published | agrees if "
+              "| verdict |", "|---|---|---|---|---|---|---|---|---|---|"]
     for c in claims:
-        cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), str(c.measured.n), c.paper_value,
-                 f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
+        # an interval where the claim's method has one (B5's AIC difference), at the level it was judged at
+        ci = (f"[{_md(c.ci_low)}, {_md(c.ci_high)}] ({c.ci_level:.4g})" if np.isfinite([c.ci_low, c.ci_high]).all()
+              else "-")
+        cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), ci, str(c.measured.n),
+                 c.paper_value, f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     lines += ["", "How each quantity is measured (`test`):", ""]
     lines += [f"- {c.claim_id} [{digests[c.claim_id]}]: {c.test}" for c in claims]

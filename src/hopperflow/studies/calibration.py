@@ -22,6 +22,7 @@ The statistics, as the ledger has them (and as its first version had them, for c
 - ``poisson`` (the exact Poisson test of a pooled rate, with Student t from the runs), ``ratio`` (Student t on
   the log of a ratio of means), ``sd`` (the chi-square interval of one spread) and
   ``ledger`` (the surrogate ledger's family-wise error): see their functions.
+- ``tails`` and ``laws``: the clogging family's tail-form and law-choice tests (studies.calibration_clogging).
 
 A method "delivers" at a level when the exact (Clopper-Pearson) 95% interval of its true miss rate reaches down
 to the nominal rate (coverage.Coverage.delivers).  Everything is drawn from one seed, so the table is
@@ -31,25 +32,17 @@ bit-identical for a config.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import stats
 
 from ..analysis import claim_rules, coverage, ensemble, rank_trend
 from ..analysis import observables as obs
+from ..analysis.coverage import Row
 from ..analysis.resampling import power_law_sample
 
 RANK_METHODS = ("percentile bootstrap", "permutation")
 ALPHA_METHODS = ("percentile bootstrap", "Student t on per-run alpha", "bootstrap-t")
-
-
-@dataclass(frozen=True)
-class Row(coverage.Coverage):
-    """One row of the table: a method's misses (coverage.Coverage) on one kind of statistic and population."""
-
-    statistic: str = field(kw_only=True)  # mean, rank, alpha, ledger or ratio
-    shape: str = field(kw_only=True)  # the population, in words
 
 
 def mean_rows(spec: dict, rng) -> list[Row]:
@@ -378,6 +371,10 @@ def run_study(spec: dict, claim_skewness=None) -> list[Row]:
     if observed and claim_skewness is None:  # before any work
         raise ValueError("calibration.ledger.observed needs the real ledger's CSV (hopperflow study "
                          "calibration --claims results/<config>/claims.csv)")
+    if spec.get("laws"):
+        from .calibration_clogging import check_laws
+
+        check_laws(spec["laws"])
     rng = np.random.default_rng(spec.get("seed", 0))
     rows = mean_rows(spec["mean"], rng) + rank_rows(spec["rank"], rng)
     if spec.get("ledger"):
@@ -392,6 +389,13 @@ def run_study(spec: dict, claim_skewness=None) -> list[Row]:
         rows += poisson_rows({"seed": spec.get("seed", 0), **spec["poisson"]})
     if spec["rank"].get("spread"):
         rows += rank_spread_rows({"seed": spec.get("seed", 0), **spec["rank"]})
+    if spec.get("tails") or spec.get("laws"):  # the clogging family's tests, each on its own stream
+        from .calibration_clogging import law_rows, tail_rows
+
+        if spec.get("tails"):
+            rows += tail_rows({"seed": spec.get("seed", 0), **spec["tails"]})
+        if spec.get("laws"):
+            rows += law_rows({"seed": spec.get("seed", 0), **spec["laws"]})
     if observed:
         rows.append(observed_ledger_row({"seed": spec.get("seed", 0), **spec["ledger"]}, claim_skewness))
     return rows

@@ -1,0 +1,135 @@
+"""The tests behind the clogging family's tail and law claims (analysis.claims_beyond), and the synthetic runs the
+calibration study measures them on (hopperflow.studies.calibration: ``tails`` and ``laws``).
+
+- ``TailDeparture``: the avalanche-size tail at K points, each point's exponential fit compared with a power law
+  (Vuong, two-sided p with its sign) and with a stretched exponential (Wilks, beta = 1).  Against the power law
+  the exponential can be shown better, point by point: agreement ("exponential, not a power law, at every
+  point") is an intersection-union test, its p-value the largest of the points'; disagreement, a power law
+  better at some point, is Bonferroni over the K points.  Against the stretched exponential, which nests it,
+  the exponential can only be rejected: that claim is decided only by a departure (Bonferroni over K), as the
+  ledger's no-trend claims are.
+- ``VuongChoice``: two non-nested laws of <s>(w/d) at one g compared by Vuong's test over the runs, each run's
+  log-likelihood under each fitted law (clogging_laws.run_logliks) the unit; with the AIC's correction for
+  their parameters, its interval is that of the AIC difference.
+
+Both are asymptotic (normal, chi-square): their error rates at the scene's sizes and the ledger's levels are
+measured, not assumed (``synthetic_runs`` draws the runs).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import stats
+
+
+@dataclass(frozen=True)
+class TailDeparture:
+    """Per point: ``r_power`` (ln L exponential minus power law: > 0 favours the exponential) with Vuong's
+    two-sided ``p_power``, and Wilks' ``p_stretched`` against the stretched exponential.  ``against``: "power law"
+    (the agreement band "exponential wins") or "stretched exponential" (only a departure decides)."""
+
+    r_power: np.ndarray = field(repr=False)
+    p_power: np.ndarray = field(repr=False)
+    p_stretched: np.ndarray = field(repr=False)
+    against: str = "power law"
+
+    @property
+    def method(self) -> str:
+        if self.against == "power law":
+            return "Vuong per point; intersection-union (agrees), Bonferroni (disagrees) over the points"
+        return "Wilks per point, Bonferroni over the points (only a departure decides)"
+
+    def defined(self) -> bool:
+        return self.p_power.size > 0 and bool(np.all(np.isfinite(self.p_power)))
+
+    def p_values(self, low: float = math.nan, high: float = math.nan) -> tuple[float, float]:
+        """(p for agreement, p for disagreement), two-sided as the ledger's others (the band is the claim's
+        own, fixed by ``against``)."""
+        k = self.p_power.size
+        if self.against == "power law":
+            favour = np.where(self.r_power > 0, self.p_power, 1.0)
+            worse = np.where(self.r_power < 0, self.p_power, 1.0)
+            return float(favour.max()), float(min(1.0, k * worse.min()))
+        return 1.0, float(min(1.0, k * np.min(self.p_stretched)))
+
+    def ppf(self, q: float) -> float:  # no interval: the ledger shows none
+        return math.nan
+
+
+@dataclass(frozen=True)
+class VuongChoice:
+    """Law 1 against law 2 over n units (runs): d the per-unit ln L differences (law 1 minus law 2), k_extra the
+    parameters law 2 has beyond law 1 (the AIC's correction).  The statistic is the AIC difference
+    AIC(2) - AIC(1) = 2 (sum d + k_extra): > 0 favours law 1."""
+
+    d: np.ndarray = field(repr=False)
+    k_extra: int = 0
+    method = "Vuong over runs (AIC-corrected)"
+
+    @property
+    def n(self) -> int:
+        return int(self.d.size)
+
+    @property
+    def scale(self) -> float:
+        """The standard error of sum d: sqrt(n) times the units' spread."""
+        return float(self.d.std() * math.sqrt(self.n)) if self.n else math.nan
+
+    @property
+    def delta_aic(self) -> float:
+        return float(2.0 * (self.d.sum() + self.k_extra))
+
+    @property
+    def z(self) -> float:
+        return float((self.d.sum() + self.k_extra) / self.scale)
+
+    def defined(self) -> bool:
+        return self.n >= 2 and self.scale > 0 and math.isfinite(self.scale)
+
+    def p_values(self, low: float = 0.0, high: float = math.inf) -> tuple[float, float]:
+        """(p for law 1, p for law 2), each twice the one-sided normal tail (the band is AIC(2) - AIC(1) > 0)."""
+        return float(min(1.0, 2.0 * stats.norm.sf(self.z))), float(min(1.0, 2.0 * stats.norm.cdf(self.z)))
+
+    def ppf(self, q: float) -> float:
+        """Quantile q of the AIC difference's normal approximation (its interval)."""
+        return self.delta_aic + 2.0 * self.scale * float(stats.norm.ppf(q))
+
+
+# ---- synthetic runs, for the calibration study ---------------------------------------------------------
+def synthetic_runs(rng, mean: float, seeds: int, clogs: int, exits: int, ensembles: int = 1):
+    """``ensembles`` sets of ``seeds`` runs at one point: each droplet's turn clogs with probability p =
+    1/(1 + mean) (sizes geometric, mean ``mean``), and a run stops at its ``clogs``-th clog or at ``exits``
+    droplets, whichever comes first (a clog is seen while fewer than ``exits`` droplets have passed), as the
+    clogging scene's stop rules (its time cap aside).  Returns (k, t, sizes): clogs and droplets per run, shape
+    (ensembles, seeds), and the runs' avalanche sizes, (ensembles, seeds, clogs + 1), NaN where absent, the last
+    present one censored unless the run stopped at its clogs."""
+    p = 1.0 / (1.0 + float(mean))
+    s = rng.geometric(p, (ensembles, seeds, clogs)).astype(float) - 1.0
+    cum = np.cumsum(s, axis=-1)
+    seen = cum < exits
+    k = seen.sum(axis=-1)
+    full = k == clogs
+    t = np.where(full, cum[..., -1], float(exits))
+    sizes = np.full((ensembles, seeds, clogs + 1), math.nan)
+    sizes[..., :clogs] = np.where(seen, s, math.nan)
+    last = t - np.where(seen, s, 0.0).sum(axis=-1)  # the censored stretch after the last clog
+    idx = np.minimum(k, clogs)
+    np.put_along_axis(sizes, idx[..., None], np.where(full, math.nan, last)[..., None], axis=-1)
+    return k, t, sizes
+
+
+def pooled_sizes(sizes, k, clogs: int):
+    """One ensemble's runs as the pooled (sizes, observed) of observables.avalanche_tail_form: every clog's size
+    observed, each run's stretch after its last clog censored."""
+    out_s, out_o = [], []
+    for run, kr in zip(sizes, k):
+        kr = int(kr)
+        out_s.append(run[:kr])
+        out_o.append(np.ones(kr, bool))
+        if kr < clogs:
+            out_s.append(run[kr:kr + 1])
+            out_o.append(np.zeros(1, bool))
+    return np.concatenate(out_s), np.concatenate(out_o)
