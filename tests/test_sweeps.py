@@ -171,16 +171,25 @@ def test_a_sweep_without_its_drivings_axes_is_refused_naming_it(sweep, message):
      r"^scenes\.intervala\.seeds: its figure draws one run \(give seeds: 1\)$"),
     (lambda c: c["scenes"]["alpha"]["sweeps"]["stiffnesses"].update(rate=[1e-2, 3e-2]),
      r"^scenes\.alpha\.sweeps\.stiffnesses\.rate: one value \(the panel's fixed rate\)$"),
+    (lambda c: c["scenes"]["alpha"]["sweeps"].update(panel=c["scenes"]["alpha"]["sweeps"].pop("rates")),
+     r"^scenes\.alpha\.sweeps: its two panels read the sweeps rates and stiffnesses \(missing rates\)$"),
+    (lambda c: c["scenes"].update(clogging={"sweeps": {"s": {"driving": "compliance", "exit_width": 1.4,
+                                                            "rate": 1e-3, "stiffness": 1e-4}}}),
+     r"^scenes\.clogging\.sweeps: its figure reads fixed runs \(got compliance\)$"),
     (lambda c: c["scenes"]["gravtime"].update(seeds=3),
      r"^scenes\.gravtime\.seeds = 3: the config has only 1 seeds to take the first of$"),
     (lambda c: c["scenes"].update({"my scene": c["scenes"]["gravtime"]}),
      r"^scenes\.my scene: a scene's name is letters, digits and underscores, from a letter$"),
 ])
 def test_a_paper_scene_whose_sweeps_its_figure_cannot_read_is_refused(edit, message):
+    """Each summary declares what it reads of its scene's sweeps (figures.registry: Summary.reads); the check
+    runs them, and knows no scene by name."""
+    from hopperflow.figures.registry import scene_reads
+
     cfg = copy.deepcopy(BASE)
     edit(cfg)
     for sw in cfg["scenes"]["simpdf"]["sweeps"].values():
         if sw.get("rate", 0) is None:
             del sw["rate"], sw["stiffness"]
     with pytest.raises(ConfigError, match=message):
-        sweeps.validate_points(cfg)
+        sweeps.validate_points(cfg, scene_reads())

@@ -39,11 +39,12 @@ def report(args) -> int:
     cfg = yamlio.load_file(args.workflow_config, "workflow config")
     if not isinstance(cfg, dict) or "engine" not in cfg:
         raise ConfigError(f"workflow config {args.workflow_config} has no engine: section (give config/*.yaml)")
+    from .figures.registry import scene_reads
     from .sweeps import check_sweeps
     from .workflow_config import drop_nulls
 
     cfg = drop_nulls(cfg)
-    check_sweeps(cfg)  # a sweep without its driving's axes: one line naming it, before any costing
+    check_sweeps(cfg, scene_reads())  # a sweep without its driving's axes: one line naming it, before any costing
     args.results = args.results or ["results/config"]
     runs = calibration_runs(args)
     factor = EXACT_OVER_LAGGED if args.viscous_factor is None else args.viscous_factor

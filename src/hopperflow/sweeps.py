@@ -31,6 +31,7 @@ import hashlib
 import itertools
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from .params import ConfigError, load_params
@@ -378,46 +379,56 @@ def check_override(override, where: str, point_keys: bool = True) -> None:
         raise ConfigError("\n".join(errs))
 
 
-# what the paper's scenes' summaries read: the drivings of their runs (each one there), and the scenes whose
-# figure draws one parameter point (intervala one run as well)
-SCENE_DRIVINGS = {"simpic": {"compliance"}, "intervala": {"compliance"}, "gravtime": {"compliance"},
-                  "simpdf": {"compliance"}, "alpha": {"compliance"}, "gravity": {"compliance", "fixed"},
-                  "clogging": {"fixed"}}
-ONE_POINT = ("simpic", "intervala")
 SCENE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # a scene's name prefixes its snapshot runs' file names
 
 
-def _scene_contract(cfg: dict, scene: str) -> list[str]:
-    """What a paper scene's summary needs of its sweeps, one line per breach."""
+@dataclass(frozen=True)
+class Reads:
+    """What a scene's summary needs of its sweeps (declared with the summary, figures.registry): the drivings
+    of its runs (each one there; empty: any), one parameter point, one run, and any further check of its own
+    (``extra(cfg, scene)`` -> one line per breach)."""
+
+    drivings: frozenset = frozenset()
+    one_point: bool = False
+    one_run: bool = False
+    extra: Callable | None = None
+
+    def breaches(self, cfg: dict, scene: str) -> list[str]:
+        sc, where = cfg["scenes"][scene], f"scenes.{scene}"
+        drivings = {sw["driving"] for sw in sc["sweeps"].values()}
+        errs = []
+        if self.drivings and drivings != set(self.drivings):
+            errs.append(f"{where}.sweeps: its figure reads {' and '.join(sorted(self.drivings))} runs (got "
+                        f"{' and '.join(sorted(drivings))})")
+        if self.one_point:
+            combos = {tuple(c.values()) for sw in sc["sweeps"].values() for c in sweep_combinations(sw)}
+            if len(combos) != 1:
+                errs.append(f"{where}.sweeps: its figure draws one point (got {len(combos)})")
+        if self.one_run and len(scene_seeds(cfg, scene)) != 1:
+            errs.append(f"{where}.seeds: its figure draws one run (give seeds: 1)")
+        if self.extra is not None and not errs:
+            errs += self.extra(cfg, scene)
+        return errs
+
+
+def _scene_contract(cfg: dict, scene: str, reads: Reads | None) -> list[str]:
+    """What a scene needs of its sweeps, one line per breach: its seeds within the config's, and what its summary
+    reads (``reads``, None: nothing declared)."""
     sc, where = cfg["scenes"][scene], f"scenes.{scene}"
     errs = []
     own = _first_n(sc.get("seeds"))
     if own is not None and own > len(cfg["seeds"]):
         errs.append(f"{where}.seeds = {own}: the config has only {len(cfg['seeds'])} seeds to take the first of")
-    if not sc.get("sweeps"):
-        return errs
-    drivings = {sw["driving"] for sw in sc["sweeps"].values()}
-    want = SCENE_DRIVINGS.get(scene)
-    if want and drivings != want:
-        errs.append(f"{where}.sweeps: its figure reads {' and '.join(sorted(want))} runs (got "
-                    f"{' and '.join(sorted(drivings))})")
-    if scene in ONE_POINT:
-        combos = {tuple(c.values()) for sw in sc["sweeps"].values() for c in sweep_combinations(sw)}
-        if len(combos) != 1:
-            errs.append(f"{where}.sweeps: its figure draws one point (got {len(combos)})")
-    if scene == "intervala" and len(scene_seeds(cfg, scene)) != 1:
-        errs.append(f"{where}.seeds: its figure draws one run (give seeds: 1)")
-    if scene == "alpha" and not errs:
-        for sweep, axis in (("rates", "stiffness"), ("stiffnesses", "rate")):
-            if isinstance(scene_axis(cfg, scene, axis, sweep), list):
-                errs.append(f"{where}.sweeps.{sweep}.{axis}: one value (the panel's fixed {axis})")
+    if sc.get("sweeps") and reads is not None:
+        errs += reads.breaches(cfg, scene)
     return errs
 
 
-def check_sweeps(cfg: dict) -> None:
+def check_sweeps(cfg: dict, reads: dict | None = None) -> None:
     """Each sweep names its driving's axes and no other: every one of them (a value or a list) or ``points``
-    listing them, not both (the schema has checked each value's type); each paper scene's sweeps are what its
-    summary reads (SCENE_DRIVINGS, ONE_POINT, alpha's two panels); scene names are file-name safe."""
+    listing them, not both (the schema has checked each value's type); each scene's sweeps are what its summary
+    reads (``reads``: scene -> Reads, from figures.registry.scene_reads; a scene absent there is not checked
+    against its summary); scene names are file-name safe."""
     errs = [f"scenes.{s}: a scene's name is letters, digits and underscores, from a letter" for s in scenes(cfg)
             if not SCENE_NAME.fullmatch(s)]
     for scene in scenes(cfg):
@@ -440,14 +451,15 @@ def check_sweeps(cfg: dict) -> None:
                             "points")
     if errs:  # the contracts read the sweeps' combinations: only once every sweep is whole
         raise ConfigError("\n".join(errs))
-    errs = [e for scene in scenes(cfg) for e in _scene_contract(cfg, scene)]
+    errs = [e for scene in scenes(cfg) for e in _scene_contract(cfg, scene, (reads or {}).get(scene))]
     if errs:
         raise ConfigError("\n".join(errs))
 
 
-def validate_points(cfg: dict) -> None:
-    """Validate each scene's engine override and every point's engine config now, before any job runs."""
-    check_sweeps(cfg)
+def validate_points(cfg: dict, reads: dict | None = None) -> None:
+    """Validate each scene's sweeps (check_sweeps, with ``reads``), its engine override and every point's engine
+    config now, before any job runs."""
+    check_sweeps(cfg, reads)
     for scene in scenes(cfg):
         for kind in (None, "compliance", "fixed"):
             sec = cfg["scenes"][scene] if kind is None else cfg["scenes"][scene].get(kind) or {}

@@ -32,7 +32,7 @@ if config.get("accuracy"):  # imported only when configured: the study module lo
 if config.get("scenes_study"):
     from hopperflow.studies import scenes as SCENES_STUDY
 try:
-    sweeps.validate_points(config)
+    sweeps.validate_points(config, registry.scene_reads())
     workflow_checks.check_time_steps(config)
     if config.get("accuracy"):
         ACCURACY.validate(config)

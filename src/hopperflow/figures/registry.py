@@ -50,6 +50,8 @@ class Summary:
     # the scenes whose runs (or packing) it reads, any one of which configures it; () for the experiments'
     # summary, configured by user data or by the scenes its default data come from (sweeps.experiment_points)
     scenes: tuple[str, ...] = ()
+    # what it needs of its scenes' sweeps, checked before any job (sweeps.check_sweeps); None: nothing
+    reads: sweeps.Reads | None = None
 
     def configured(self, cfg: dict) -> bool:
         """Whether this config makes the summary: one of its scenes is there (or its user data)."""
@@ -157,21 +159,46 @@ ALPHA_OPTIONS = (Option("rate", float, "the fixed r of panel (b)",
 LAWS_BOOTSTRAP = Option("laws_bootstrap", int, "resamples of whole runs for the clogging laws' constants",
                         lambda cfg: 200, default=200)
 
+_COMPLIANCE = frozenset({"compliance"})
+
+
+def _alpha_panels(cfg: dict, scene: str) -> list[str]:
+    """alpha's two panels: its rate sweep at one stiffness, its stiffness sweep at one rate."""
+    missing = [sw for sw in ("rates", "stiffnesses") if sw not in cfg["scenes"][scene]["sweeps"]]
+    if missing:
+        return [f"scenes.{scene}.sweeps: its two panels read the sweeps rates and stiffnesses (missing "
+                f"{', '.join(missing)})"]
+    return [f"scenes.{scene}.sweeps.{sweep}.{axis}: one value (the panel's fixed {axis})"
+            for sweep, axis in (("rates", "stiffness"), ("stiffnesses", "rate"))
+            if isinstance(sweeps.scene_axis(cfg, scene, axis, sweep), list)]
+
+
 SUMMARIES = {s.name: s for s in (
     Summary("chamber", _chamber_packing, one_input=True, input_kind="packing", scenes=("chamber",)),
-    Summary("simpic", _scene_runs("simpic"), scenes=("simpic",)),
-    Summary("intervala", _scene_runs("intervala"), one_input=True, scenes=("intervala",)),
-    Summary("gravtime", _scene_runs("gravtime"), scenes=("gravtime",)),
-    Summary("simpdf", _scene_runs("simpdf"), options=(BOOTSTRAP,), scenes=("simpdf",)),
-    Summary("gravity", _scene_runs("gravity"), scenes=("gravity",)),
-    Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS, scenes=("alpha",)),
+    Summary("simpic", _scene_runs("simpic"), scenes=("simpic",), reads=sweeps.Reads(_COMPLIANCE, one_point=True)),
+    Summary("intervala", _scene_runs("intervala"), one_input=True, scenes=("intervala",),
+            reads=sweeps.Reads(_COMPLIANCE, one_point=True, one_run=True)),
+    Summary("gravtime", _scene_runs("gravtime"), scenes=("gravtime",), reads=sweeps.Reads(_COMPLIANCE)),
+    Summary("simpdf", _scene_runs("simpdf"), options=(BOOTSTRAP,), scenes=("simpdf",),
+            reads=sweeps.Reads(_COMPLIANCE)),
+    Summary("gravity", _scene_runs("gravity"), scenes=("gravity",),
+            reads=sweeps.Reads(frozenset({"compliance", "fixed"}))),
+    Summary("alpha", _scene_runs("alpha"), options=ALPHA_OPTIONS, scenes=("alpha",),
+            reads=sweeps.Reads(_COMPLIANCE, extra=_alpha_panels)),
     # beyond the paper: clogging against exit width and g (hopperflow.summaries_clogging)
     Summary("clogging", _scene_runs("clogging"), options=(LAWS_BOOTSTRAP,), module="hopperflow.summaries_clogging",
-            scenes=("clogging",)),
+            scenes=("clogging",), reads=sweeps.Reads(frozenset({"fixed"}))),
     # the experimental-analysis figures: user data if configured, else every compliance run of the sweeps
     Summary("experiments", sweeps.experiment_inputs, options=(BOOTSTRAP,), input_kind=None,
             module="hopperflow.experiment_summary"),
 )}
+
+
+def scene_reads() -> dict:
+    """Each scene's sweeps contract (sweeps.Reads) from the summary that reads it: what sweeps.check_sweeps and
+    validate_points check before any job."""
+    return {scene: s.reads for s in SUMMARIES.values() if s.reads is not None for scene in s.scenes}
+
 
 STUDIES = {s.name: s for s in (
     Study("stability"),
