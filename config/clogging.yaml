@@ -2,8 +2,7 @@
 # model, and eight seeds. Its own config (results/clogging/, figures/clogging/): the default config's scenes
 # and studies are set to null here, since Snakemake merges every config over config/config.yaml.
 #   snakemake --cores all --configfile config/clogging.yaml            # the runs, the four figures
-#   hopperflow claims results/clogging/summaries/clogging.nc -o results/clogging/claims.csv \
-#     --markdown figures/clogging/claims.md                             # the family beyond the paper
+#   snakemake --cores all --configfile config/clogging.yaml -- claims   # the family beyond the paper
 # The widths at each g come from the two pilots (config/studies/clogging_pilot*.yaml: one seed a point), from
 # where runs clog within a few droplets to <s> of several hundred; seven or eight widths a g, so that the
 # permutation test of a trend over them can decide at the family's Holm levels (its least p is 1/7! = 2e-4), and

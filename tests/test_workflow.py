@@ -51,6 +51,12 @@ def test_dry_run_builds_every_target(tmp_path, configfile):
     for t in targets:
         out = snakemake(d, t, "-n", "--configfile", configfile, "--quiet", "rules")
         assert PLANS.get(t, "simulate") in out.stdout, (t, out.stdout[-2000:])
+    # the claims: the ledger with the paper's five scenes, the family beyond the paper alone with the clogging one
+    from hopperflow.analysis.claims import SUMMARIES as LEDGER
+
+    if all(registry.SUMMARIES[s].configured(cfg) for s in LEDGER) or "clogging" in cfg["scenes"]:
+        out = snakemake(d, "claims", "-n", "--configfile", configfile, "--quiet", "rules")
+        assert "claims" in out.stdout and "summary" in out.stdout, out.stdout[-2000:]
     # the calibration study (no figure): a target where the config has its section
     if yaml.safe_load((d / configfile).read_text()).get("calibration"):
         out = snakemake(d, "study_calibration", "-n", "--configfile", configfile, "--quiet", "rules")
