@@ -277,3 +277,22 @@ def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed(
         runs = [m for m, e in engines.items() if e == mine]
         assert runs, f"scenes.{unit}.engine is none of the study's models"
         assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (unit, runs[0], chosen, passing)
+
+
+def test_the_clogging_scenes_fidelity_overlay_is_valid_over_its_config():
+    """config/studies/clogging_fidelity.yaml over config/clogging.yaml: the clogging scene has observables
+    (P_clog, the mean arch size) with margins, and every run's engine config loads (scenes.validate)."""
+    from hopperflow.workflow_config import drop_nulls
+
+    def update(a, b):
+        for k, v in b.items():
+            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return a
+
+    cfg = yaml.safe_load(open("config/config.yaml"))
+    for f in ("config/clogging.yaml", "config/studies/clogging_fidelity.yaml"):
+        cfg = update(cfg, yaml.safe_load(open(f)))
+    cfg = drop_nulls(cfg)
+    scenes.validate(cfg)
+    assert scenes.OBSERVABLES["clogging"] == {"fixed": ("p_clog", "arch_size")}
+    assert len(scenes.run_stems(cfg)) == 5 * 2 * 8

@@ -480,6 +480,8 @@ def point_estimate(name: str, runs, rng=None, replicates: int = STUDY_REPLICATES
         return pooled_percentile([steady_g(ds) for ds in runs], float(name[3:]), replicates, rng)
     if name == "p_clog":
         return p_clog([clog_counts(ds) for ds in runs], replicates, rng)
+    if name == "arch_size":  # the clogging figure's: the mean over runs of each run's mean arch
+        return ensemble.mean_over_runs([mean_arch_size(ds) for ds in runs], replicates, rng)
     return ensemble.mean_over_runs([run_value(ds, name) for ds in runs], replicates, rng)
 
 
