@@ -5,7 +5,7 @@
 #   snakemake --cores all --configfile config/clogging.yaml -- claims   # the family beyond the paper
 # The widths at each g come from the two pilots (config/studies/clogging_pilot*.yaml: one seed a point), from
 # where runs clog within a few droplets to <s> of several hundred; seven or eight widths a g, so that the
-# permutation test of a trend over them can decide at the family's Holm levels (its least p is 1/7! = 2e-4), and
+# permutation test of a trend over them can decide at the family's Holm levels (its least p is 2/7! = 4e-4), and
 # widths that neighbouring forces share (1.0 for all three, 1.2 to 2.2 for the two weaker), where B2 compares them.
 engine:
   droplets: {n: 500, radius_mean: 1.0, polydispersity: 0.1}

@@ -129,21 +129,45 @@ calibration:
   ratio: {seeds: [8], sigmas: [0.3], levels: [0.95, 0.998], ensembles: 1000}
   sd: {seeds: [8], skewness: [0.0, 0.5, 0.95], levels: [0.95, 0.99, 0.998], ensembles: 2000}   # claim 1b
   alpha: {seeds: [8], level: 0.99, ensembles: 20, replicates: 50, shapes: [{alpha: 2.0, size: 150}]}
-  # the clogging family's tail tests (B4, B4s): geometric sizes at <s> of config/clogging.yaml's 23 points (its
-  # pilots' values, interpolated between them), 8 runs of 20 clogs or 3000 droplets each
-  tails: {means: [2.0, 4.6, 7.7, 14, 31, 74, 206, 663, 2.5, 4.1, 9.7, 23, 47, 96, 200, 420,
-                  1.3, 13, 135, 220, 356, 855, 1700],
-          seeds: 8, clogs: 20, exits: 3000, levels: [0.95, 0.99, 0.995], ensembles: 200}
-  # its law choice (B5): <s>(w/d) from each law fitted to the pilots at g = 1e-3 (w/d 1.2 to 2.4), and at g = 1e-2's
-  # steeper rise (w/d 0.7 to 1.1) from an a = 2 law through its pilots' ends and the critical law closest to it
+  # the clogging family's tail tests (B4, B4s): geometric sizes at <s> of config/clogging.yaml's 23 points (by g:
+  # 1e-3 at w/d 1.0 to 2.4, 3e-3 at 0.9 to 2.2, 1e-2 at 0.7 to 1.1), with each point's flowing flux and time a
+  # clog holds the exit, all three from its pilots (docs/clogging.md; interpolated between the pilots' widths),
+  # and its stop rules: 8 runs of 20 clogs, 3100 droplets (100 of transient) or 5e5 time units
+  tails:
+    means: [2.0, 4.6, 7.7, 14, 31, 74, 206, 663, 2.5, 4.1, 9.7, 23, 47, 96, 200, 420,
+            1.3, 13, 135, 220, 356, 855, 1700]
+    flux: [5.5e-4, 6.4e-4, 7.0e-4, 7.6e-4, 1.0e-3, 1.25e-3, 1.4e-3, 1.53e-3, 1.5e-3, 1.73e-3, 2.0e-3, 2.27e-3,
+           2.7e-3, 3.2e-3, 3.5e-3, 3.8e-3, 2.0e-3, 3.7e-3, 5.3e-3, 5.8e-3, 6.2e-3, 6.8e-3, 7.5e-3]
+    clog_time: [3.0e+4, 3.4e+4, 4.3e+4, 5.2e+4, 5.8e+4, 6.4e+4, 6.0e+4, 5.8e+4, 1.6e+4, 1.75e+4, 2.0e+4, 2.3e+4,
+                2.45e+4, 2.6e+4, 2.6e+4, 2.6e+4, 6.9e+3, 1.3e+4, 1.9e+4, 2.2e+4, 2.6e+4, 4.0e+4, 3.7e+4]
+    seeds: 8
+    clogs: 20
+    exits: 3100
+    max_time: 5.0e+5
+    levels: [0.95, 0.99, 0.9975]
+    ensembles: 200
+  # its law choice (B5), one pair of cases a g at the scene's widths and stop rules: <s>(w/d) from a law and from
+  # the other law nearest it. g = 1e-3: each law fitted to the pilots (w/d 1.2 to 2.4); g = 3e-3: the a = 2 law
+  # fitted to its three pilot widths; g = 1e-2, where neither law follows the pilots (1.3 at w/d 0.7, 135 at
+  # 0.8, 855 at 1.0): an a = 2 law through the sweep's ends (1.3 and about 3000)
   laws:
     seeds: 8
     clogs: 20
-    exits: 3000
-    levels: [0.95, 0.99, 0.995]
-    ensembles: 200
+    exits: 3100
+    max_time: 5.0e+5
+    levels: [0.95, 0.99, 0.9975]
+    ensembles: 100
     cases:
-      - {law: thomas_durian, params: {ln_s1: 1.12, C: 0.72, a: 2.44}, widths: &w3 [1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4]}
-      - {law: critical, params: {ln_A: 4.89, w_c: 3.13, gamma: 5.17}, widths: *w3}
-      - {law: thomas_durian_a2, params: {ln_s1: 5.74, C: 10.75}, widths: &w2 [0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1]}
-      - {law: critical, params: {ln_A: -0.038, w_c: 1.68, gamma: 15.0}, widths: *w2}
+      - {law: thomas_durian, params: {ln_s1: 1.12, C: 0.72, a: 2.44},
+         widths: &w3 [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4],
+         flux: &q3 [5.5e-4, 6.4e-4, 7.0e-4, 7.6e-4, 1.0e-3, 1.25e-3, 1.4e-3, 1.53e-3],
+         clog_time: &c3 [3.0e+4, 3.4e+4, 4.3e+4, 5.2e+4, 5.8e+4, 6.4e+4, 6.0e+4, 5.8e+4]}
+      - {law: critical, params: {ln_A: 4.89, w_c: 3.13, gamma: 5.17}, widths: *w3, flux: *q3, clog_time: *c3}
+      - {law: thomas_durian_a2, params: {ln_s1: 1.59, C: 1.38}, widths: &w33 [0.9, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2],
+         flux: &q33 [1.5e-3, 1.73e-3, 2.0e-3, 2.27e-3, 2.7e-3, 3.2e-3, 3.5e-3, 3.8e-3],
+         clog_time: &c33 [1.6e+4, 1.75e+4, 2.0e+4, 2.3e+4, 2.45e+4, 2.6e+4, 2.6e+4, 2.6e+4]}
+      - {law: critical, params: {ln_A: 5.35, w_c: 2.93, gamma: 5.69}, widths: *w33, flux: *q33, clog_time: *c33}
+      - {law: thomas_durian_a2, params: {ln_s1: 5.74, C: 10.75}, widths: &w2 [0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1],
+         flux: &q2 [2.0e-3, 3.7e-3, 5.3e-3, 5.8e-3, 6.2e-3, 6.8e-3, 7.5e-3],
+         clog_time: &c2 [6.9e+3, 1.3e+4, 1.9e+4, 2.2e+4, 2.6e+4, 4.0e+4, 3.7e+4]}
+      - {law: critical, params: {ln_A: -0.038, w_c: 1.68, gamma: 15.0}, widths: *w2, flux: *q2, clog_time: *c2}

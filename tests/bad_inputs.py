@@ -333,7 +333,8 @@ STUDIES = [
     C("study-calibration-critical-wc", "study calibration with a critical-law truth whose w_c lies inside its "
       "widths", "study calibration -o c.csv --config cal.yaml",
       "calibration.laws.cases[0] (critical): critical law: w_c = 1.5 must exceed every width",
-      {"cal.yaml": "calibration:\n  mean: {}\n  rank: {}\n  laws:\n    cases: [{law: critical, params: {ln_A: 1.0, "
+      {"cal.yaml": "calibration:\n  mean: {}\n  rank: {}\n  laws:\n    seeds: 8\n    clogs: 20\n    exits: 3100\n"
+                   "    levels: [0.95]\n    ensembles: 10\n    cases: [{law: critical, params: {ln_A: 1.0, "
                    "w_c: 1.5, gamma: 2.0}, widths: [1.2, 1.4, 1.6, 1.8]}]\n"}),
     C("study-stability-o-proc", "study stability -o in /proc", "study stability -o /proc/x",
       "cannot write in /proc"),

@@ -158,3 +158,6 @@ def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
     page = (tmp_path / "c.md").read_text()
     assert "## Beyond the paper" in page and "Holm's correction over them alone" in page
     assert cli.main(["claims", str(path), str(path), "-o", str(tmp_path / "d.csv")]) == 2  # two of one summary
+    # the ledger's figure is the paper's: refused for the family alone, before anything is written
+    assert cli.main(["claims", str(path), "--figure", str(tmp_path / "c.pdf")]) == 2
+    assert not (tmp_path / "c.pdf").exists()

@@ -101,8 +101,25 @@ def test_the_calibration_rows_of_the_clogging_tests_run_on_their_own_streams():
                         "ensembles": 10})
     assert len(laws) == 2 and all(r.statistic == "law choice" and r.sided for r in laws)
     assert "thomas_durian_a2 law" in laws[0].shape
-    with pytest.raises(ValueError, match=r"calibration.laws.cases\[0\] \(critical\): params must be"):
-        cc.check_laws({"cases": [{"law": "critical", "params": {"ln_A": 1.0}, "widths": [1, 2, 3, 4]}]})
-    with pytest.raises(ValueError, match=r"cases\[0\] \(critical\): critical law: w_c = 3"):
-        cc.check_laws({"cases": [{"law": "critical", "params": {"ln_A": 1.0, "w_c": 3.0, "gamma": 2.0},
-                                  "widths": [1, 2, 3, 4]}]})
+    stops = {"seeds": 4, "clogs": 10, "exits": 500, "levels": [0.95], "ensembles": 10}
+    bad = [({"law": "critical", "params": {"ln_A": 1.0}, "widths": [1, 2, 3, 4]},
+            r"calibration.laws.cases\[0\] \(critical\): params must be"),
+           ({"law": "critical", "params": {"ln_A": 1.0, "w_c": 3.0, "gamma": 2.0}, "widths": [1, 2, 3, 4]},
+            r"cases\[0\] \(critical\): critical law: w_c = 3"),
+           ({"law": "crit", "params": {}, "widths": [1, 2, 3, 4]}, r"cases\[0\]\.law: one of thomas_durian"),
+           ({**case, "widths": [1.2, 1.4, 1.6]}, r"at least 4 widths"),
+           ({**case, "flux": [1e-3, 2e-3]}, r"cases\[0\] \(thomas_durian_a2\)\.flux: one value a point \(4\)")]
+    for c, message in bad:
+        with pytest.raises(ValueError, match=message):
+            cc.check({"laws": {**stops, "cases": [c]}})
+    with pytest.raises(ValueError, match=r"calibration.tails: needs exits"):
+        cc.check({"tails": {"means": [3.0], "seeds": 4, "clogs": 10, "levels": [0.95], "ensembles": 10}})
+
+
+def test_a_time_cap_ends_runs_as_the_scenes_do():
+    """With the pilots' flux and time per clog at g = 1e-3, w/d 1.2 (6.4e-4 droplets per unit time, 3.4e4 time
+    units a clog) and the 5e5 cap, a run sees about 5e5 / (4.6 / 6.4e-4 + 3.4e4) = 12 clogs, not 20."""
+    rng = np.random.default_rng(8)
+    k, t, sizes = synthetic_runs(rng, 4.6, 8, 20, 3100, 500, flux=6.4e-4, clog_time=3.4e4, max_time=5e5)
+    assert 11.0 < k.mean() < 13.5 and (k < 20).all()
+    assert np.allclose(np.nansum(sizes, axis=-1), t)  # the censored stretch holds what flowed before the cap

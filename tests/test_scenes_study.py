@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from hopperflow import sweeps
+from hopperflow.figures.registry import scene_reads
 from hopperflow.params import ConfigError, load_params
 from hopperflow.studies import scenes
 
@@ -242,7 +243,7 @@ def test_a_scene_probed_under_both_drivings_gets_a_model_per_driving():
     bad = copy.deepcopy(cfg2)
     bad["scenes"]["gravity"]["fixed"]["engine"] = {"integrator": {"dt": -1.0}}
     with pytest.raises(ConfigError, match="scenes.gravity.fixed.engine"):
-        sweeps.validate_points(bad)
+        sweeps.validate_points(bad, scene_reads())
 
 
 def _study_page(path="docs/generated/scenes.md") -> dict[str, tuple[str, set[str]]]:

@@ -7,6 +7,7 @@ import pytest
 import yaml
 
 from hopperflow import sweeps
+from hopperflow.figures.registry import scene_reads
 from hopperflow.params import ConfigError
 
 BASE = yaml.safe_load(open("config/smoke.yaml"))
@@ -77,10 +78,10 @@ def test_scene_seeds_and_stop_rules():
 def test_a_bad_override_is_refused_naming_the_scene_key():
     cfg = _cfg(gravity={"engine": {"hopper": {"outlet_walls": True}}})
     with pytest.raises(ConfigError, match=r"^scenes\.gravity\.engine: hopper\.outlet_walls"):
-        sweeps.validate_points(cfg)
+        sweeps.validate_points(cfg, scene_reads())
     cfg = _cfg(alpha={"engine": {"droplets": {"m": 3}}})
     with pytest.raises(ConfigError, match=r"scenes\.alpha\.engine: .*droplets\.m"):
-        sweeps.validate_points(cfg)
+        sweeps.validate_points(cfg, scene_reads())
 
 
 @pytest.mark.parametrize("override, message", [
@@ -93,7 +94,7 @@ def test_a_bad_override_is_refused_naming_the_scene_key():
 ])
 def test_a_malformed_override_is_one_line_not_a_traceback(override, message):
     with pytest.raises(ConfigError, match=message):
-        sweeps.validate_points(_cfg(gravity={"engine": override}))
+        sweeps.validate_points(_cfg(gravity={"engine": override}), scene_reads())
 
 
 def test_writing_a_default_value_forks_no_run():
@@ -117,7 +118,7 @@ def test_a_sweep_is_the_product_of_its_axes_or_its_points_listed():
     names = [p.name for p in sweeps.scene_points(cfg, "mine")]
     assert names == [f"fixed/w{w}_g{g}_seed7" for w in (1.4, 1.6, 1.8) for g in (0.01, 0.1)] + [
         "compliance/w1.5_r0.01_s0.001_seed7", "compliance/w2.5_r0.03_s0.001_seed7"]
-    sweeps.validate_points(cfg)
+    sweeps.validate_points(cfg, scene_reads())
     assert sweeps.scene_axis(cfg, "mine", "exit_width") == [1.4, 1.5, 1.6, 1.8, 2.5]
     assert sweeps.scene_axis(cfg, "mine", "stiffness") == 1e-3 and sweeps.scene_axis(cfg, "mine", "g", "grid") == [
         0.01, 0.1]
@@ -157,7 +158,7 @@ def test_a_sweep_without_its_drivings_axes_is_refused_naming_it(sweep, message):
     cfg = copy.deepcopy(BASE)
     cfg["scenes"]["mine"] = {"sweeps": {"s": sweep}}
     with pytest.raises(ConfigError, match=message):
-        sweeps.validate_points(cfg)
+        sweeps.validate_points(cfg, scene_reads())
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -184,8 +185,6 @@ def test_a_sweep_without_its_drivings_axes_is_refused_naming_it(sweep, message):
 def test_a_paper_scene_whose_sweeps_its_figure_cannot_read_is_refused(edit, message):
     """Each summary declares what it reads of its scene's sweeps (figures.registry: Summary.reads); the check
     runs them, and knows no scene by name."""
-    from hopperflow.figures.registry import scene_reads
-
     cfg = copy.deepcopy(BASE)
     edit(cfg)
     for sw in cfg["scenes"]["simpdf"]["sweeps"].values():

@@ -54,9 +54,14 @@ def test_dry_run_builds_every_target(tmp_path, configfile):
     # the claims: the ledger with the paper's five scenes, the family beyond the paper alone with the clogging one
     from hopperflow.analysis.claims import SUMMARIES as LEDGER
 
-    if all(registry.SUMMARIES[s].configured(cfg) for s in LEDGER) or "clogging" in cfg["scenes"]:
-        out = snakemake(d, "claims", "-n", "--configfile", configfile, "--quiet", "rules")
-        assert "claims" in out.stdout and "summary" in out.stdout, out.stdout[-2000:]
+    ledger = all(registry.SUMMARIES[s].configured(cfg) for s in LEDGER)
+    if ledger or "clogging" in cfg["scenes"]:
+        out = snakemake(d, "claims", "-n", "--configfile", configfile).stdout
+        claims_job = out[out.index("rule claims:"):]
+        claims_job = claims_job[:claims_job.index("\n\n")]
+        reads = set(re.findall(r"summaries/(\w+)\.nc", claims_job))
+        assert reads == (set(LEDGER) if ledger else set()) | ({"clogging"} if "clogging" in cfg["scenes"] else set()), \
+            claims_job
     # the calibration study (no figure): a target where the config has its section
     if yaml.safe_load((d / configfile).read_text()).get("calibration"):
         out = snakemake(d, "study_calibration", "-n", "--configfile", configfile, "--quiet", "rules")

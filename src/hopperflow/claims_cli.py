@@ -62,6 +62,9 @@ def run(args) -> int:
         if out:
             preflight.output_path(out)
     paper = [n for n in claims.SUMMARIES if n in sums]
+    if args.figure and not paper:
+        raise ConfigError(f"claims --figure draws the paper's ledger, which reads the {', '.join(claims.SUMMARIES)} "
+                          "summaries; the family beyond the paper alone has no figure (give -o and --markdown)")
     try:
         ledger = claims.evaluate({n: xr.load_dataset(sums[n], engine="netcdf4") for n in paper}) if paper else []
         beyond = claims_beyond.clogging_claims(xr.load_dataset(sums[BEYOND], engine="netcdf4")) if BEYOND in sums \

@@ -323,13 +323,12 @@ def _run_calibration(args) -> int:
     cfg = yamlio.load_file(args.config, "workflow config")
     if not isinstance(cfg, dict) or not isinstance(cfg.get("calibration"), dict):
         return _fail(f"{args.config}: no calibration: section (config/paper.yaml has one)")
-    if cfg["calibration"].get("laws"):
-        from .studies.calibration_clogging import check_laws
+    from .studies.calibration_clogging import check as check_clogging_rows
 
-        try:
-            check_laws(cfg["calibration"]["laws"])
-        except ValueError as exc:
-            return _fail(f"{args.config}: {exc}")
+    try:
+        check_clogging_rows(cfg["calibration"])
+    except ValueError as exc:
+        return _fail(f"{args.config}: {exc}")
     skews = None
     if args.claims:
         try:

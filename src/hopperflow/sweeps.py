@@ -424,11 +424,11 @@ def _scene_contract(cfg: dict, scene: str, reads: Reads | None) -> list[str]:
     return errs
 
 
-def check_sweeps(cfg: dict, reads: dict | None = None) -> None:
+def check_sweeps(cfg: dict, reads: dict) -> None:
     """Each sweep names its driving's axes and no other: every one of them (a value or a list) or ``points``
     listing them, not both (the schema has checked each value's type); each scene's sweeps are what its summary
-    reads (``reads``: scene -> Reads, from figures.registry.scene_reads; a scene absent there is not checked
-    against its summary); scene names are file-name safe."""
+    reads (``reads``: scene -> Reads, from figures.registry.scene_reads, required so that no caller skips
+    them by omission; a scene absent there has no contract); scene names are file-name safe."""
     errs = [f"scenes.{s}: a scene's name is letters, digits and underscores, from a letter" for s in scenes(cfg)
             if not SCENE_NAME.fullmatch(s)]
     for scene in scenes(cfg):
@@ -451,12 +451,12 @@ def check_sweeps(cfg: dict, reads: dict | None = None) -> None:
                             "points")
     if errs:  # the contracts read the sweeps' combinations: only once every sweep is whole
         raise ConfigError("\n".join(errs))
-    errs = [e for scene in scenes(cfg) for e in _scene_contract(cfg, scene, (reads or {}).get(scene))]
+    errs = [e for scene in scenes(cfg) for e in _scene_contract(cfg, scene, reads.get(scene))]
     if errs:
         raise ConfigError("\n".join(errs))
 
 
-def validate_points(cfg: dict, reads: dict | None = None) -> None:
+def validate_points(cfg: dict, reads: dict) -> None:
     """Validate each scene's sweeps (check_sweeps, with ``reads``), its engine override and every point's engine
     config now, before any job runs."""
     check_sweeps(cfg, reads)

@@ -40,6 +40,13 @@ try:
         SCENES_STUDY.validate(config)
 except ConfigError as exc:
     config_error(exc)
+if config.get("calibration"):  # the clogging rows' law cases: their constants and truths, before any job
+    from hopperflow.studies import calibration_clogging
+
+    try:
+        calibration_clogging.check(config["calibration"])
+    except ValueError as exc:
+        config_error(exc)
 
 # each config (or stack of them) writes its own folders: results/<name>/, figures/<name>/ (workflow_config)
 RESULTS, FIGDIR = workflow_config.output_folders(config, workflow.overwrite_configfiles or workflow.configfiles)

@@ -253,9 +253,12 @@ properties:
         required: [means, seeds, clogs, exits, levels, ensembles]
         properties:
           means: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}   # <s> at each point
+          flux: {type: array, items: {type: number, exclusiveMinimum: 0}}   # droplets per flowing time, each point
+          clog_time: {type: array, items: {type: number, minimum: 0}}   # time a clog holds the exit, each point
           seeds: {type: integer, minimum: 2}
-          clogs: {type: integer, minimum: 1}   # a run's stop rules, as run.clogs and run.exits
+          clogs: {type: integer, minimum: 1}   # a run's stop rules: clogs, droplets (the transient's too), time
           exits: {type: integer, minimum: 1}
+          max_time: {type: number, exclusiveMinimum: 0}
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
       laws:   # the clogging family's law choice (B5) with <s>(w/d) drawn from a law
@@ -274,9 +277,12 @@ properties:
                 law: {enum: [thomas_durian, thomas_durian_a2, critical]}
                 params: {type: object, additionalProperties: {type: number}}   # the law's constants by name
                 widths: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 4}
+                flux: {type: array, items: {type: number, exclusiveMinimum: 0}}   # each width's, as in tails
+                clog_time: {type: array, items: {type: number, minimum: 0}}
           seeds: {type: integer, minimum: 2}
           clogs: {type: integer, minimum: 1}
           exits: {type: integer, minimum: 1}
+          max_time: {type: number, exclusiveMinimum: 0}
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
       ledger:

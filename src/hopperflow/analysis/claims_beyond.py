@@ -17,13 +17,14 @@ procedure over this family alone at 95%, so that it cannot move the paper's verd
   (Bonferroni over the points; clogging_tests.TailDeparture);
 - B4s: no point's tail departs from the exponential towards a stretched exponential (Wilks, beta = 1): decided
   only by a departure, Bonferroni over the points, since a nested null cannot be shown;
-- B5, at each g: which law of <s>(w/d) the data prefer, Thomas & Durian's (a free: no critical outlet, Janda
-  2008, Thomas & Durian 2015) or the critical divergence (Zuriguel 2005), by the AIC difference with Vuong's
+- B5, at each g: which law of <s>(w/d) the data prefer, Thomas & Durian's (its exponent a free: no critical outlet,
+  Janda 2008, Thomas & Durian 2015) or the critical divergence (Zuriguel 2005), by the AIC difference with Vuong's
   test over the runs (clogging_tests.VuongChoice; both laws have three constants).  The band is "Thomas &
   Durian's": disagrees means the critical law is preferred, unresolved that neither is decisively.
 
-A trend over K points can be decided only where the permutation test's smallest p-value, 1/K!, is below the
-claim's Holm level: with this family's claims that needs six or more widths a g.  The tail and law tests are
+A trend over K points can be decided only where the permutation test's smallest (two-sided) p-value, 2/K!, is
+below the claim's Holm level: with this family's twenty-odd claims that needs seven or more widths a g (2/6! =
+2.8e-3 is above the first level, 0.05/20).  The tail and law tests are
 asymptotic: the calibration study measures their error rates at the scene's sizes (its ``tails`` and ``laws``
 rows).  No verdict reads the summary's bootstrap intervals (the laws' constants, their AIC differences).
 """
@@ -70,7 +71,8 @@ def _has_runs(s, **sel) -> bool:
 
 EXPONENTIAL_WINS = Band(0.0, math.inf, open_low=True, rule="ln L(exponential) - ln L(power law) > 0")
 RATIO_BELOW_1 = Band(0.0, 1.0, open_high=True)
-NO_DEPARTURE = Band(1.0, 1.0, rule="beta = 1 (only a departure decides, as disagreement)")
+NO_DEPARTURE = Band(1.0, 1.0, rule="beta = 1, Wilks' p above the Bonferroni level (only a departure decides, "
+                                     "as disagreement)")
 
 
 def tail_claims(s) -> list[Claim]:
@@ -89,16 +91,14 @@ def tail_claims(s) -> list[Claim]:
         forms, n, at = [], 0, "no point whose tail form could be told"
     claims = []
     for cid, against, quantity, paper, tolerance, band in (
-            ("B4", "power law", "fraction of the points whose tail form is exponential (Vuong and Wilks at 5% "
-             "per point)", "exponential tails (Zuriguel et al. 2005, Janda et al. 2008)", "at every point:",
-             EXPONENTIAL_WINS),
-            ("B4s", "stretched exponential", "fraction of the points with no stretched-exponential departure "
-             "(Wilks at 5% per point)", "exponential tails (Zuriguel et al. 2005, Janda et al. 2008)",
-             "at every point:", NO_DEPARTURE)):
+            ("B4", "power law", "the least, over the points, of ln L(exponential) - ln L(power law)",
+             "exponential tails (Zuriguel et al. 2005, Janda et al. 2008)", "at every point:", EXPONENTIAL_WINS),
+            ("B4s", "stretched exponential", "the least, over the points, of Wilks' p for beta = 1",
+             "exponential tails (Zuriguel et al. 2005, Janda et al. 2008)", "at every point:", NO_DEPARTURE)):
         dist = TailDeparture(vals["R_power"], vals["p_power"], vals["p_stretched"], against)
-        frac = (np.mean([f == "exponential" for f in forms]) if against == "power law"
-                else np.mean(vals["p_stretched"] >= 0.05)) if forms else math.nan
-        m = Measured(float(frac), _nan_replicates(), n, dist if dist.defined() else None, dist.method)
+        key = "R_power" if against == "power law" else "p_stretched"
+        est = float(np.min(vals[key])) if forms else math.nan
+        m = Measured(est, _nan_replicates(), n, dist if dist.defined() else None, dist.method)
         claims.append(Claim(cid, "clogsurvival", at, quantity, paper, tolerance, dist.method, band, m))
     return claims
 

@@ -99,25 +99,33 @@ class VuongChoice:
 
 
 # ---- synthetic runs, for the calibration study ---------------------------------------------------------
-def synthetic_runs(rng, mean: float, seeds: int, clogs: int, exits: int, ensembles: int = 1):
+def synthetic_runs(rng, mean: float, seeds: int, clogs: int, exits: int, ensembles: int = 1,
+                   flux: float = math.inf, clog_time: float = 0.0, max_time: float = math.inf):
     """``ensembles`` sets of ``seeds`` runs at one point: each droplet's turn clogs with probability p =
-    1/(1 + mean) (sizes geometric, mean ``mean``), and a run stops at its ``clogs``-th clog or at ``exits``
-    droplets, whichever comes first (a clog is seen while fewer than ``exits`` droplets have passed), as the
-    clogging scene's stop rules (its time cap aside).  Returns (k, t, sizes): clogs and droplets per run, shape
-    (ensembles, seeds), and the runs' avalanche sizes, (ensembles, seeds, clogs + 1), NaN where absent, the last
-    present one censored unless the run stopped at its clogs."""
+    1/(1 + mean) (sizes geometric, mean ``mean``), and a run stops at its ``clogs``-th clog, at ``exits``
+    droplets (all that pass, the transient's too, as observables.clog_counts counts them) or at ``max_time``,
+    whichever comes first, as the clogging scene's stop rules.  Time: the droplets flow at ``flux`` per unit
+    time and each clog holds the exit for ``clog_time`` (the pilots' measured flowing flux and fast-forwarded
+    time per clog), so the k-th clog comes at cum_k / flux + (k - 1) clog_time; a clog is seen while fewer than
+    ``exits`` droplets have passed and before ``max_time``.  Returns (k, t, sizes): clogs and droplets per run,
+    shape (ensembles, seeds), and the runs' avalanche sizes, (ensembles, seeds, clogs + 1), NaN where absent,
+    the last present one censored unless the run stopped at its clogs."""
     p = 1.0 / (1.0 + float(mean))
     s = rng.geometric(p, (ensembles, seeds, clogs)).astype(float) - 1.0
     cum = np.cumsum(s, axis=-1)
-    seen = cum < exits
+    at = cum / flux + np.arange(clogs) * clog_time
+    seen = (cum < exits) & (at < max_time)
+    seen = np.cumprod(seen, axis=-1).astype(bool)  # a run that stopped sees no later clog
     k = seen.sum(axis=-1)
     full = k == clogs
-    t = np.where(full, cum[..., -1], float(exits))
+    before = np.where(seen, s, 0.0).sum(axis=-1)  # droplets up to the last clog seen
+    # after it the run flows until exits or max_time (the next clog, had it come first, would have been seen)
+    left = np.maximum(0.0, max_time - before / flux - k * clog_time) * flux if math.isfinite(max_time) else math.inf
+    t = np.where(full, before, np.minimum(float(exits), before + np.floor(left)))
     sizes = np.full((ensembles, seeds, clogs + 1), math.nan)
     sizes[..., :clogs] = np.where(seen, s, math.nan)
-    last = t - np.where(seen, s, 0.0).sum(axis=-1)  # the censored stretch after the last clog
     idx = np.minimum(k, clogs)
-    np.put_along_axis(sizes, idx[..., None], np.where(full, math.nan, last)[..., None], axis=-1)
+    np.put_along_axis(sizes, idx[..., None], np.where(full, math.nan, t - before)[..., None], axis=-1)
     return k, t, sizes
 
 

@@ -164,7 +164,7 @@ def beyond_section(claims: Sequence[Claim], source: str) -> list[str]:
     lines += ["| claim | figure | scene | quantity | estimate | interval (level) | n | published | agrees if "
               "| verdict |", "|---|---|---|---|---|---|---|---|---|---|"]
     for c in claims:
-        # an interval where the claim's method has one (B5's AIC difference), at the level it was judged at
+        # an interval where the claim's method has one (B2's ratio, B5's AIC difference), at its judged level
         ci = (f"[{_md(c.ci_low)}, {_md(c.ci_high)}] ({c.ci_level:.4g})" if np.isfinite([c.ci_low, c.ci_high]).all()
               else "-")
         cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), ci, str(c.measured.n),

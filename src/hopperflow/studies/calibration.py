@@ -371,10 +371,10 @@ def run_study(spec: dict, claim_skewness=None) -> list[Row]:
     if observed and claim_skewness is None:  # before any work
         raise ValueError("calibration.ledger.observed needs the real ledger's CSV (hopperflow study "
                          "calibration --claims results/<config>/claims.csv)")
-    if spec.get("laws"):
-        from .calibration_clogging import check_laws
+    if spec.get("tails") or spec.get("laws"):
+        from .calibration_clogging import check
 
-        check_laws(spec["laws"])
+        check(spec)  # before any row: one line naming the key
     rng = np.random.default_rng(spec.get("seed", 0))
     rows = mean_rows(spec["mean"], rng) + rank_rows(spec["rank"], rng)
     if spec.get("ledger"):

@@ -72,7 +72,8 @@ OBSERVABLES = {
     "simpdf": {"compliance": ("alpha",)},
     "gravtime": {"compliance": ("mean_g", "g_p10", "g_p90", "g_max", "n_cycles")},
     "simpic": {"compliance": ("alpha", "flux")},
-    # beyond the paper: <s> = (1 - P_clog)/P_clog and the laws read P_clog; its arch figure the mean arch size
+    # beyond the paper: <s> = 1/P_clog (droplets over clogs) and the laws read P_clog; its arch figure the mean
+    # arch size
     "clogging": {"fixed": ("p_clog", "arch_size")},
 }
 # margins in the observable's own units (alpha; clog cycles per run, which may be 0 at steady rates); the
