@@ -75,3 +75,41 @@ def test_the_published_ledger_is_f544938s_page_and_every_deviation_of_the_commit
     assert {"1a", "1b", "6a-w1.4", "6a-w2", "6b", "9a-w1.4", "9a-w2", "9c-w1.4", "9c-w2"} <= ids
     page = (ROOT / "docs/generated/claims.md").read_text()
     assert "## Deviations from the first published ledger" in page and "**undeclared**" not in page
+
+
+def beyond_grid_claims(tmp_path):
+    """The beyond family formed for config/clogging.yaml's grid, every point with two runs (synthetic clogs, drawn
+    as tests/test_clogging_summary.py draws them): the claim set its real runs would form, before them."""
+    import numpy as np
+    import yaml
+    from test_clogging_summary import _run_file
+
+    from hopperflow.analysis import claims_beyond
+    from hopperflow.summaries_clogging import summarize_clogging
+
+    sweeps = yaml.safe_load((ROOT / "config/clogging.yaml").read_text())["scenes"]["clogging"]["sweeps"]
+    rng = np.random.default_rng(3)
+    files = [str(_run_file(tmp_path / f"{name}_w{w}_seed{k}.nc", rng, w, sw["g"], k, droplets=400))
+             for name, sw in sweeps.items() for w in sw["exit_width"] for k in (1, 2)]
+    return claims_beyond.clogging_claims(summarize_clogging(files, laws_bootstrap=4))
+
+
+def test_the_beyond_family_is_the_one_frozen_before_the_clogging_scenes_runs(tmp_path):
+    """published_beyond.json holds the family's definitions for config/clogging.yaml's grid as they stood before
+    its runs (frozen by ``cd.freeze(beyond_grid_claims(tmp), cd.BEYOND_FILE, commit, source)``); a claim whose
+    definition moved since needs a declared reason, and the ledger's section lists it."""
+    claims = beyond_grid_claims(tmp_path)
+    frozen = cd.beyond_published()
+    assert all(c["digest"] == cd.digest(c["definition"]) for c in frozen["claims"].values())
+    rows = cd.deviations(cd.current_from_claims(claims), frozen["claims"])
+    assert all(cd.reason(d["claim_id"], cd.BEYOND_DEVIATIONS) for d in rows), rows
+    # 3 B1, 3 B3, B2 at the shared widths (0.9 and 1.0 for g 3e-3 and 1e-2; 1.0 to 2.2 for 1e-3 and 3e-3), B4,
+    # B4s, 3 B5
+    assert len(frozen["claims"]) == 3 + 3 + 2 + 7 + 2 + 3
+    page = "\n".join(ledger.beyond_section(claims, "clogging.nc"))
+    assert f"{len(frozen['claims'])} of its {len(frozen['claims'])} frozen claims" in page
+    assert "No claim deviates from them." in page
+    # a summary that lacks points forms fewer claims; the ledger says which, and why
+    fewer = [c for c in claims if not c.claim_id.startswith("B3")]
+    page = "\n".join(ledger.beyond_section(fewer, "clogging.nc"))
+    assert "| B3-g0.001 | removed | not formed from this summary" in page

@@ -26,6 +26,10 @@ from pathlib import Path
 FIELDS = ("figure", "quantity", "method", "paper", "agrees_if", "test")
 PUBLISHED_FILE = Path(__file__).with_name("published_claims.json")
 PUBLISHED_AT = "f544938"  # the commit whose docs/generated/claims.md is the first published ledger
+# The family beyond the paper (claims_beyond), frozen before config/clogging.yaml's runs: its definitions for that
+# config's grid, every point with runs (docs/clogging.md).  A claim that moves from it needs a reason here.
+BEYOND_FILE = Path(__file__).with_name("published_beyond.json")
+BEYOND_DEVIATIONS: dict[str, str] = {}
 
 # Reasons for the claims whose definition moved after the first published ledger, by claim id or by the id's
 # stem (before its -w/-r suffix).  Each names the change and the issue that made it.
@@ -202,6 +206,20 @@ def verdict_moves(current: Mapping[str, dict], first: Mapping[str, dict] | None 
     return [{"claim_id": cid, "published_verdict": first[cid]["verdict"], "verdict": now["verdict"]}
             for cid, now in sorted(current.items()) if cid in first
             and digest(now["definition"]) == first[cid]["digest"] and now["verdict"] != first[cid]["verdict"]]
+
+
+def beyond_published() -> dict:
+    """The family beyond the paper as frozen before the clogging scene's runs: commit, source and claims."""
+    return json.loads(BEYOND_FILE.read_text())
+
+
+def freeze(claims: Sequence, path: Path, commit: str, source: str) -> None:
+    """Freeze claims' definitions before their data: no verdict, their digests (the beyond family's, from a
+    summary shaped like its config's grid; tests/test_claim_digests.py writes and checks it)."""
+    frozen = {c.claim_id: {"definition": definition(c), "verdict": "—", "digest": digest(definition(c))}
+              for c in claims}
+    path.write_text(json.dumps({"commit": commit, "source": source, "claims": frozen}, indent=1,
+                               ensure_ascii=False) + "\n")
 
 
 def write_published(md: str, path: Path = PUBLISHED_FILE) -> None:

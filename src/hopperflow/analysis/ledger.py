@@ -172,4 +172,24 @@ def beyond_section(claims: Sequence[Claim], source: str) -> list[str]:
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     lines += ["", "How each quantity is measured (`test`):", ""]
     lines += [f"- {c.claim_id} [{digests[c.claim_id]}]: {c.test}" for c in claims]
+    return lines + _beyond_deviations(claims)
+
+
+def _beyond_deviations(claims: Sequence[Claim]) -> list[str]:
+    """The beyond family against its definitions frozen before the scene's runs (claim_digests.BEYOND_FILE):
+    claims changed since, and frozen claims this summary could not form (points without runs)."""
+    frozen = claim_digests.beyond_published()
+    rows = claim_digests.deviations(claim_digests.current_from_claims(claims), frozen["claims"])
+    same = sum(1 for c in claims if c.claim_id in frozen["claims"] and not any(
+        d["claim_id"] == c.claim_id for d in rows))
+    lines = ["", f"Fixed before the data: this family's definitions were frozen at {frozen['commit']}, before "
+             f"{frozen['source']}, in `src/hopperflow/analysis/published_beyond.json`; {same} of its "
+             f"{len(frozen['claims'])} frozen claims are here with their frozen digest."]
+    if not rows:
+        return lines + ["No claim deviates from them."]
+    lines += ["", "| claim | what | reason | digest frozen | digest now |", "|---|---|---|---|---|"]
+    for d in rows:
+        why = {"removed": "not formed from this summary (its points lack runs)"}.get(
+            d["kind"], claim_digests.reason(d["claim_id"], claim_digests.BEYOND_DEVIATIONS) or "undeclared")
+        lines.append(f"| {d['claim_id']} | {d['kind']} | {why} | {d['published_digest']} | {d['digest']} |")
     return lines
