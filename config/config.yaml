@@ -146,6 +146,8 @@ calibration:
     max_time: 5.0e+5
     levels: [0.95, 0.99, 0.9975]
     ensembles: 200
+    power_points: [16, 12, 7, 22]   # B4 agreeing with one point a power law: <s> 1.3, 47, 663, 1700
+    ratio: true   # B2's P_clog ratio at equal <s>
   # its law choice (B5), one pair of cases a g at the scene's widths and stop rules: <s>(w/d) from a law and from
   # the other law nearest it. g = 1e-3: each law fitted to the pilots (w/d 1.2 to 2.4); g = 3e-3: the a = 2 law
   # fitted to its three pilot widths; g = 1e-2, where neither law follows the pilots (1.3 at w/d 0.7, 135 at

@@ -123,3 +123,43 @@ def test_a_time_cap_ends_runs_as_the_scenes_do():
     k, t, sizes = synthetic_runs(rng, 4.6, 8, 20, 3100, 500, flux=6.4e-4, clog_time=3.4e4, max_time=5e5)
     assert 11.0 < k.mean() < 13.5 and (k < 20).all()
     assert np.allclose(np.nansum(sizes, axis=-1), t)  # the censored stretch holds what flowed before the cap
+
+
+@pytest.mark.parametrize("mean", [1.3, 47.0])
+def test_power_law_sizes_follow_the_law_size_tails_fits_with_the_mean_asked(mean):
+    """Sizes >= 1 with P(S >= s) = s^(1 - alpha) (the discretised power law of size_tails), alpha from the mean:
+    at 1.3 the tail is steep (alpha ~ 3.6) and its mean converges, so the sample mean is within 3 standard
+    errors; at 47 the variance is infinite, so the law is checked through its survival at s = 2 and 10."""
+    from scipy import optimize, special
+
+    from hopperflow.analysis.clogging_tests import power_law_sizes
+
+    s = power_law_sizes(mean)(np.random.default_rng(2), (200_000,))
+    assert s.min() >= 1
+    k = optimize.brentq(lambda k: special.zeta(k) - mean, 1 + 1e-9, 60)
+    for x in (2, 10):  # binomial counts: 4 standard errors
+        p = x ** -k
+        assert abs((s >= x).mean() - p) < 4 * math.sqrt(p * (1 - p) / s.size)
+    if mean < 2:
+        assert abs(s.mean() - mean) < 3 * s.std() / math.sqrt(s.size)
+    with pytest.raises(ValueError, match="mean above 1"):
+        power_law_sizes(1.0)
+
+
+def test_b4s_agreement_and_b2s_ratio_rows_measure_their_own_errors():
+    """A power law at one point of <s> 3 (20 clogs a run): B4 never agrees at 0.95 in 48 sweeps (with that point
+    geometric, the exponential beats the power law there, and B4 agrees, in 47 of 48); B2's two P_clog at equal <s> are called apart about as
+    often as the level allows (one-sided 2.5% at 0.95: at most 7 of 96 trials, 2.5% of 96 being 2.4)."""
+    from hopperflow.studies import calibration_clogging as cc
+
+    spec = {"means": [3.0, 30.0], "seeds": 8, "clogs": 20, "exits": 2000, "levels": [0.95], "ensembles": 48,
+            "power_points": [0], "ratio": True}
+    rows = cc.tail_rows(spec)
+    assert [r.statistic for r in rows] == ["tail form"] * 4 + ["ratio"]
+    power, lomax = rows[2], rows[3]
+    assert "size_tails' power law" in power.shape and "Lomax" in lomax.shape
+    assert power.misses <= 2  # the exponential is not called better at a point whose tail is the power law
+    ratio = rows[4]
+    assert ratio.ensembles == 2 * 48 and ratio.misses <= 7 and "(B2)" in ratio.method
+    with pytest.raises(ValueError, match=r"calibration.tails.power_points: indices into means \(0 to 1\)"):
+        cc.check({"tails": {**spec, "power_points": [2]}})

@@ -261,6 +261,8 @@ properties:
           max_time: {type: number, exclusiveMinimum: 0}
           levels: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
           ensembles: {type: integer, minimum: 10}
+          power_points: {type: array, items: {type: integer, minimum: 0}}   # B4 agreeing: one point a power law
+          ratio: {type: boolean}   # B2's P_clog ratio at equal <s>
       laws:   # the clogging family's law choice (B5) with <s>(w/d) drawn from a law
         type: object
         additionalProperties: false

@@ -99,8 +99,29 @@ class VuongChoice:
 
 
 # ---- synthetic runs, for the calibration study ---------------------------------------------------------
+def power_law_sizes(mean: float):
+    """Avalanche sizes from the power law size_tails fits, S(x) = x^(1 - alpha) on x >= 1 discretised (size s
+    with probability S(s) - S(s + 1), the floor of a Pareto draw), alpha set so that the mean, zeta(alpha - 1),
+    is ``mean`` (> 1; near 2 for a mean of hundreds): a sampler for synthetic_runs' ``draw``."""
+    from scipy import optimize, special
+
+    if not mean > 1.0:
+        raise ValueError(f"a power law of sizes >= 1 has a mean above 1, got {mean}")
+    k = optimize.brentq(lambda k: special.zeta(k) - float(mean), 1.0 + 1e-9, 60.0)
+    return lambda rng, shape: np.floor((1.0 - rng.random(shape)) ** (-1.0 / k))
+
+
+def lomax_sizes(mean: float, exponent: float = 2.5):
+    """Avalanche sizes exponential-like below a crossover and a power law beyond it: the floor of a Lomax
+    (Pareto II) draw, P(S >= x) = (1 + x / x_c)^(1 - exponent), x_c = mean (exponent - 2) so that the mean is
+    ``mean`` (the floor takes about half a droplet off it): a sampler for synthetic_runs' ``draw``."""
+    k = exponent - 1.0
+    scale = float(mean) * (k - 1.0)
+    return lambda rng, shape: np.floor(scale * ((1.0 - rng.random(shape)) ** (-1.0 / k) - 1.0))
+
+
 def synthetic_runs(rng, mean: float, seeds: int, clogs: int, exits: int, ensembles: int = 1,
-                   flux: float = math.inf, clog_time: float = 0.0, max_time: float = math.inf):
+                   flux: float = math.inf, clog_time: float = 0.0, max_time: float = math.inf, draw=None):
     """``ensembles`` sets of ``seeds`` runs at one point: each droplet's turn clogs with probability p =
     1/(1 + mean) (sizes geometric, mean ``mean``), and a run stops at its ``clogs``-th clog, at ``exits``
     droplets (all that pass, the transient's too, as observables.clog_counts counts them) or at ``max_time``,
@@ -109,9 +130,13 @@ def synthetic_runs(rng, mean: float, seeds: int, clogs: int, exits: int, ensembl
     time per clog), so the k-th clog comes at cum_k / flux + (k - 1) clog_time; a clog is seen while fewer than
     ``exits`` droplets have passed and before ``max_time``.  Returns (k, t, sizes): clogs and droplets per run,
     shape (ensembles, seeds), and the runs' avalanche sizes, (ensembles, seeds, clogs + 1), NaN where absent,
-    the last present one censored unless the run stopped at its clogs."""
-    p = 1.0 / (1.0 + float(mean))
-    s = rng.geometric(p, (ensembles, seeds, clogs)).astype(float) - 1.0
+    the last present one censored unless the run stopped at its clogs.  ``draw(rng, shape)``, if given, draws
+    the sizes instead (power_law_sizes: a power-law tail)."""
+    if draw is None:
+        p = 1.0 / (1.0 + float(mean))
+        s = rng.geometric(p, (ensembles, seeds, clogs)).astype(float) - 1.0
+    else:
+        s = np.asarray(draw(rng, (ensembles, seeds, clogs)), float)
     cum = np.cumsum(s, axis=-1)
     at = cum / flux + np.arange(clogs) * clog_time
     seen = (cum < exits) & (at < max_time)
