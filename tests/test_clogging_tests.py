@@ -149,7 +149,8 @@ def test_power_law_sizes_follow_the_law_size_tails_fits_with_the_mean_asked(mean
 def test_b4s_agreement_and_b2s_ratio_rows_measure_their_own_errors():
     """A power law at one point of <s> 3 (20 clogs a run): B4 never agrees at 0.95 in 48 sweeps (with that point
     geometric, the exponential beats the power law there, and B4 agrees, in 47 of 48); B2's two P_clog at
-    equal <s> are called apart about as often as the level allows (one-sided 2.5% at 0.95: at most 7 of 96 trials, 2.5% of 96 being 2.4)."""
+    equal <s> are called apart about as often as the level allows (one-sided 2.5% at 0.95: at most 7 of 96
+    trials, 2.5% of 96 being 2.4; 2.1% in 2000 trials)."""
     from hopperflow.studies import calibration_clogging as cc
 
     spec = {"means": [3.0, 30.0], "seeds": 8, "clogs": 20, "exits": 2000, "levels": [0.95], "ensembles": 48,
