@@ -21,14 +21,18 @@ def ln_mean(w, g):
     return math.log(2.0) + 40.0 * g * (w**2 - 1.0)
 
 
-def _run_file(path, rng, w, g, seed, droplets=3000, arch=lambda rng, w, n: rng.integers(2, 5, n)):
-    """A fixed-g run file as the engine writes its clog record: geometric sizes between clogs until ``droplets``
-    have passed (the last stretch censored), an arch of ``arch(rng, w, clogs)`` droplets at each clog (2 to 4)."""
-    p = 1.0 / (1.0 + math.exp(ln_mean(w, g)))
+def _run_file(path, rng, w, g, seed, droplets=3000, arch=lambda rng, w, n: rng.integers(2, 5, n), mean=None,
+              draw=None):
+    """A fixed-g run file as the engine writes its clog record: geometric sizes between clogs (mean ``mean``,
+    else exp(ln_mean(w, g))), or ``draw(rng, n)``'s, until ``droplets`` have passed (the last stretch censored),
+    an arch of ``arch(rng, w, clogs)`` droplets at each clog (2 to 4)."""
+    p = 1.0 / (1.0 + (math.exp(ln_mean(w, g)) if mean is None else mean))
     sizes = []
     while sum(sizes) < droplets:
-        sizes.append(int(rng.geometric(p)) - 1)
-    sizes = sizes[:-1]
+        chunk = draw(rng, 256) if draw is not None else rng.geometric(p, 256) - 1
+        sizes.extend(int(x) for x in chunk)
+    cum = np.cumsum(sizes)
+    sizes = sizes[:int(np.searchsorted(cum, droplets, side="left"))]  # the clogs before `droplets` have passed
     cfg = {"driving": {"mode": "fixed", "g": g}, "hopper": {"exit_width": w}, "run": {"seed": seed}}
     ds = xr.Dataset({"exit_time": ("exit", np.arange(droplets, dtype=float)),
                      "clog_exits": ("clog", np.array(sizes, np.int64)),
@@ -161,3 +165,45 @@ def test_the_beyond_the_paper_family_judges_its_trends_within_itself(tmp_path):
     # the ledger's figure is the paper's: refused for the family alone, before anything is written
     assert cli.main(["claims", str(path), "--figure", str(tmp_path / "c.pdf")]) == 2
     assert not (tmp_path / "c.pdf").exists()
+
+
+LAW_WIDTHS = (1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7)
+
+
+@pytest.mark.parametrize(("law", "params", "verdict"), [
+    ("critical", {"ln_A": 0.0, "w_c": 2.0, "gamma": 3.0}, "disagrees"),
+    ("thomas_durian", {"ln_s1": 0.3, "C": 1.5, "a": 2.0}, "agrees")])
+def test_b5_names_the_law_the_sizes_were_drawn_from_when_the_runs_are_long(tmp_path, law, params, verdict):
+    """<s>(w/d) from one law at eight widths, eight runs of 1e5 droplets (thousands of clogs a point, far more
+    than the scene's 20 a run, where the calibration study finds B5 without power): B5 prefers the true law,
+    Thomas & Durian's (agrees) or the critical divergence (disagrees), and B4 agrees, the sizes geometric."""
+    from hopperflow.analysis import claims_beyond
+
+    means = cl.mean_at(law, params, LAW_WIDTHS)
+    rng = np.random.default_rng(11)
+    files = [str(_run_file(tmp_path / f"w{w}_seed{k}.nc", rng, w, 0.01, k, droplets=100_000, mean=mu))
+             for w, mu in zip(LAW_WIDTHS, means) for k in range(1, 9)]
+    verdicts = {c.claim_id: c for c in claims_beyond.clogging_claims(summarize_clogging(files, laws_bootstrap=4))}
+    b5 = verdicts["B5-g0.01"]
+    assert b5.verdict == verdict, (b5.measured.value, b5.p_values())
+    assert (b5.measured.value > 0) == (verdict == "agrees")  # the AIC difference's sign names the preferred law
+    assert verdicts["B4"].verdict == "agrees"
+
+
+def test_b4_disagrees_where_one_points_sizes_follow_a_power_law(tmp_path):
+    """Six widths at one g, eight runs of 4000 droplets; at w/d 1.4 the sizes follow size_tails' power law
+    (mean 5): B4 disagrees (the power law better there, Bonferroni over the points), where with that point
+    geometric it agrees."""
+    from hopperflow.analysis import claims_beyond
+    from hopperflow.analysis.clogging_tests import power_law_sizes
+
+    widths = (1.2, 1.3, 1.4, 1.5, 1.6, 1.7)
+    rng = np.random.default_rng(12)
+    verdict = {}
+    for odd in (None, 1.4):
+        files = [str(_run_file(tmp_path / f"{odd}_w{w}_seed{k}.nc", rng, w, 0.01, k, droplets=4000, mean=5.0,
+                               draw=power_law_sizes(5.0) if w == odd else None))
+                 for w in widths for k in range(1, 9)]
+        claims = claims_beyond.clogging_claims(summarize_clogging(files, laws_bootstrap=4))
+        verdict[odd] = next(c.verdict for c in claims if c.claim_id == "B4")
+    assert verdict == {None: "agrees", 1.4: "disagrees"}
