@@ -191,10 +191,7 @@ class Claim:
         m = self.measured
         if m.n < MIN_SEEDS or math.isnan(m.value) or m.dist is None:
             return math.nan, math.nan
-        if hasattr(m.dist, "p_values"):  # a permutation test: its own p-values, no interval
-            return tuple(float(p) for p in m.dist.p_values(self.band.low, self.band.high))
-        below, above = float(m.dist.cdf(self.band.low)), 1.0 - float(m.dist.cdf(self.band.high))
-        return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
+        return band_p_values(m.dist, self.band)
 
     def row(self) -> dict:
         return {"claim_id": self.claim_id, "figure": self.figure, "scene": self.scene, "quantity": self.quantity,
@@ -203,6 +200,16 @@ class Claim:
                 "test": self.test, "verdict": self.verdict, "ci_level": self.ci_level,
                 "ci_method": self.measured.method, "run_skewness": self.measured.skewness,
                 "point_spread": self.measured.point_spread}
+
+
+def band_p_values(dist, band: Band) -> tuple[float, float]:
+    """(p for agreement, p for disagreement) of a claim's distribution against its band: a test with p-values
+    of its own (permutation, Vuong, ...) gives them; a distribution with a cdf, twice the larger (agreement) or
+    smaller (disagreement) tail mass beyond the band's ends."""
+    if hasattr(dist, "p_values"):  # a permutation test: its own p-values, no interval
+        return tuple(float(p) for p in dist.p_values(band.low, band.high))
+    below, above = float(dist.cdf(band.low)), 1.0 - float(dist.cdf(band.high))
+    return min(1.0, 2.0 * max(below, above)), min(1.0, 2.0 * min(1.0 - below, 1.0 - above))
 
 
 def holm(claims: Sequence[Claim], confidence: float = CONFIDENCE) -> list[Claim]:

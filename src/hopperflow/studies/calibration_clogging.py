@@ -33,6 +33,8 @@ import numpy as np
 from ..analysis import clogging_laws as laws
 from ..analysis import ensemble
 from ..analysis import observables as obs
+from ..analysis.claim_rules import band_p_values
+from ..analysis.claims_beyond import RATIO_BELOW_1
 from ..analysis.clogging_tests import (
     TailDeparture,
     VuongChoice,
@@ -184,8 +186,7 @@ def tail_rows(spec: dict) -> list[Row]:
         for (ka, ta, _), (kb, tb, _) in zip(draws, again):
             for a, b in zip(_p_clog_t(ka, ta), _p_clog_t(kb, tb)):
                 lr = ensemble.log_ratio_t(a, b) if a is not None and b is not None else None
-                p_below.append(min(1.0, 2.0 * (1.0 - float(lr.cdf(1.0)))) if lr is not None and lr.defined()
-                               else math.nan)
+                p_below.append(band_p_values(lr, RATIO_BELOW_1)[0] if lr is not None and lr.defined() else math.nan)
         p_below = np.array(p_below)
         ok = int(np.isfinite(p_below).sum())
         rows += [Row(ensemble.LogStudentT.method + " (B2)", int(spec["seeds"]), float(v), ok,
