@@ -107,8 +107,10 @@ def test_the_beyond_family_is_the_one_frozen_before_the_clogging_scenes_runs(tmp
     # B4s, 3 B5
     assert len(frozen["claims"]) == 3 + 3 + 2 + 7 + 2 + 3
     page = "\n".join(ledger.beyond_section(claims, "clogging.nc"))
-    assert f"{len(frozen['claims'])} of its {len(frozen['claims'])} frozen claims" in page
-    assert "No claim deviates from them." in page
+    # B5's lack-of-fit gate came after the first seeds were seen: its three claims are declared deviations
+    assert sorted(d["claim_id"] for d in rows) == ["B5-g0.001", "B5-g0.003", "B5-g0.01"]
+    assert f"{len(frozen['claims']) - 3} of its {len(frozen['claims'])} frozen claims" in page
+    assert "| B5-g0.01 | changed | a law preferred only where its lack-of-fit F test" in page
     # a summary that lacks points forms fewer claims; the ledger says which, and why
     fewer = [c for c in claims if not c.claim_id.startswith("B3")]
     page = "\n".join(ledger.beyond_section(fewer, "clogging.nc"))

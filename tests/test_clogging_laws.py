@@ -71,3 +71,57 @@ def test_widths_without_a_clog_count_and_the_bootstrap_resamples_runs():
     assert b["params"]["thomas_durian_a2"]["C"].shape == (40,) and np.isfinite(b["delta_aic"]["thomas_durian_a2"]).all()
     lo, hi = np.percentile(b["params"]["thomas_durian_a2"]["C"], [2.5, 97.5])
     assert lo < 0.8 < hi
+
+
+def test_lack_of_fit_sums_the_deviance_and_the_runs_pearson_scatter_by_hand():
+    """Two widths of two runs and a law fit with one <s> for both: the deviance against one <s> per width and
+    the Pearson scatter of the runs about their width's hazard, written out."""
+    pts = {1.0: [(4, 40), (6, 60)], 2.0: [(1, 100), (3, 100)]}
+    f = {"law": "thomas_durian_a2", "mean": np.array([12.0, 12.0])}  # two constants: one degree of freedom short
+    assert math.isnan(cl.lack_of_fit(f, pts)["p"]) and cl.lack_of_fit(f, pts)["dof"] == 0
+
+    def ll(k, t, s):
+        p = 1.0 / (1.0 + s)
+        return k * math.log(p) + t * math.log(1.0 - p)
+
+    pts3 = {**pts, 3.0: [(2, 300), (0, 200)]}
+    f3 = {"law": "thomas_durian_a2", "mean": np.array([8.0, 40.0, 300.0])}
+    got = cl.lack_of_fit(f3, pts3)
+    sat = sum(ll(k, t, t / k) for k, t in ((10, 100), (4, 200), (2, 500)))
+    law = ll(10, 100, 8.0) + ll(4, 200, 40.0) + ll(2, 500, 300.0)
+    assert got["deviance"] == pytest.approx(2 * (sat - law))
+    pearson = sum((k - t * h) ** 2 / (t * h) for runs, h in ((pts3[1.0], 0.1), (pts3[2.0], 0.02), (pts3[3.0], 0.004))
+                  for k, t in runs)
+    assert got["dof"] == 1 and got["dof_runs"] == 3
+    assert got["dispersion"] == pytest.approx(pearson / 3)
+    assert got["F"] == pytest.approx(2 * (sat - law) / (pearson / 3))
+
+
+def test_lack_of_fit_passes_the_law_the_clogs_came_from_and_rejects_a_law_they_contradict():
+    """Runs from the a = 2 law at six widths: its lack-of-fit p is spread over (0, 1) (rejected at 0.05 in
+    about 5% of sweeps; 40 sweeps, at most 7 rejections, the binomial's 0.995 quantile at 5% being 6); the same
+    law fitted to runs whose <s> dips at one width, by a factor 3 (hundreds of clogs a width), is rejected."""
+    rng = np.random.default_rng(21)
+    ps = [cl.lack_of_fit(cl.fit("thomas_durian_a2", p), p)["p"]
+          for p in (_points(rng, td, runs=8, droplets=3000) for _ in range(40))]
+    assert sum(p <= 0.05 for p in ps) <= 7 and 0.2 < float(np.median(ps)) < 0.8, ps
+    dip = _points(rng, lambda w: td(w) - (math.log(3.0) if w == 1.7 else 0.0), runs=8, droplets=3000)
+    assert cl.lack_of_fit(cl.fit("thomas_durian_a2", dip), dip)["p"] < 1e-4
+
+
+def test_lack_of_fit_scales_by_the_runs_scatter_so_packings_that_differ_do_not_fail_a_true_law():
+    """Each run's own <s> scattered 40% (lognormal) about the law's, as packings that clog more or less than
+    each other: the deviance alone (a chi-square on widths - constants) rejects the true law in most sweeps,
+    the F test over the runs' scatter in about its level's share."""
+    from scipy import stats
+
+    rng = np.random.default_rng(22)
+    f_rej = chi_rej = 0
+    for _ in range(30):
+        pts = {w: [(int(rng.negative_binomial(20000, 1.0 - 1.0 / (1.0 + math.exp(td(w) + 0.4 * rng.standard_normal()))
+                                              )), 20000) for _ in range(8)] for w in WIDTHS}
+        lof = cl.lack_of_fit(cl.fit("thomas_durian_a2", pts), pts)
+        f_rej += lof["p"] <= 0.05
+        chi_rej += stats.chi2.sf(lof["deviance"], lof["dof"]) <= 0.05
+        assert lof["dispersion"] > 3  # the scatter is seen
+    assert chi_rej >= 20 and f_rej <= 5, (chi_rej, f_rej)

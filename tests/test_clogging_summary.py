@@ -190,6 +190,25 @@ def test_b5_names_the_law_the_sizes_were_drawn_from_when_the_runs_are_long(tmp_p
     assert verdicts["B4"].verdict == "agrees"
 
 
+def test_b5_is_unresolved_where_the_law_ahead_does_not_fit(tmp_path):
+    """The critical law's <s> with one width's <s> five times its law's (long runs, as above): AIC still ranks
+    the two laws and Vuong's test decides between them, but the one ahead fails its lack-of-fit test, so B5
+    names neither; the summary stores each law's lack-of-fit p."""
+    from hopperflow.analysis import claims_beyond
+
+    means = cl.mean_at("critical", {"ln_A": 0.0, "w_c": 2.0, "gamma": 3.0}, LAW_WIDTHS)
+    means[4] *= 5.0
+    rng = np.random.default_rng(13)
+    files = [str(_run_file(tmp_path / f"w{w}_seed{k}.nc", rng, w, 0.01, k, droplets=100_000, mean=mu))
+             for w, mu in zip(LAW_WIDTHS, means) for k in range(1, 9)]
+    s = summarize_clogging(files, laws_bootstrap=0)
+    assert float(s["law_critical_lack_of_fit_p"].sel(g=0.01)) < 1e-6
+    assert float(s["law_thomas_durian_lack_of_fit_p"].sel(g=0.01)) < 1e-6
+    b5 = next(c for c in claims_beyond.clogging_claims(s) if c.claim_id == "B5-g0.01")
+    assert b5.measured.dist.z != 0 and b5.p_values() == (1.0, 1.0)
+    assert b5.verdict == "unresolved"
+
+
 def test_b4_disagrees_where_one_points_sizes_follow_a_power_law(tmp_path):
     """Six widths at one g, eight runs of 4000 droplets; at w/d 1.4 the sizes follow size_tails' power law
     (mean 5): B4 disagrees (the power law better there, Bonferroni over the points), where with that point

@@ -64,6 +64,21 @@ def test_vuongs_choice_reads_the_sum_and_spread_of_the_runs_differences():
     assert not VuongChoice(np.zeros(5)).defined() and not VuongChoice(np.ones(1)).defined()
 
 
+def test_vuongs_choice_never_prefers_a_law_that_fails_its_lack_of_fit_test():
+    """The runs favour law 1 decisively (p ~ 1e-3): preferred while it fits; with its lack-of-fit p at or below
+    FIT_LEVEL, or not checked (NaN), neither law can be called preferred, law 2 no more than before."""
+    from hopperflow.analysis.clogging_tests import FIT_LEVEL
+
+    d = np.array([1.0, 2.0, 3.0, 1.5, 2.5, 2.0])
+    p1, p2 = VuongChoice(d).p_values()
+    assert p1 < 1e-3 and p2 == 1.0
+    assert VuongChoice(d, fit_p=(0.5, 1e-9)).p_values() == (p1, 1.0)  # law 2 failing changes nothing here
+    for bad in (FIT_LEVEL, 1e-6, math.nan):
+        assert VuongChoice(d, fit_p=(bad, 0.9)).p_values() == (1.0, 1.0), bad
+    assert VuongChoice(-d, fit_p=(1e-6, 0.9)).p_values() == (1.0, p1)  # law 2 ahead and fitting: still preferred
+    assert "lack-of-fit F test" in VuongChoice.method
+
+
 def test_vuongs_choice_errs_at_its_level_when_the_runs_favour_neither():
     """Differences of mean 0: the law chosen at two-sided p <= 0.05 in close to 5% of 4000 sets of 56 runs (the
     normal approximation), each direction half of it."""
@@ -99,7 +114,9 @@ def test_the_calibration_rows_of_the_clogging_tests_run_on_their_own_streams():
     case = {"law": "thomas_durian_a2", "params": {"ln_s1": 1.0, "C": 1.2}, "widths": [1.2, 1.4, 1.6, 1.8]}
     laws = cc.law_rows({"cases": [case], "seeds": 4, "clogs": 10, "exits": 500, "levels": [0.95, 0.99],
                         "ensembles": 10})
-    assert len(laws) == 2 and all(r.statistic == "law choice" and r.sided for r in laws)
+    assert len(laws) == 3 and all(r.statistic == "law choice" and r.sided for r in laws[:2])
+    gate = laws[2]  # the gate's own error: the true law rejected by its lack-of-fit test, nominal FIT_LEVEL
+    assert gate.statistic == "law fit" and not gate.sided and gate.nominal == pytest.approx(0.05)
     assert "thomas_durian_a2 law" in laws[0].shape
     stops = {"seeds": 4, "clogs": 10, "exits": 500, "levels": [0.95], "ensembles": 10}
     bad = [({"law": "critical", "params": {"ln_A": 1.0}, "widths": [1, 2, 3, 4]},

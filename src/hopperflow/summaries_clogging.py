@@ -78,11 +78,12 @@ def _points(groups, gs, widths, width):
 
 
 def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
-    """Per g: each law's constants, ln L and AIC; the AIC differences from the critical law with their
-    bootstrap percentile interval; each law's <s> on a fine width grid."""
+    """Per g: each law's constants, ln L, AIC and lack of fit (F and p); the AIC differences from the critical
+    law with their bootstrap percentile interval; each law's <s> on a fine width grid."""
     fine = np.linspace(min(widths), max(widths), CURVE_POINTS)
     own = {n: laws.LAWS[n].params for n in LAW_NAMES}
-    out = {f"{n}_{k}": np.full(len(gs), np.nan) for n in LAW_NAMES for k in (*own[n], "loglik", "aic")}
+    fit_keys = ("loglik", "aic", "lack_of_fit_F", "lack_of_fit_p")
+    out = {f"{n}_{k}": np.full(len(gs), np.nan) for n in LAW_NAMES for k in (*own[n], *fit_keys)}
     out.update({f"{n}_{k}_ci_{e}": np.full(len(gs), np.nan) for n in LAW_NAMES for k in own[n]
                 for e in ("low", "high")})
     for n in LAW_NAMES[:-1]:
@@ -101,6 +102,8 @@ def _law_vars(groups, gs, widths, bootstrap: int) -> tuple[dict, np.ndarray]:
             f = cmp["fits"][n]
             for k in (*own[n], "loglik", "aic"):
                 out[f"{n}_{k}"][i] = f[k]
+            lof = laws.lack_of_fit(f, pts)
+            out[f"{n}_lack_of_fit_F"][i], out[f"{n}_lack_of_fit_p"][i] = lof["F"], lof["p"]
             if boot:
                 for k, reps in boot["params"][n].items():
                     out[f"{n}_{k}_ci_low"][i], out[f"{n}_{k}_ci_high"][i] = _percentile_interval(reps)
@@ -203,6 +206,9 @@ def _law_long_name(key: str) -> str:
         return f"w/d where the thomas_durian_a2 law reaches <s> = {S_STAR:g}, its own fit per resample" + end
     law = next(n for n in sorted(LAW_NAMES, key=len, reverse=True) if key.startswith(n + "_"))
     what = key[len(law) + 1:]
+    if what.startswith("lack_of_fit"):
+        return (f"{law} law: lack of fit against one <s> per width over the runs' scatter, "
+                f"{'F' if what.endswith('F') else 'p of F'} (clogging_laws.lack_of_fit)")
     if what.startswith("delta_aic"):
         return f"AIC(critical) - AIC({law}) (> 0 favours {law})" + (
             "" if what == "delta_aic" else f": {what[-4:] if what.endswith('high') else what[-3:]} end of the "

@@ -29,7 +29,13 @@ PUBLISHED_AT = "f544938"  # the commit whose docs/generated/claims.md is the fir
 # The family beyond the paper (claims_beyond), frozen before config/clogging.yaml's runs: its definitions for that
 # config's grid, every point with runs (docs/clogging.md).  A claim that moves from it needs a reason here.
 BEYOND_FILE = Path(__file__).with_name("published_beyond.json")
-BEYOND_DEVIATIONS: dict[str, str] = {}
+BEYOND_DEVIATIONS: dict[str, str] = {
+    "B5": ("a law preferred only where its lack-of-fit F test against one <s> per width, over the runs' scatter, "
+           "passes at 0.05 (clogging_laws.lack_of_fit): added after the first four seeds of config/clogging.yaml's "
+           "run were seen, where at g 1e-2 neither law came near the widths' own <s> (ln L -1553 and -1575 "
+           "against -1479) while AIC still ranked them; the gate can only withhold a verdict, never make one "
+           "(the issue after the paper, session 12)"),
+}
 
 # Reasons for the claims whose definition moved after the first published ledger, by claim id or by the id's
 # stem (before its -w/-r suffix).  Each names the change and the issue that made it.

@@ -19,8 +19,10 @@ procedure over this family alone at 95%, so that it cannot move the paper's verd
   only by a departure, Bonferroni over the points, since a nested null cannot be shown;
 - B5, at each g: which law of <s>(w/d) the data prefer, Thomas & Durian's (its exponent a free: no critical outlet,
   Janda 2008, Thomas & Durian 2015) or the critical divergence (Zuriguel 2005), by the AIC difference with Vuong's
-  test over the runs (clogging_tests.VuongChoice; both laws have three constants).  The band is "Thomas &
-  Durian's": disagrees means the critical law is preferred, unresolved that neither is decisively.
+  test over the runs (clogging_tests.VuongChoice; both laws have three constants), a law preferred only where its
+  lack-of-fit test against one <s> per width passes (clogging_laws.lack_of_fit).  The band is "Thomas &
+  Durian's": disagrees means the critical law is preferred, unresolved that neither is decisively or that the
+  law ahead does not fit.
 
 A trend over K points can be decided only where the permutation test's smallest (two-sided) p-value, 2/K!, is
 below the claim's Holm level: with this family's twenty-odd claims that needs seven or more widths a g (2/6! =
@@ -119,14 +121,16 @@ def law_claims(s) -> list[Claim]:
         cmp = laws.compare(pts, ("thomas_durian", "critical"))
         td, crit = cmp["fits"]["thomas_durian"], cmp["fits"]["critical"]
         dist = VuongChoice(laws.run_logliks(td, pts) - laws.run_logliks(crit, pts),
-                           len(laws.LAWS["critical"].params) - len(laws.LAWS["thomas_durian"].params))
+                           len(laws.LAWS["critical"].params) - len(laws.LAWS["thomas_durian"].params),
+                           fit_p=(laws.lack_of_fit(td, pts)["p"], laws.lack_of_fit(crit, pts)["p"]))
         n = min(len(r) for r in pts.values())
         m = Measured(dist.delta_aic, _nan_replicates(), n, dist if dist.defined() else None, dist.method)
         claims.append(Claim(
             f"B5-g{float(g):g}", "clogmean", f"g = {float(g):g}, w/d {min(pts):g} to {max(pts):g}",
             "AIC(critical) - AIC(Thomas-Durian, a free), by likelihood on every run's clogs and droplets",
             "an open question: Thomas & Durian 2015 (no critical outlet) or Zuriguel et al. 2005 (critical)",
-            "> 0: Thomas & Durian's law preferred (disagrees: the critical law; unresolved: neither decisively)",
+            ("> 0: Thomas & Durian's law preferred and fitting (disagrees: the critical law; unresolved: neither "
+             "decisively, or the law ahead does not fit)"),
             dist.method, POSITIVE, m))
     return claims
 

@@ -17,6 +17,11 @@ Laws of <s>(w):
 They are compared by AIC = 2 k - 2 ln L (k the law's parameters; the two three-parameter laws differ by
 2 ln L alone); the constants' and the AIC difference's spread come from a bootstrap over whole runs within each
 width (``bootstrap``), the runs being the independent units.
+
+AIC ranks laws but does not say that either fits.  ``lack_of_fit`` tests one law against the model with one
+<s> per width (its lack of fit, a likelihood ratio on the pooled clogs) scaled by how much the runs at one
+width scatter about their width's <s> (the pure error, Pearson's statistic over the runs): the F test of a
+regression with replicates, which packings that clog more or less than each other (overdispersion) do not fool.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from scipy import optimize, special, stats
 
 MIN_WIDTHS = 4  # widths a law is fitted on at the least (three constants)
 MIN_CLOGGED_WIDTHS = 3  # of them with a clog
@@ -143,6 +148,48 @@ def run_logliks(f: dict, points: dict) -> np.ndarray:
         log_q = math.log(mean) + log_p
         out += [k * log_p + t * log_q for k, t in points[float(w)]]
     return np.array(out, float)
+
+
+def _geometric_loglik(k, t, log_p, log_q):
+    """k ln p + T ln(1 - p), 0 ln 0 taken as 0 (a width or run without clogs, or without droplets)."""
+    return special.xlogy(k, np.exp(log_p)) + special.xlogy(t, np.exp(log_q))
+
+
+def lack_of_fit(f: dict, points: dict) -> dict:
+    """Law fit ``f`` (from ``fit``, on ``points``: width -> list of (clogs, droplets) per run) against one <s>
+    per width: ``deviance`` 2 [ln L(one <s> per width) - ln L(law)] on ``dof`` = widths - constants; the runs'
+    ``dispersion``, Pearson's sum over the runs of (k - T h)^2 / (T h), h = K/T the hazard per droplet of the
+    run's width, over ``dof_runs`` = runs - widths (widths where no run clogged add nothing and count no
+    degree of freedom: their runs all match their width's h = 0); ``F`` = (deviance/dof) / dispersion with
+    ``p`` its upper tail at (dof, dof_runs).  Under the law F is about 1; a law whose <s> misses the widths'
+    by more than the runs scatter gives a small p.  p is NaN with no degree of freedom either side or no
+    scatter to scale by."""
+    w, k, t = _counts(points)
+    n_params = len(LAWS[f["law"]].params)
+    # one <s> per width: p = K/(K + T), ln(1 - p) = ln T/(K + T)
+    tot = k + t
+    sat = np.where(tot > 0, _geometric_loglik(k, t, np.log(np.where(k > 0, k, 1.0) / np.maximum(tot, 1.0)),
+                                              np.log(np.where(t > 0, t, 1.0) / np.maximum(tot, 1.0))), 0.0)
+    log_p = -np.logaddexp(0.0, np.log(f["mean"]))
+    law = _geometric_loglik(k, t, log_p, np.log(f["mean"]) + log_p)
+    deviance = float(max(0.0, 2.0 * np.sum(sat - law)))
+    dof = len(w) - n_params
+    pearson, dof_runs = 0.0, 0
+    for x, kw, tw in zip(w, k, t):
+        runs = [(kr, tr) for kr, tr in points[float(x)] if kr + tr > 0]
+        if kw <= 0 or tw <= 0 or len(runs) < 2:
+            continue
+        h = kw / tw
+        kr, tr = np.array(runs, float).T
+        expected = tr * h
+        pearson += float(np.sum(np.where(expected > 0, (kr - expected) ** 2 / np.where(expected > 0, expected, 1.0),
+                                         0.0)))
+        dof_runs += len(runs) - 1
+    dispersion = pearson / dof_runs if dof_runs > 0 else math.nan
+    ok = dof > 0 and dof_runs > 0 and dispersion > 0
+    f_stat = (deviance / dof) / dispersion if ok else math.nan
+    p = float(stats.f.sf(f_stat, dof, dof_runs)) if ok else math.nan
+    return {"deviance": deviance, "dof": dof, "dispersion": dispersion, "dof_runs": dof_runs, "F": f_stat, "p": p}
 
 
 def mean_at(name: str, params: dict, widths) -> np.ndarray:

@@ -10,7 +10,10 @@ calibration study measures them on (hopperflow.studies.calibration: ``tails`` an
   ledger's no-trend claims are.
 - ``VuongChoice``: two non-nested laws of <s>(w/d) at one g compared by Vuong's test over the runs, each run's
   log-likelihood under each fitted law (clogging_laws.run_logliks) the unit; with the AIC's correction for
-  their parameters, its interval is that of the AIC difference.
+  their parameters, its interval is that of the AIC difference.  A law is called preferred only where it also
+  fits: its lack-of-fit test (clogging_laws.lack_of_fit) does not reject it at FIT_LEVEL.  AIC ranks two laws
+  that both miss the data as readily as two that fit; the gate keeps "preferred" from naming a law the widths'
+  own <s> contradict.
 
 Both are asymptotic (normal, chi-square): their error rates at the scene's sizes and the ledger's levels are
 measured, not assumed (``synthetic_runs`` draws the runs).
@@ -59,6 +62,9 @@ class TailDeparture:
         return math.nan
 
 
+FIT_LEVEL = 0.05  # a law's lack of fit rejected at this level bars it from being called preferred (B5)
+
+
 @dataclass(frozen=True)
 class VuongChoice:
     """Law 1 against law 2 over n units (runs): d the per-unit ln L differences (law 1 minus law 2), k_extra the
@@ -67,7 +73,11 @@ class VuongChoice:
 
     d: np.ndarray = field(repr=False)
     k_extra: int = 0
-    method = "Vuong over runs (AIC-corrected)"
+    # each law's lack-of-fit p (clogging_laws.lack_of_fit): a law rejected at FIT_LEVEL, or whose fit could not
+    # be checked (NaN), is never called preferred; the default, 1, checks nothing (a bare Vuong test)
+    fit_p: tuple[float, float] = (1.0, 1.0)
+    method = (f"Vuong over runs (AIC-corrected); a law preferred only if its lack-of-fit F test (one <s> per width, "
+              f"over the runs' scatter) passes at {FIT_LEVEL:g}")
 
     @property
     def n(self) -> int:
@@ -89,9 +99,16 @@ class VuongChoice:
     def defined(self) -> bool:
         return self.n >= 2 and self.scale > 0 and math.isfinite(self.scale)
 
+    def fits(self, which: int) -> bool:
+        """Whether law ``which`` (0: law 1, 1: law 2) passes its lack-of-fit test at FIT_LEVEL."""
+        return bool(self.fit_p[which] > FIT_LEVEL)  # NaN: not checked, so not passed
+
     def p_values(self, low: float = 0.0, high: float = math.inf) -> tuple[float, float]:
-        """(p for law 1, p for law 2), each twice the one-sided normal tail (the band is AIC(2) - AIC(1) > 0)."""
-        return float(min(1.0, 2.0 * stats.norm.sf(self.z))), float(min(1.0, 2.0 * stats.norm.cdf(self.z)))
+        """(p for law 1, p for law 2), each twice the one-sided normal tail (the band is AIC(2) - AIC(1) > 0); 1
+        for a law that fails its lack-of-fit test, which can then never be called preferred."""
+        p1 = float(min(1.0, 2.0 * stats.norm.sf(self.z))) if self.fits(0) else 1.0
+        p2 = float(min(1.0, 2.0 * stats.norm.cdf(self.z))) if self.fits(1) else 1.0
+        return p1, p2
 
     def ppf(self, q: float) -> float:
         """Quantile q of the AIC difference's normal approximation (its interval)."""

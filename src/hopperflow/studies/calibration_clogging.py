@@ -20,8 +20,10 @@ index too), so adding one moved no other row.
   (Student t on the log) would be called below 1 (one-sided at the band's edge, nominal (1 - level)/2), each
   (sweep, point) a trial.
 - ``laws``: <s>(w/d) from a given law with its constants (Thomas & Durian's or the critical one): how often B5
-  would prefer the other law (one-sided, nominal (1 - level)/2); the shape also says how often it prefers the
-  true one (the test's power there).  Sweeps the laws cannot be fitted to are left out likewise.
+  would prefer the other law (one-sided, nominal (1 - level)/2), its lack-of-fit gate included; the shape also
+  says how often it prefers the true one (the test's power there).  And one row per case for the gate itself:
+  how often the true law's lack-of-fit test rejects it at FIT_LEVEL (nominal FIT_LEVEL), which would withhold a
+  right verdict.  Sweeps the laws cannot be fitted to are left out likewise.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from ..analysis import observables as obs
 from ..analysis.claim_rules import band_p_values
 from ..analysis.claims_beyond import RATIO_BELOW_1
 from ..analysis.clogging_tests import (
+    FIT_LEVEL,
     TailDeparture,
     VuongChoice,
     lomax_sizes,
@@ -209,24 +212,34 @@ def law_rows(spec: dict) -> list[Row]:
         draws = _draws(rng, means, spec, case, m)
         true_td = case["law"].startswith("thomas_durian")
         p_right, p_wrong = np.full(m, math.nan), np.full(m, math.nan)
+        lof_true = np.full(m, math.nan)  # the lack-of-fit p of the law the runs came from (its own form fitted)
         for e in range(m):
             pts = {w: list(zip(k[e].tolist(), t[e].tolist())) for w, (k, t, _) in zip(widths, draws)}
             if not laws.fittable(pts):
                 continue
             fits = laws.compare(pts, ("thomas_durian", "critical"))["fits"]
-            d = VuongChoice(laws.run_logliks(fits["thomas_durian"], pts) - laws.run_logliks(fits["critical"], pts))
+            lof = [laws.lack_of_fit(fits[n], pts)["p"] for n in ("thomas_durian", "critical")]
+            lof_true[e] = lof[0] if true_td else lof[1]
+            d = VuongChoice(laws.run_logliks(fits["thomas_durian"], pts) - laws.run_logliks(fits["critical"], pts),
+                            fit_p=tuple(lof))
             if d.defined():
                 p_td, p_crit = d.p_values()
                 p_right[e], p_wrong[e] = (p_td, p_crit) if true_td else (p_crit, p_td)
         used = int(np.isfinite(p_wrong).sum())
         truth = ", ".join(f"{k} {v:g}" for k, v in case["params"].items())
+        where = (f"<s> from the {case['law']} law ({truth}) at w/d {min(widths):g} to {max(widths):g} "
+                 f"({len(widths)} widths, <s> {means.min():.3g} to {means.max():.3g}), {_stop_words(spec)}; "
+                 f"{m - used} sweeps unfittable left out")
         for v in spec["levels"]:
             a = 1.0 - float(v)
             power = np.count_nonzero(p_right <= a) / max(used, 1)
             out.append(Row(VuongChoice.method + " (B5)", int(spec["seeds"]), float(v), used,
                            int(np.count_nonzero(p_wrong <= a)), sided=True, statistic="law choice",
-                           shape=f"<s> from the {case['law']} law ({truth}) at w/d {min(widths):g} to "
-                                 f"{max(widths):g} ({len(widths)} widths, <s> {means.min():.3g} to "
-                                 f"{means.max():.3g}), {_stop_words(spec)}; {m - used} sweeps unfittable left "
-                                 f"out; the other law preferred (the true one in {power:.1%})"))
+                           shape=f"{where}; the other law preferred (the true one in {power:.1%})"))
+        # the gate's own error: how often the true law's lack-of-fit test rejects it (B5 then withholds it)
+        checked = np.isfinite(lof_true)
+        out.append(Row("lack-of-fit F test (B5's gate)", int(spec["seeds"]), 1.0 - FIT_LEVEL, int(checked.sum()),
+                       int(np.count_nonzero(lof_true[checked] <= FIT_LEVEL)), statistic="law fit",
+                       shape=f"{where}; the true law (the {'thomas_durian' if true_td else 'critical'} form) "
+                             "rejected as not fitting"))
     return out
