@@ -280,9 +280,9 @@ def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed(
         assert runs[0] in passing | {chosen, scenes.models(cfg)[0]}, (unit, runs[0], chosen, passing)
 
 
-def test_the_clogging_scenes_fidelity_overlay_is_valid_over_its_config():
-    """config/studies/clogging_fidelity.yaml over config/clogging.yaml: the clogging scene has observables
-    (P_clog, the mean arch size) with margins, and every run's engine config loads (scenes.validate)."""
+def _clogging_study_config() -> dict:
+    """config/studies/clogging_fidelity.yaml over config/clogging.yaml over the default config, as Snakemake
+    stacks them."""
     from hopperflow.workflow_config import drop_nulls
 
     def update(a, b):
@@ -293,7 +293,25 @@ def test_the_clogging_scenes_fidelity_overlay_is_valid_over_its_config():
     cfg = yaml.safe_load(open("config/config.yaml"))
     for f in ("config/clogging.yaml", "config/studies/clogging_fidelity.yaml"):
         cfg = update(cfg, yaml.safe_load(open(f)))
-    cfg = drop_nulls(cfg)
+    return drop_nulls(cfg)
+
+
+def test_the_clogging_scenes_fidelity_overlay_is_valid_over_its_config():
+    """config/studies/clogging_fidelity.yaml over config/clogging.yaml: the clogging scene has observables
+    (P_clog, the mean arch size) with margins, and every run's engine config loads (scenes.validate)."""
+    cfg = _clogging_study_config()
     scenes.validate(cfg)
     assert scenes.OBSERVABLES["clogging"] == {"fixed": ("p_clog", "arch_size")}
     assert len(scenes.run_stems(cfg)) == 5 * 2 * 8
+
+
+def test_the_clogging_config_runs_the_model_its_fidelity_study_chose():
+    """config/clogging.yaml's scene engine is the model docs/generated/scenes_clogging.md chose (the study of
+    config/studies/clogging_fidelity.yaml over it)."""
+    import re
+
+    cfg = _clogging_study_config()
+    chosen = re.search(r"### Scene clogging: chosen (\S+)", open("docs/generated/scenes_clogging.md").read())[1]
+    engines = {m: sweeps.normal_engine(e) for m, e in sweeps.study_model_engines(cfg).items()}
+    (unit, scene, kind), = [u for u in scenes.judged_units(cfg) if u[1] == "clogging"]
+    assert engines[chosen] == sweeps.normal_engine(sweeps.scene_engine(cfg, scene, kind)), (unit, chosen)
