@@ -27,6 +27,24 @@ FREE = {"hopper": {"channel_width": 400.0}, "driving": {"mode": "fixed", "g": 0.
 FREE_X = -1000.0
 
 
+def stacked_config(*configfiles: str) -> dict:
+    """Shipped configs as the workflow reads them, stacked over the default config in order: merged mapping by
+    mapping (Snakemake's update), numbers as written, null scenes and sections dropped."""
+    import yaml
+
+    from hopperflow.workflow_config import drop_nulls, numbers_as_written
+
+    def update(a, b):
+        for k, v in b.items():
+            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
+        return a
+
+    cfg = yaml.safe_load(open("config/config.yaml"))
+    for f in configfiles:
+        cfg = update(cfg, yaml.safe_load(open(f)))
+    return drop_nulls(numbers_as_written(cfg))
+
+
 def params(base: dict | None = None, **dotted):
     """load_params from a nested dict plus dotted overrides written as a__b=value."""
     over = {k.replace("__", "."): v for k, v in dotted.items()}

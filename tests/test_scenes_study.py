@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 import yaml
+from conftest import stacked_config
 
 from hopperflow import sweeps
 from hopperflow.figures.registry import scene_reads
@@ -283,17 +284,7 @@ def test_the_paper_config_runs_each_studied_scene_with_a_model_the_study_passed(
 def _clogging_study_config() -> dict:
     """config/studies/clogging_fidelity.yaml over config/clogging.yaml over the default config, as Snakemake
     stacks them."""
-    from hopperflow.workflow_config import drop_nulls
-
-    def update(a, b):
-        for k, v in b.items():
-            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
-        return a
-
-    cfg = yaml.safe_load(open("config/config.yaml"))
-    for f in ("config/clogging.yaml", "config/studies/clogging_fidelity.yaml"):
-        cfg = update(cfg, yaml.safe_load(open(f)))
-    return drop_nulls(cfg)
+    return stacked_config("config/clogging.yaml", "config/studies/clogging_fidelity.yaml")
 
 
 def test_the_clogging_scenes_fidelity_overlay_is_valid_over_its_config():

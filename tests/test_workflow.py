@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import assert_same_data, copy_workflow, snakemake
+from conftest import assert_same_data, copy_workflow, snakemake, stacked_config
 
 from hopperflow.figures import registry
 
@@ -29,17 +29,8 @@ def test_lint_is_clean(tmp_path):
 
 
 def _merged(configfile: str) -> dict:
-    """A shipped config as the workflow reads it: merged over the default config, mapping by mapping (Snakemake's
-    update), numbers as written, null scenes and sections dropped."""
-    from hopperflow.workflow_config import drop_nulls, numbers_as_written
-
-    def update(a, b):
-        for k, v in b.items():
-            a[k] = update(a.get(k) or {}, v) if isinstance(v, dict) and isinstance(a.get(k), dict) else v
-        return a
-
-    cfg = yaml.safe_load(open("config/config.yaml"))
-    return drop_nulls(numbers_as_written(update(cfg, yaml.safe_load(open(configfile)))))
+    """A shipped config as the workflow reads it (conftest.stacked_config)."""
+    return stacked_config(configfile)
 
 
 @pytest.mark.parametrize("configfile", CONFIGS)

@@ -150,11 +150,6 @@ def run_logliks(f: dict, points: dict) -> np.ndarray:
     return np.array(out, float)
 
 
-def _geometric_loglik(k, t, log_p, log_q):
-    """k ln p + T ln(1 - p), 0 ln 0 taken as 0 (a width or run without clogs, or without droplets)."""
-    return special.xlogy(k, np.exp(log_p)) + special.xlogy(t, np.exp(log_q))
-
-
 def lack_of_fit(f: dict, points: dict) -> dict:
     """Law fit ``f`` (from ``fit``, on ``points``: width -> list of (clogs, droplets) per run) against one <s>
     per width: ``deviance`` 2 [ln L(one <s> per width) - ln L(law)] on ``dof`` = widths - constants; the runs'
@@ -166,24 +161,20 @@ def lack_of_fit(f: dict, points: dict) -> dict:
     scatter to scale by."""
     w, k, t = _counts(points)
     n_params = len(LAWS[f["law"]].params)
-    # one <s> per width: p = K/(K + T), ln(1 - p) = ln T/(K + T)
-    tot = k + t
-    sat = np.where(tot > 0, _geometric_loglik(k, t, np.log(np.where(k > 0, k, 1.0) / np.maximum(tot, 1.0)),
-                                              np.log(np.where(t > 0, t, 1.0) / np.maximum(tot, 1.0))), 0.0)
-    log_p = -np.logaddexp(0.0, np.log(f["mean"]))
-    law = _geometric_loglik(k, t, log_p, np.log(f["mean"]) + log_p)
-    deviance = float(max(0.0, 2.0 * np.sum(sat - law)))
+    # one <s> per width: p = K/(K + T), 1 - p = T/(K + T) (0 ln 0 = 0 for a width without clogs)
+    tot = np.maximum(k + t, 1.0)
+    sat = float(np.sum(special.xlogy(k, k / tot) + special.xlogy(t, t / tot)))
+    deviance = max(0.0, 2.0 * (sat - log_likelihood(np.log(f["mean"]), k, t)))
     dof = len(w) - n_params
     pearson, dof_runs = 0.0, 0
     for x, kw, tw in zip(w, k, t):
         runs = [(kr, tr) for kr, tr in points[float(x)] if kr + tr > 0]
         if kw <= 0 or tw <= 0 or len(runs) < 2:
             continue
-        h = kw / tw
         kr, tr = np.array(runs, float).T
-        expected = tr * h
-        pearson += float(np.sum(np.where(expected > 0, (kr - expected) ** 2 / np.where(expected > 0, expected, 1.0),
-                                         0.0)))
+        expected = tr * (kw / tw)
+        seen = expected > 0  # a run that clogged before any droplet passed has nothing to scatter about
+        pearson += float(np.sum((kr[seen] - expected[seen]) ** 2 / expected[seen]))
         dof_runs += len(runs) - 1
     dispersion = pearson / dof_runs if dof_runs > 0 else math.nan
     ok = dof > 0 and dof_runs > 0 and dispersion > 0
