@@ -179,3 +179,22 @@ def test_a_config_with_no_runs_to_calibrate_on_is_refused(tmp_path, capsys):
 def test_a_driving_whose_runs_only_jumped_has_nothing_to_scale_from():
     runs = [_run(_params(mode="fixed", x=0.01), 10, 1e4, 1e4, 5, clogs=1)]  # fast-forwarded all the way
     assert cost.Flow(runs).times(_params(mode="fixed", x=0.01)) is None
+
+
+def test_the_calibration_overlay_gives_the_default_config_the_paper_configs_engine_kinds():
+    """config/studies/paper_kinds.yaml (the runs estimate-cost is calibrated on for the paper config) runs each
+    scene and driving of config/paper.yaml with the same kind of step, viscous scheme and fast-forward solver,
+    and the same outlet: otherwise the paper config's kinds would be costed by substitutes."""
+    from conftest import stacked_config
+
+    from hopperflow.sweeps import run_scenes, scene_engine
+
+    paper, small = stacked_config("config/paper.yaml"), stacked_config("config/studies/paper_kinds.yaml")
+    assert set(run_scenes(paper)) == set(run_scenes(small))
+    for scene in run_scenes(paper):
+        for drive in ("compliance", "fixed"):
+            big, mine = (load_params(scene_engine(c, scene, drive)) for c in (paper, small))
+            assert cost.kind(big) == cost.kind(mine), (scene, drive)
+            assert (big.hopper.outlet_length, big.hopper.outlet_walls) == (
+                mine.hopper.outlet_length, mine.hopper.outlet_walls), (scene, drive)
+            assert (mine.droplets.n, mine.hopper.channel_width) == (150, 10.0)
