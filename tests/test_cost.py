@@ -55,6 +55,10 @@ def test_curves_are_log_log_between_points_and_power_laws_beyond():
     assert cost._curve(pts, math.sqrt(1e-5), power_law=False) == pytest.approx(55.0, rel=1e-9)
     assert cost._curve(pts, 1e-5, power_law=False) == 100.0 and cost._curve(pts, 1.0, power_law=False) == 10.0
     assert cost._curve({0.5: 7.0}, 9.0, power_law=True) == 7.0
+    # log-log between, the nearest value beyond (extend=False)
+    assert cost._curve(pts, 3e-3, power_law=True, extend=False) == pytest.approx(0.1 / 3e-3, rel=1e-9)
+    assert cost._curve(pts, 1e-4, power_law=True, extend=False) == pytest.approx(100.0, rel=1e-12)
+    assert cost._curve(pts, 1e-1, power_law=True, extend=False) == pytest.approx(10.0, rel=1e-12)
 
 
 def test_a_planned_compliance_runs_time_follows_its_exits_and_the_measured_flowing_time_per_exit():
@@ -65,6 +69,10 @@ def test_a_planned_compliance_runs_time_follows_its_exits_and_the_measured_flowi
     p = _params(x=1e-3, n=500, exits=300, transient_exits=100, width=2.0)  # nearest width: 1.4's runs
     flowing, jumped, passed = flow.times(p)
     assert flowing == pytest.approx(400 * 50.0) and flowing + jumped == pytest.approx(400 / 1e-3) and passed == 400
+    # slower than any measured rate the flowing time per exit stays the slowest measured (avalanches), not a
+    # power law through the two measured rates (50 and 40 per exit: 400 * 50 * 10**(-log10(50/40)) otherwise)
+    slow = flow.times(p.replace({"driving.rate": 1e-4}))
+    assert slow[0] == pytest.approx(400 * 50.0) and slow[0] + slow[1] == pytest.approx(400 / 1e-4)
     # at a high rate the flowing time is the whole run
     fast = flow.times(_params(x=1.0, exits=300, transient_exits=100))
     assert fast[1] == 0.0 and fast[0] == pytest.approx(400.0)
@@ -181,15 +189,11 @@ def test_a_driving_whose_runs_only_jumped_has_nothing_to_scale_from():
     assert cost.Flow(runs).times(_params(mode="fixed", x=0.01)) is None
 
 
-def test_the_calibration_overlay_gives_the_default_config_the_paper_configs_engine_kinds():
-    """config/studies/paper_kinds.yaml (the runs estimate-cost is calibrated on for the paper config) runs each
-    scene and driving of config/paper.yaml with the same kind of step, viscous scheme and fast-forward solver,
-    and the same outlet: otherwise the paper config's kinds would be costed by substitutes."""
-    from conftest import stacked_config
-
+def _same_kinds(paper: dict, small: dict) -> None:
+    """Each scene and driving of ``paper`` and ``small`` runs the same kind of step, viscous scheme and
+    fast-forward solver, and the same outlet, ``small`` at the default config's size."""
     from hopperflow.sweeps import run_scenes, scene_engine
 
-    paper, small = stacked_config("config/paper.yaml"), stacked_config("config/studies/paper_kinds.yaml")
     assert set(run_scenes(paper)) == set(run_scenes(small))
     for scene in run_scenes(paper):
         for drive in ("compliance", "fixed"):
@@ -198,3 +202,26 @@ def test_the_calibration_overlay_gives_the_default_config_the_paper_configs_engi
             assert (big.hopper.outlet_length, big.hopper.outlet_walls) == (
                 mine.hopper.outlet_length, mine.hopper.outlet_walls), (scene, drive)
             assert (mine.droplets.n, mine.hopper.channel_width) == (150, 10.0)
+
+
+def test_the_calibration_overlays_give_the_default_size_the_paper_configs_engine_kinds():
+    """The runs estimate-cost is calibrated on for the paper config run each scene and driving of
+    config/paper.yaml with its kind and outlet (otherwise its kinds would be costed by substitutes):
+    config/studies/paper_kinds.yaml over the default config, and config/studies/paper_small.yaml over the
+    paper config, which also keeps every sweep point and stop rule of it but the seeds."""
+    from conftest import stacked_config
+
+    from hopperflow.sweeps import scene_points
+
+    paper = stacked_config("config/paper.yaml")
+    _same_kinds(paper, stacked_config("config/studies/paper_kinds.yaml"))
+    small = stacked_config("config/paper.yaml", "config/studies/paper_small.yaml")
+    _same_kinds(paper, small)
+
+    def points(cfg):
+        return {(s, p.name.split("_seed")[0].split("/")[0], p.name.split("/")[-1].split("_seed")[0])
+                for s in cfg["scenes"] if s != "chamber" for p in scene_points(cfg, s)}
+
+    assert points(small) == points(paper)
+    assert {load_params(engine_config(small, p)).run.seed for p in all_points(small)} == {1, 2}
+    assert len(all_points(small)) < len(all_points(paper)) / 3

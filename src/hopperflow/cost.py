@@ -24,8 +24,9 @@ nearest exit width (any size, any kind: the flow is the physics', not the engine
   E = min(exits, clogs / c) exits, T = min(max_time, E / (q phi)), F = phi T;
 - J = T - F (without fast-forward F = T, J = 0); S = F / dt with fixed steps, F times the steps per
   flowing time measured with adaptive steps (same driving, nearest width) with adaptive ones.
-f and q are interpolated linearly in log-log between measured points and by a power law through the two
-nearest beyond them; c, phi and the steps per time linearly in the log of r or g, the nearest value beyond.
+f and q are interpolated linearly in log-log between measured points; beyond them f takes the nearest value
+(the flowing time per exit levels off at slow rates, where the hopper flows in avalanches) and q a power law
+through the two nearest; c, phi and the steps per time linearly in the log of r or g, the nearest value beyond.
 
 A planned run whose parameters equal a measured run's but for the seed (and the checkpoint interval) is
 costed at the median measured CPU of those runs instead: more seeds of a finished config are then costed by
@@ -123,9 +124,9 @@ def fit_costs(runs) -> CostFit:
                    {k: float(coef[2 + len(kinds) + j]) for j, k in enumerate(kinds)}, len(runs))
 
 
-def _curve(points: dict[float, float], x: float, power_law: bool) -> float:
+def _curve(points: dict[float, float], x: float, power_law: bool, extend: bool = True) -> float:
     """``points`` (x -> y) at ``x``: linear in log x (and log y with ``power_law``) between them; beyond them a
-    power law through the two nearest (``power_law``) or the nearest value."""
+    power law through the two nearest (``power_law`` and ``extend``) or the nearest value."""
     xs = sorted(points)
     if len(xs) == 1:
         return points[xs[0]]
@@ -133,6 +134,8 @@ def _curve(points: dict[float, float], x: float, power_law: bool) -> float:
     ys = np.array([points[v] for v in xs], dtype=float)
     if not power_law:
         return float(np.interp(math.log(x), lx, ys))
+    if not extend:
+        return float(np.exp(np.interp(math.log(x), lx, np.log(np.maximum(ys, 1e-300)))))
     ly = np.log(np.maximum(ys, 1e-300))
     t = math.log(x)
     if lx[0] < t < lx[-1]:
@@ -191,8 +194,11 @@ class Flow:
         if p.driving.mode == "compliance":
             needed = self.kappa * exits / x
             t = min(run.max_time, needed)
+            # beyond the measured rates the nearest value: at slow rates the hopper flows in avalanches whose
+            # flux the unclogging g sets, not r (flowing time per exit 42 at r = 1e-4 and 47 at 1e-3, w/d 2, 500
+            # droplets); at fast ones the run's own time caps the flowing time below
             f = _curve({v: _median([(r["time"] - r["jumped"]) / r["exits"] for r in rs])
-                        for v, rs in flowing.items()}, x, power_law=True)
+                        for v, rs in flowing.items()}, x, power_law=True, extend=False)
             passed = exits * t / needed  # fewer where max_time cuts the run short
             flow = min(t, passed * f)
         else:
