@@ -24,6 +24,10 @@ def test_a_claims_digest_is_read_back_from_the_ledger_page_it_is_printed_on():
         assert parsed[c.claim_id]["definition"] == cd.definition(c)
         assert f"- {c.claim_id} [{cd.digest(cd.definition(c))}]:" in page
     assert f"Claim set digest `{cd.set_digest({c.claim_id: cd.digest(cd.definition(c)) for c in claims})}`" in page
+    # every row carries its verdict in the first published ledger and why it moved ("new1" is no claim there)
+    assert f"| verdict | verdict at {cd.PUBLISHED_AT} | why it moved |" in page
+    row = next(ln for ln in page.splitlines() if ln.startswith("| new1 |"))
+    assert row.endswith("| — | new claim: **undeclared** |")
 
 
 def test_any_change_to_a_definitions_text_changes_its_digest():
@@ -62,6 +66,26 @@ def test_a_changed_claim_is_a_deviation_and_an_undeclared_one_is_shown_so():
     assert cd.verdict_moves(now, same) == [{"claim_id": claims[0].claim_id, "published_verdict": "agrees",
                                             "verdict": now[claims[0].claim_id]["verdict"]}]
     assert cd.reason("9c-w2", cd.DEVIATIONS) == cd.DEVIATIONS["9c"] and cd.reason("1b", cd.EARLIER) == cd.EARLIER["1"]
+
+
+def test_every_claims_verdict_then_and_why_it_moved():
+    """history(): the verdict in the first published ledger beside why it moved, for every current claim."""
+    claims = _claims()
+    now = cd.current_from_claims(claims)
+    first = {c.claim_id: {"definition": cd.definition(c), "verdict": now[c.claim_id]["verdict"],
+                          "digest": cd.digest(cd.definition(c))} for c in claims}
+    a, b = claims[0].claim_id, claims[1].claim_id
+    first[a]["verdict"] = "agrees" if now[a]["verdict"] != "agrees" else "disagrees"
+    first[b]["definition"] = dict(first[b]["definition"], quantity="the old quantity")
+    first[b]["digest"] = cd.digest(first[b]["definition"])
+    gone = claims[2].claim_id
+    del first[gone]
+    h = cd.history(now, first)
+    assert set(h) == set(now)
+    assert h[a] == (first[a]["verdict"], cd.SAME_DEFINITION_MOVED)
+    assert h[b][0] == first[b]["verdict"] and h[b][1].startswith("definition changed: ")
+    assert h[gone][0] == "—" and h[gone][1].startswith("new claim: ")
+    assert all(h[c][1] == "" for c in now if c not in (a, b, gone))
 
 
 def test_the_published_ledger_is_f544938s_page_and_every_deviation_of_the_committed_ledger_is_declared():

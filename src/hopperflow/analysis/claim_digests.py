@@ -214,6 +214,30 @@ def verdict_moves(current: Mapping[str, dict], first: Mapping[str, dict] | None 
             and digest(now["definition"]) == first[cid]["digest"] and now["verdict"] != first[cid]["verdict"]]
 
 
+SAME_DEFINITION_MOVED = ("same definition: its interval's level moves with the family (Holm) and its data with "
+                         "the runs")
+
+
+def history(current: Mapping[str, dict], first: Mapping[str, dict] | None = None) -> dict[str, tuple[str, str]]:
+    """Per current claim: (its verdict in the first published ledger, why the verdict moved since): a new claim
+    and a changed definition give their declared reason, an unchanged one whose verdict moved
+    SAME_DEFINITION_MOVED, an unmoved one ""."""
+    first = published() if first is None else first
+    rows = {d["claim_id"]: d for d in deviations(current, first)}
+    out = {}
+    for cid, now in current.items():
+        then, d = first.get(cid), rows.get(cid)
+        if then is None:
+            out[cid] = ("—", f"new claim: {d['reason'] or '**undeclared**'}")
+        elif d is not None and d["kind"] == "changed":
+            out[cid] = (then["verdict"], f"definition changed: {d['reason'] or '**undeclared**'}")
+        elif now["verdict"] != then["verdict"]:
+            out[cid] = (then["verdict"], SAME_DEFINITION_MOVED)
+        else:
+            out[cid] = (then["verdict"], "")
+    return out
+
+
 def beyond_published() -> dict:
     """The family beyond the paper as frozen before the clogging scene's runs: commit, source and claims."""
     return json.loads(BEYOND_FILE.read_text())

@@ -77,14 +77,17 @@ def markdown(claims: Sequence[Claim], command: str, sources: Sequence[str], figu
     if figure:
         lines += [f"![the claims]({figure})", ""]
     head = ["claim", "figure", "scene", "quantity", "estimate", "interval", "level", "method", "n", "paper",
-            "agrees if", "verdict"]
-    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            "agrees if", "verdict", f"verdict at {claim_digests.PUBLISHED_AT}", "why it moved"]
+    past = claim_digests.history(claim_digests.current_from_claims(claims))
+    lines += [f"`verdict at {claim_digests.PUBLISHED_AT}`: the claim's verdict in the first published ledger "
+              "(below, Deviations), and why the verdict or the claim moved since.", "",
+              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for c in claims:
         interval = "—" if math.isnan(c.ci_low) else f"[{_md(c.ci_low)}, {_md(c.ci_high)}]"
         cells = [c.claim_id, c.figure, c.scene, c.quantity, _md(c.measured.value), interval,
                  f"{c.ci_level:.4g}" if math.isfinite(c.ci_level) else "—", c.measured.method, str(c.measured.n),
                  c.paper_value,
-                 f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**"]
+                 f"{c.tolerance} {c.band.text()}", f"**{c.verdict}**", *past[c.claim_id]]
         lines.append("| " + " | ".join(x.replace("|", "\\|") for x in cells) + " |")
     lines += ["", "How each quantity is measured (`test`):", ""]
     lines += [f"- {c.claim_id} [{digests[c.claim_id]}]: {c.test}" for c in claims]
