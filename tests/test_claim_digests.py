@@ -27,7 +27,7 @@ def test_a_claims_digest_is_read_back_from_the_ledger_page_it_is_printed_on():
     # every row carries its verdict in the first published ledger and why it moved ("new1" is no claim there)
     assert f"| verdict | verdict at {cd.PUBLISHED_AT} | why it moved |" in page
     row = next(ln for ln in page.splitlines() if ln.startswith("| new1 |"))
-    assert row.endswith("| — | new claim: **undeclared** |")
+    assert row.endswith(f"| — | {cd.NEW_CLAIM}, **undeclared** |")
 
 
 def test_any_change_to_a_definitions_text_changes_its_digest():
@@ -70,7 +70,9 @@ def test_a_changed_claim_is_a_deviation_and_an_undeclared_one_is_shown_so():
 
 def test_every_claims_verdict_then_and_why_it_moved():
     """history(): the verdict in the first published ledger beside why it moved, for every current claim."""
-    claims = _claims()
+    c0 = _claims()[0]
+    claims = _claims() + [Claim("kept", c0.figure, c0.scene, c0.quantity, c0.paper_value, c0.tolerance, c0.test,
+                                c0.band)]
     now = cd.current_from_claims(claims)
     first = {c.claim_id: {"definition": cd.definition(c), "verdict": now[c.claim_id]["verdict"],
                           "digest": cd.digest(cd.definition(c))} for c in claims}
@@ -83,9 +85,9 @@ def test_every_claims_verdict_then_and_why_it_moved():
     h = cd.history(now, first)
     assert set(h) == set(now)
     assert h[a] == (first[a]["verdict"], cd.SAME_DEFINITION_MOVED)
-    assert h[b][0] == first[b]["verdict"] and h[b][1].startswith("definition changed: ")
-    assert h[gone][0] == "—" and h[gone][1].startswith("new claim: ")
-    assert all(h[c][1] == "" for c in now if c not in (a, b, gone))
+    assert h[b] == (first[b]["verdict"], f"{cd.CHANGED_DEFINITION}, **undeclared**")  # no reason declared for it
+    assert h[gone][0] == "—" and h[gone][1].startswith(cd.NEW_CLAIM)
+    assert h["kept"] == (now["kept"]["verdict"], "")  # same definition, same verdict
 
 
 def test_the_published_ledger_is_f544938s_page_and_every_deviation_of_the_committed_ledger_is_declared():

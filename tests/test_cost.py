@@ -70,7 +70,7 @@ def test_a_planned_compliance_runs_time_follows_its_exits_and_the_measured_flowi
     flowing, jumped, passed = flow.times(p)
     assert flowing == pytest.approx(400 * 50.0) and flowing + jumped == pytest.approx(400 / 1e-3) and passed == 400
     # slower than any measured rate the flowing time per exit stays the slowest measured (avalanches), not a
-    # power law through the two measured rates (50 and 40 per exit: 400 * 50 * 10**(-log10(50/40)) otherwise)
+    # power law through the two measured rates (50 and 40 per exit: 400 * 50 * 10**(+log10(50/40)) otherwise)
     slow = flow.times(p.replace({"driving.rate": 1e-4}))
     assert slow[0] == pytest.approx(400 * 50.0) and slow[0] + slow[1] == pytest.approx(400 / 1e-4)
     # at a high rate the flowing time is the whole run

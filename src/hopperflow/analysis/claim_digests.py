@@ -214,23 +214,25 @@ def verdict_moves(current: Mapping[str, dict], first: Mapping[str, dict] | None 
             and digest(now["definition"]) == first[cid]["digest"] and now["verdict"] != first[cid]["verdict"]]
 
 
-SAME_DEFINITION_MOVED = ("same definition: its interval's level moves with the family (Holm) and its data with "
-                         "the runs")
+SAME_DEFINITION_MOVED = "same definition; its Holm level and its runs moved"
+NEW_CLAIM = "new claim (Deviations)"
+CHANGED_DEFINITION = "definition changed (Deviations)"
 
 
 def history(current: Mapping[str, dict], first: Mapping[str, dict] | None = None) -> dict[str, tuple[str, str]]:
-    """Per current claim: (its verdict in the first published ledger, why the verdict moved since): a new claim
-    and a changed definition give their declared reason, an unchanged one whose verdict moved
-    SAME_DEFINITION_MOVED, an unmoved one ""."""
+    """Per current claim: (its verdict in the first published ledger, why it moved since): NEW_CLAIM or
+    CHANGED_DEFINITION, whose declared reasons the Deviations table gives (a claim whose reason is not declared
+    says so), SAME_DEFINITION_MOVED for an unchanged definition whose verdict moved, "" for one that did not
+    move."""
     first = published() if first is None else first
     rows = {d["claim_id"]: d for d in deviations(current, first)}
     out = {}
     for cid, now in current.items():
         then, d = first.get(cid), rows.get(cid)
         if then is None:
-            out[cid] = ("—", f"new claim: {d['reason'] or '**undeclared**'}")
+            out[cid] = ("—", NEW_CLAIM if d["reason"] else f"{NEW_CLAIM}, **undeclared**")
         elif d is not None and d["kind"] == "changed":
-            out[cid] = (then["verdict"], f"definition changed: {d['reason'] or '**undeclared**'}")
+            out[cid] = (then["verdict"], CHANGED_DEFINITION if d["reason"] else f"{CHANGED_DEFINITION}, **undeclared**")
         elif now["verdict"] != then["verdict"]:
             out[cid] = (then["verdict"], SAME_DEFINITION_MOVED)
         else:
