@@ -225,3 +225,23 @@ def test_the_calibration_overlays_give_the_default_size_the_paper_configs_engine
     assert points(small) == points(paper)
     assert {load_params(engine_config(small, p)).run.seed for p in all_points(small)} == {1, 2}
     assert len(all_points(small)) < len(all_points(paper)) / 3
+
+
+def test_beside_a_run_under_way_each_group_is_compared_on_the_runs_it_has_finished(tmp_path, capsys):
+    """estimate-cost --by-group --measured: the estimate of the very runs the folder measured, beside their
+    measured CPU, so that a run still under way is judged run for run (not its whole plan against part of it)."""
+    from hopperflow.cost_report import print_groups
+
+    cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
+    groups = cost.job_groups(cfg)
+    fixed = sorted(n for n, g in groups.items() if g == "gravity, fixed g")
+    assert len(fixed) >= 2
+    est = {"by_point": {n: 10.0 for n in groups}}
+    bench = tmp_path / "m" / "benchmarks" / "simulate"
+    for name in fixed[:1]:  # one of the group's runs finished, at 4 CPU s
+        tsv = bench / f"{name}.tsv"  # not with_suffix: point names hold dots (w1.4_g0.01)
+        tsv.parent.mkdir(parents=True, exist_ok=True)
+        tsv.write_text("s\tcpu_time\n9.0\t4.0\n")
+    print_groups(cfg, est, tmp_path / "m")
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("  gravity, fixed g:"))
+    assert line == f"  gravity, fixed g: {len(fixed)}, {10 * len(fixed)} | 1, 4, 10, 2.50"

@@ -254,7 +254,8 @@ def _add_estimate_cost(sub):
                    help="the estimate per job group (scene; gravity's fixed-g runs apart)")
     s.add_argument("--measured", metavar="RESULTS",
                    help="with --by-group: beside each group the CPU measured in this results folder's benchmark "
-                        "files (the config's own finished run), and their ratio")
+                        "files (the config's own run, finished or under way), the estimate of those same runs, "
+                        "and their ratio")
     s.add_argument("--viscous-factor", type=float, default=None,
                    help="exact/lagged cost ratio, for an engine kind measured only with the other viscous scheme "
                         "(default: 3.7, the step benchmark's)")

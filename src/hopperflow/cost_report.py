@@ -75,12 +75,16 @@ def print_groups(cfg, est, measured_folder) -> None:
     from .cost import by_group, measured_cpu_by_point
 
     want = by_group(cfg, est["by_point"])
-    got = by_group(cfg, measured_cpu_by_point(f"{measured_folder}/benchmarks/simulate")) if measured_folder else {}
-    print("job group: runs, estimated CPU s" + (f" | measured in {measured_folder}: runs, CPU s, estimated/measured"
-                                               if measured_folder else ""))
+    measured = measured_cpu_by_point(f"{measured_folder}/benchmarks/simulate") if measured_folder else {}
+    got = by_group(cfg, measured)
+    # the estimate of the same runs the folder measured: a run still under way is compared run for run
+    same = by_group(cfg, {k: est["by_point"][k] for k in measured if k in est["by_point"]})
+    print("job group: runs, estimated CPU s" + (f" | measured in {measured_folder}: runs, CPU s, the estimate of "
+                                               "those runs, estimated/measured" if measured_folder else ""))
     for g, (n, cpu) in want.items():
         line = f"  {g}: {n}, {cpu:.0f}"
         if measured_folder:
             m_n, m_cpu = got.get(g, (0, 0.0))
-            line += f" | {m_n}, {m_cpu:.0f}, " + (f"{cpu / m_cpu:.2f}" if m_cpu > 0 else "-")
+            e_cpu = same.get(g, (0, 0.0))[1]
+            line += f" | {m_n}, {m_cpu:.0f}, {e_cpu:.0f}, " + (f"{e_cpu / m_cpu:.2f}" if m_cpu > 0 else "-")
         print(line)
