@@ -91,6 +91,16 @@ def test_registry_cli_and_workflow_name_the_same_figures(tmp_path):
     assert sorted(o for r, o in jobs if r == "docs_table") == ["docs/generated/stability.md"]
 
 
+def test_the_default_profile_is_read_and_lets_the_scheduler_rest_while_the_cores_are_busy(tmp_path):
+    """profiles/default beside the Snakefile: Snakemake reads it without being asked, and it spaces the
+    scheduler's rescans (its max-jobs-per-timespan) to 10 s."""
+    d = copy_workflow(tmp_path)
+    prof = yaml.safe_load((d / "profiles/default/config.yaml").read_text())
+    assert prof["max-jobs-per-timespan"] == "1000/10s"
+    out = snakemake(d, "-n", "fig_chamber", "--configfile", "config/smoke.yaml")
+    assert "Using workflow specific profile profiles/default" in out.stdout + out.stderr
+
+
 def test_bad_config_stops_before_any_job(tmp_path):
     d = copy_workflow(tmp_path)
     cfg = yaml.safe_load((d / "config/smoke.yaml").read_text())
