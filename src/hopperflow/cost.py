@@ -134,11 +134,9 @@ def _curve(points: dict[float, float], x: float, power_law: bool, extend: bool =
     ys = np.array([points[v] for v in xs], dtype=float)
     if not power_law:
         return float(np.interp(math.log(x), lx, ys))
-    if not extend:
-        return float(np.exp(np.interp(math.log(x), lx, np.log(np.maximum(ys, 1e-300)))))
     ly = np.log(np.maximum(ys, 1e-300))
     t = math.log(x)
-    if lx[0] < t < lx[-1]:
+    if not extend or lx[0] < t < lx[-1]:  # np.interp holds the end values beyond the points
         return float(np.exp(np.interp(t, lx, ly)))
     i, j = (0, 1) if t <= lx[0] else (-2, -1)
     slope = (ly[j] - ly[i]) / (lx[j] - lx[i])
